@@ -1,0 +1,217 @@
+// Python bindings of Robot: kinematics (fk, link_poses, jacobian) and statics.
+#include <pybind11/stl.h>
+
+#include <optional>
+
+#include "arrays.hpp"
+#include "robot_handle.hpp"
+#include "weldcpp/dynamics.hpp"
+
+namespace weldcpp::bindings {
+
+namespace {
+
+py::array_t<double> vector_out(const Vector6d& v) {
+  py::array_t<double> out(kDof);
+  Eigen::Map<Vector6d> m(out.mutable_data());
+  m = v;
+  return out;
+}
+
+Pose base_or_identity(const std::optional<Array>& base_pose) {
+  return base_pose ? to_pose(*base_pose, "base_pose") : Pose::Identity();
+}
+
+// Runs f(data, i, q_i) for every row of q, with the GIL released, on a fresh workspace.
+template <class F>
+void for_each_row(const Robot& robot, const Array& q, py::ssize_t n, F&& f) {
+  py::gil_scoped_release release;
+  RobotData data(robot);
+  for (py::ssize_t i = 0; i < n; ++i) f(data, i, row(q, i));
+}
+
+// Batch calls check every row for NaN before releasing the GIL, so a bad row raises cleanly.
+void check_rows(const Array& q, py::ssize_t n, const char* name) {
+  for (py::ssize_t i = 0; i < std::max<py::ssize_t>(n, 1); ++i)
+    if (!row(q, i).allFinite())
+      throw py::value_error(std::string(name) + ": expected finite joint angles, got NaN or inf in row " +
+                            std::to_string(i));
+}
+
+}  // namespace
+
+void bind_robot(py::module_& m) {
+  py::class_<RobotHandle>(m, "Robot", R"doc(
+A 6R welding robot loaded from a URDF file: forward kinematics, Jacobian and static
+torques computed with KDL. Joint angles in radians, lengths in metres.
+)doc")
+      .def_static(
+          "from_urdf",
+          [](const py::object& path, const std::string& tool) {
+            const auto file = py::module_::import("os").attr("fspath")(path).cast<std::string>();
+            return RobotHandle(Robot::from_urdf_file(file, tool));
+          },
+          py::arg("path"), py::arg("tool") = "weld_tip", R"doc(
+Load a robot from a URDF file.
+
+Parameters
+----------
+path : str or os.PathLike
+    The URDF file. The chain from its root link to ``tool`` must have six revolute
+    (or continuous) joints with ``<limit velocity= effort=>``.
+tool : str
+    The link whose frame is the tool frame (default ``weld_tip``, the wire tip).
+
+Raises
+------
+ValueError
+    If the file is missing or malformed, the tool is unknown, or the chain is not 6R.
+)doc")
+      .def_static(
+          "from_urdf_string",
+          [](const std::string& xml, const std::string& tool) {
+            return RobotHandle(Robot::from_urdf_string(xml, tool));
+          },
+          py::arg("xml"), py::arg("tool") = "weld_tip", "Load a robot from URDF text (see from_urdf).")
+      .def_property_readonly("name", [](const RobotHandle& r) { return r.model->name(); })
+      .def_property_readonly("base_link", [](const RobotHandle& r) { return r.model->base_link(); })
+      .def_property_readonly("tool", [](const RobotHandle& r) { return r.model->tool_link(); })
+      .def_property_readonly("joint_names", [](const RobotHandle& r) { return r.model->joint_names(); })
+      .def_property_readonly(
+          "link_names",
+          [](const RobotHandle& r) {
+            std::vector<std::string> names;
+            for (const auto& l : r.model->links()) names.push_back(l.name);
+            return names;
+          },
+          "Names of every link, in the order of link_poses.")
+      .def_property_readonly(
+          "speed_limits", [](const RobotHandle& r) { return vector_out(r.model->speed_limits()); },
+          "Joint speed limits in rad/s, (6,).")
+      .def_property_readonly(
+          "torque_limits", [](const RobotHandle& r) { return vector_out(r.model->torque_limits()); },
+          "Joint torque limits in N·m, (6,).")
+      .def_property(
+          "l_arm", [](const RobotHandle& r) { return r.model->l_arm(); },
+          [](RobotHandle& r, double v) { r.model->set_l_arm(v); },
+          "The arm length L_arm in metres that normalises the criteria (spec/robots.md).")
+      .def(
+          "fk",
+          [](RobotHandle& r, const Array& q, const std::optional<Array>& base_pose) -> py::array_t<double> {
+            const py::ssize_t n = check_joints(q, "q");
+            check_rows(q, n, "q");
+            const Pose base = base_or_identity(base_pose);
+            if (n < 0) {
+              py::array_t<double> out({4, 4});
+              write_pose(base * fk(*r.model, *r.data, row(q, -1)), out.mutable_data());
+              return out;
+            }
+            py::array_t<double> out({n, py::ssize_t(4), py::ssize_t(4)});
+            double* o = out.mutable_data();
+            for_each_row(*r.model, q, n, [&](RobotData& d, py::ssize_t i, const Vector6d& qi) {
+              write_pose(base * fk(*r.model, d, qi), o + 16 * i);
+            });
+            return out;
+          },
+          py::arg("q"), py::arg("base_pose") = py::none(), R"doc(
+Pose of the tool frame.
+
+Parameters
+----------
+q : array_like, shape (6,) or (N, 6)
+base_pose : array_like, shape (4, 4), optional
+    The base placement in the world; without it the pose is in the base frame.
+
+Returns
+-------
+ndarray, shape (4, 4) or (N, 4, 4)
+)doc")
+      .def(
+          "link_poses",
+          [](RobotHandle& r, const Array& q, const std::optional<Array>& base_pose) {
+            const py::ssize_t n = check_joints(q, "q");
+            check_rows(q, n, "q");
+            const Pose base = base_or_identity(base_pose);
+            const auto& links = r.model->links();
+            const py::ssize_t L = static_cast<py::ssize_t>(links.size());
+            const py::ssize_t rows = std::max<py::ssize_t>(n, 1);
+            std::vector<Pose> poses(static_cast<size_t>(rows * L));
+            for_each_row(*r.model, q, rows, [&](RobotData& d, py::ssize_t i, const Vector6d& qi) {
+              link_poses(*r.model, d, qi, base, poses.data() + i * L);
+            });
+            py::dict out;
+            for (py::ssize_t k = 0; k < L; ++k) {
+              py::array_t<double> a = n < 0 ? py::array_t<double>({4, 4})
+                                            : py::array_t<double>({n, py::ssize_t(4), py::ssize_t(4)});
+              for (py::ssize_t i = 0; i < rows; ++i) write_pose(poses[i * L + k], a.mutable_data() + 16 * i);
+              out[py::str(links[k].name)] = a;
+            }
+            return out;
+          },
+          py::arg("q"), py::arg("base_pose") = py::none(), R"doc(
+Pose of every link (including the fixed torch, nozzle, camera and tool frames).
+
+Returns
+-------
+dict[str, ndarray]
+    Link name -> (4, 4) pose, or (N, 4, 4) for q of shape (N, 6), in the base frame or,
+    with ``base_pose``, in the world.
+)doc")
+      .def(
+          "jacobian",
+          [](RobotHandle& r, const Array& q) -> py::array_t<double> {
+            const py::ssize_t n = check_joints(q, "q");
+            check_rows(q, n, "q");
+            const py::ssize_t rows = std::max<py::ssize_t>(n, 1);
+            py::array_t<double> out = n < 0 ? py::array_t<double>({6, 6})
+                                            : py::array_t<double>({n, py::ssize_t(6), py::ssize_t(6)});
+            double* o = out.mutable_data();
+            for_each_row(*r.model, q, rows, [&](RobotData& d, py::ssize_t i, const Vector6d& qi) {
+              Eigen::Map<Eigen::Matrix<double, 6, 6, Eigen::RowMajor>> J(o + 36 * i);
+              J = jacobian(*r.model, d, qi);
+            });
+            return out;
+          },
+          py::arg("q"), R"doc(
+Geometric Jacobian at the tool frame's origin, in the base frame.
+
+Returns
+-------
+ndarray, shape (6, 6) or (N, 6, 6)
+    Rows 0-2: linear velocity; rows 3-5: angular velocity.
+)doc")
+      .def(
+          "gravity_torques",
+          [](RobotHandle& r, const Array& q, const std::optional<Array>& base_pose) -> py::array_t<double> {
+            const py::ssize_t n = check_joints(q, "q");
+            check_rows(q, n, "q");
+            const Pose base = base_or_identity(base_pose);
+            if (n < 0) return vector_out(gravity_torques(*r.model, *r.data, row(q, -1), base));
+            py::array_t<double> out({n, py::ssize_t(kDof)});
+            double* o = out.mutable_data();
+            for_each_row(*r.model, q, n, [&](RobotData& d, py::ssize_t i, const Vector6d& qi) {
+              Eigen::Map<Vector6d> tau(o + kDof * i);
+              tau = gravity_torques(*r.model, d, qi, base);
+            });
+            return out;
+          },
+          py::arg("q"), py::arg("base_pose") = py::none(), R"doc(
+Static holding torques in N·m: the torque each motor applies to hold the arm still under
+gravity (0, 0, -9.81) m/s^2 in the world (spec/robots.md).
+
+Parameters
+----------
+q : array_like, shape (6,) or (N, 6)
+base_pose : array_like, shape (4, 4), optional
+    The base placement in the world (floor, wall or ceiling); default: the identity.
+
+Returns
+-------
+ndarray, shape (6,) or (N, 6)
+)doc")
+      .def("__repr__", [](const RobotHandle& r) {
+        return "<weldcpp.Robot '" + r.model->name() + "' tool='" + r.model->tool_link() + "'>";
+      });
+}
+
+}  // namespace weldcpp::bindings

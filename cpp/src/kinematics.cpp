@@ -1,0 +1,77 @@
+#include "weldcpp/kinematics.hpp"
+
+#include <cassert>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace weldcpp {
+
+RobotData::RobotData(const Robot& r)
+    : robot(r),
+      fk_solver(r.chain()),
+      jac_solver(r.chain()),
+      q(r.chain().getNrOfJoints()),
+      tau(r.chain().getNrOfJoints()),
+      jac(r.chain().getNrOfJoints()),
+      joint_frames(kDof + 1) {}
+
+void check_finite(const Vector6d& q, const char* what) {
+  if (!q.allFinite()) throw std::invalid_argument(std::string(what) + ": expected finite joint angles, got NaN or inf");
+}
+
+Pose to_pose(const KDL::Frame& f) {
+  Pose p = Pose::Identity();
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) p.linear()(i, j) = f.M(i, j);
+    p.translation()(i) = f.p(i);
+  }
+  return p;
+}
+
+namespace {
+void load(RobotData& d, const Vector6d& q) {
+  check_finite(q);
+  d.q.data = q;  // fixed size: copies into the preallocated vector
+}
+}  // namespace
+
+Pose fk(const Robot&, RobotData& d, const Vector6d& q) {
+  load(d, q);
+  KDL::Frame f;
+  const int rc = d.fk_solver.JntToCart(d.q, f);
+  assert(rc >= 0);
+  (void)rc;
+  return to_pose(f);
+}
+
+void link_poses(const Robot& robot, RobotData& d, const Vector6d& q, const Pose& base, Pose* out) {
+  check_finite(q);
+  // Walk the chain once with KDL's Segment::pose, keeping the frame after each movable
+  // joint; every link is one of those frames times its fixed offset.
+  KDL::Frame f = KDL::Frame::Identity();
+  d.joint_frames[0] = f;
+  const KDL::Chain& chain = robot.chain();
+  int j = 0;
+  for (unsigned s = 0; s < chain.getNrOfSegments(); ++s) {
+    const KDL::Segment& seg = chain.getSegment(s);
+    if (seg.getJoint().getType() != KDL::Joint::Fixed) {
+      f = f * seg.pose(q[j]);
+      d.joint_frames[++j] = f;
+    } else {
+      f = f * seg.pose(0.0);
+    }
+  }
+  const auto& links = robot.links();
+  for (size_t i = 0; i < links.size(); ++i) out[i] = base * to_pose(d.joint_frames[links[i].joint] * links[i].offset);
+}
+
+Matrix6d jacobian(const Robot&, RobotData& d, const Vector6d& q) {
+  load(d, q);
+  const int rc = d.jac_solver.JntToJac(d.q, d.jac);
+  assert(rc >= 0);
+  (void)rc;
+  return d.jac.data;  // KDL: reference point at the end of the chain, base-frame axes
+}
+
+}  // namespace weldcpp

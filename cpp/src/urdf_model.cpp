@@ -1,0 +1,218 @@
+// URDF (urdfdom) -> weldcpp::Robot: our own converter to a KDL chain (design.md: no
+// kdl_parser, which pulls in ROS).
+#include <console_bridge/console.h>
+#include <urdf_parser/urdf_parser.h>
+
+#include <cmath>
+#include <fstream>
+#include <mutex>
+#include <sstream>
+#include <stdexcept>
+
+#include <kdl/rigidbodyinertia.hpp>
+#include <kdl/rotationalinertia.hpp>
+
+#include "weldcpp/robot.hpp"
+
+namespace weldcpp {
+namespace {
+
+// urdfdom reports parse errors through console_bridge (and would print them): collect
+// them instead, so that the exception carries them and the library prints nothing.
+class CollectingHandler : public console_bridge::OutputHandler {
+ public:
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_WARN) {
+      if (!messages.empty()) messages += "; ";
+      messages += text;
+    }
+  }
+  std::string messages;
+};
+
+std::mutex& console_mutex() {
+  static std::mutex m;
+  return m;
+}
+
+KDL::Frame to_kdl(const urdf::Pose& p) {
+  return KDL::Frame(KDL::Rotation::Quaternion(p.rotation.x, p.rotation.y, p.rotation.z, p.rotation.w),
+                    KDL::Vector(p.position.x, p.position.y, p.position.z));
+}
+
+// A URDF <inertial> as a KDL inertia about the link frame's origin, in the link frame.
+KDL::RigidBodyInertia to_kdl(const urdf::Inertial& in) {
+  const KDL::Frame origin = to_kdl(in.origin);
+  // URDF gives the inertia tensor in the inertial frame, about the centre of mass.
+  const KDL::RotationalInertia at_com(in.ixx, in.iyy, in.izz, in.ixy, in.ixz, in.iyz);
+  // Rotate it into the link frame (KDL rotates rigid-body inertias, not rotational ones).
+  const KDL::RigidBodyInertia rotated = origin.M * KDL::RigidBodyInertia(0.0, KDL::Vector::Zero(), at_com);
+  return KDL::RigidBodyInertia(in.mass, origin.p, rotated.getRotationalInertia());
+}
+
+bool is_movable(const urdf::Joint& j) {
+  return j.type != urdf::Joint::FIXED;
+}
+
+const char* type_name(int type) {
+  switch (type) {
+    case urdf::Joint::REVOLUTE: return "revolute";
+    case urdf::Joint::CONTINUOUS: return "continuous";
+    case urdf::Joint::PRISMATIC: return "prismatic";
+    case urdf::Joint::FLOATING: return "floating";
+    case urdf::Joint::PLANAR: return "planar";
+    case urdf::Joint::FIXED: return "fixed";
+    default: return "unknown";
+  }
+}
+
+}  // namespace
+
+struct UrdfConverter {
+  static Robot convert(const urdf::ModelInterface& model, const std::string& tool, const std::string& source);
+};
+
+Robot UrdfConverter::convert(const urdf::ModelInterface& model, const std::string& tool,
+                             const std::string& source) {
+  auto fail = [&](const std::string& what) { throw std::invalid_argument(source + ": " + what); };
+
+  urdf::LinkConstSharedPtr root = model.getRoot();
+  if (!root) fail("the URDF has no root link");
+  urdf::LinkConstSharedPtr tool_link = model.getLink(tool);
+  if (!tool_link) {
+    std::string names;
+    for (const auto& kv : model.links_) names += (names.empty() ? "" : ", ") + kv.first;
+    fail("unknown tool frame '" + tool + "'; the links are: " + names);
+  }
+
+  // The path root -> tool, as joints in order.
+  std::vector<urdf::JointConstSharedPtr> path;
+  for (urdf::LinkConstSharedPtr l = tool_link; l->parent_joint; l = l->getParent())
+    path.insert(path.begin(), l->parent_joint);
+
+  Robot r;
+  r.name_ = model.getName();
+  r.base_link_ = root->name;
+  r.tool_link_ = tool;
+
+  // Movable joints on the path: spec/robots.md, six revolute (continuous) joints.
+  std::vector<std::string> movable;
+  for (const auto& j : path) {
+    if (!is_movable(*j)) continue;
+    if (j->type != urdf::Joint::REVOLUTE && j->type != urdf::Joint::CONTINUOUS)
+      fail("joint '" + j->name + "' is " + type_name(j->type) +
+           "; the chain from '" + root->name + "' to '" + tool + "' must have six revolute joints");
+    movable.push_back(j->name);
+  }
+  if (movable.size() != static_cast<size_t>(kDof))
+    fail("the chain from '" + root->name + "' to '" + tool + "' has " + std::to_string(movable.size()) +
+         " revolute joints, expected 6");
+  r.joint_names_ = movable;
+
+  for (int i = 0; i < kDof; ++i) {
+    const auto j = model.getJoint(movable[i]);
+    if (!j->limits || !(j->limits->velocity > 0.0) || !(j->limits->effort > 0.0))
+      fail("joint '" + j->name + "' needs <limit velocity= effort=> with positive values (spec/robots.md, Limits)");
+    r.speed_limits_[i] = j->limits->velocity;
+    r.torque_limits_[i] = j->limits->effort;
+  }
+  auto movable_index = [&](const std::string& joint) -> int {
+    for (int i = 0; i < kDof; ++i)
+      if (movable[i] == joint) return i + 1;
+    return -1;
+  };
+
+  // Every link: the movable joint it hangs on and the fixed offset from that joint's child.
+  std::vector<KDL::RigidBodyInertia> body(kDof + 1, KDL::RigidBodyInertia::Zero());
+  std::vector<std::string> names;
+  for (const auto& kv : model.links_) names.push_back(kv.first);
+  // Order the links as the tree is walked from the root, so that names come out stable.
+  std::vector<urdf::LinkConstSharedPtr> order{root};
+  for (size_t k = 0; k < order.size(); ++k)
+    for (const auto& c : order[k]->child_links) order.push_back(c);
+  for (const auto& link : order) {
+    KDL::Frame offset = KDL::Frame::Identity();
+    urdf::LinkConstSharedPtr l = link;
+    int joint = 0;
+    while (l->parent_joint) {
+      if (is_movable(*l->parent_joint)) {
+        joint = movable_index(l->parent_joint->name);
+        if (joint < 0)
+          fail("link '" + link->name + "' moves with joint '" + l->parent_joint->name +
+               "', which is not on the chain from '" + root->name + "' to '" + tool + "'");
+        break;
+      }
+      offset = to_kdl(l->parent_joint->parent_to_joint_origin_transform) * offset;
+      l = l->getParent();
+    }
+    r.links_.push_back(LinkFrame{link->name, joint, offset});
+    // A link fixed to a body moves with it: lump its inertia into that body. Inertia of
+    // links fixed to the base is carried by the mount and does not load any joint.
+    if (link->inertial && joint > 0) {
+      if (!(link->inertial->mass >= 0.0) || !std::isfinite(link->inertial->mass))
+        fail("link '" + link->name + "' has an invalid mass");
+      body[joint] = body[joint] + offset * to_kdl(*link->inertial);
+    }
+  }
+
+  // The KDL chain: one segment per joint on the path, tip = child link frame. A URDF joint
+  // maps its child as origin * Rot(axis, q); KDL's Segment::pose(q) = joint.pose(q) * f_tip
+  // gives the same with the axis expressed in the parent frame through the origin point.
+  int count = 0;
+  for (const auto& j : path) {
+    const KDL::Frame origin = to_kdl(j->parent_to_joint_origin_transform);
+    if (is_movable(*j)) {
+      ++count;
+      const KDL::Vector axis(j->axis.x, j->axis.y, j->axis.z);
+      if (axis.Norm() < 1e-12) fail("joint '" + j->name + "' has a zero axis");
+      const KDL::Joint kj(j->name, origin.p, origin.M * (axis / axis.Norm()), KDL::Joint::RotAxis);
+      r.chain_.addSegment(KDL::Segment(j->child_link_name, kj, origin, body[count]));
+    } else {
+      r.chain_.addSegment(KDL::Segment(j->child_link_name, KDL::Joint(j->name, KDL::Joint::Fixed), origin));
+    }
+    r.segment_joint_count_.push_back(count);
+  }
+
+  // spec/robots.md: L_arm; default = upper arm + forearm lengths at the zero posture:
+  // |joint 3 - joint 2| + |joint 5 - joint 3| between the joints' origins.
+  std::vector<KDL::Vector> joint_origin;
+  KDL::Frame f = KDL::Frame::Identity();
+  for (const auto& j : path) {
+    f = f * to_kdl(j->parent_to_joint_origin_transform);
+    if (is_movable(*j)) joint_origin.push_back(f.p);
+  }
+  r.l_arm_ = (joint_origin[2] - joint_origin[1]).Norm() + (joint_origin[4] - joint_origin[2]).Norm();
+  return r;
+}
+
+Robot Robot::from_urdf_string(const std::string& xml, const std::string& tool, const std::string& source) {
+  urdf::ModelInterfaceSharedPtr model;
+  std::string messages;
+  {
+    std::lock_guard<std::mutex> lock(console_mutex());
+    CollectingHandler handler;
+    console_bridge::OutputHandler* previous = console_bridge::getOutputHandler();
+    console_bridge::useOutputHandler(&handler);
+    try {
+      model = urdf::parseURDF(xml);
+    } catch (...) {
+      console_bridge::useOutputHandler(previous);
+      throw;
+    }
+    console_bridge::useOutputHandler(previous);
+    messages = handler.messages;
+  }
+  if (!model)
+    throw std::invalid_argument(source + ": not a valid URDF" + (messages.empty() ? "" : " (" + messages + ")"));
+  return UrdfConverter::convert(*model, tool, source);
+}
+
+Robot Robot::from_urdf_file(const std::string& path, const std::string& tool) {
+  std::ifstream in(path);
+  if (!in) throw std::invalid_argument(path + ": cannot open URDF file (missing or unreadable)");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return from_urdf_string(ss.str(), tool, path);
+}
+
+}  // namespace weldcpp

@@ -1,0 +1,13 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+function(weldcpp_test name)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE weldcpp::core GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE WELDCPP_URDF_DIR="${PROJECT_SOURCE_DIR}/urdf")
+  gtest_discover_tests(${name})
+endfunction()
+
+weldcpp_test(test_kinematics)
+weldcpp_test(test_urdf_errors)
+weldcpp_test(test_no_alloc)

@@ -1,0 +1,71 @@
+// design.md: the hot path does not allocate. malloc/calloc/realloc are interposed (glibc)
+// and operator new goes through malloc, so every heap allocation of KDL, Eigen or ours
+// inside the measured region is counted.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+
+#include "weldcpp/dynamics.hpp"
+
+extern "C" {
+void* __libc_malloc(size_t);
+void* __libc_calloc(size_t, size_t);
+void* __libc_realloc(void*, size_t);
+}
+
+namespace {
+thread_local bool counting = false;
+thread_local long allocations = 0;
+}  // namespace
+
+extern "C" void* malloc(size_t n) {
+  if (counting) ++allocations;
+  return __libc_malloc(n);
+}
+extern "C" void* calloc(size_t n, size_t s) {
+  if (counting) ++allocations;
+  return __libc_calloc(n, s);
+}
+extern "C" void* realloc(void* p, size_t n) {
+  if (counting) ++allocations;
+  return __libc_realloc(p, n);
+}
+
+using namespace weldcpp;
+
+TEST(NoAlloc, CounterSeesAllocations) {
+  // The counter itself works: a dynamic Eigen vector and a KDL JntArray allocate.
+  counting = true;
+  allocations = 0;
+  Eigen::VectorXd v = Eigen::VectorXd::Random(100);
+  KDL::JntArray a(7);
+  counting = false;
+  EXPECT_GE(allocations, 2);
+  EXPECT_TRUE(std::isfinite(v.sum() + a(3)));
+}
+
+TEST(NoAlloc, FkJacobianGravityLinkPoses) {
+  for (const char* name : {"puma_like", "ur_like"}) {
+    const Robot robot = Robot::from_urdf_file(std::string(WELDCPP_URDF_DIR) + "/" + name + ".urdf");
+    RobotData data(robot);
+    std::vector<Pose> links(robot.links().size());
+    Pose wall = Pose::Identity();
+    wall.linear() = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();
+    Vector6d q = Vector6d::Constant(0.3);
+    gravity_torques(robot, data, q, wall);  // first call at a new base builds the solver
+    double sink = 0;
+    counting = true;
+    allocations = 0;
+    for (int k = 0; k < 100; ++k) {
+      q[k % 6] += 0.01;
+      sink += fk(robot, data, q).translation().x();
+      sink += jacobian(robot, data, q)(0, 0);
+      sink += gravity_torques(robot, data, q, wall)[1];
+      link_poses(robot, data, q, wall, links.data());
+      sink += links.back().translation().z();
+    }
+    counting = false;
+    EXPECT_EQ(allocations, 0) << name;
+    EXPECT_TRUE(std::isfinite(sink));
+  }
+}

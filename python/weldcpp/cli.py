@@ -1,0 +1,53 @@
+"""The weldcpp command line."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+import numpy as np
+
+from . import robots
+
+
+def _summary(name: str) -> str:
+    robot = robots.load(name)
+    lines = [f"{name}  (URDF {robots.urdf_path(name)})", f"  L_arm = {robot.l_arm:.3f} m"]
+    lines.append("  joint   speed limit         torque limit")
+    for j, (v, t) in enumerate(zip(robot.speed_limits, robot.torque_limits), start=1):
+        lines.append(f"  {j}       {v:.4f} rad/s ({v * 60 / (2 * np.pi):.0f} rpm)  {t:.0f} N·m")
+    q = np.array([0.0, -np.pi / 4, np.pi / 2, 0.0, np.pi / 4, 0.0])
+    T = robot.fk(q)
+    tau = robot.gravity_torques(q)
+    lines.append(f"  at q = {np.array2string(q, precision=3)} rad, floor-mounted:")
+    lines.append(f"    weld tip at {np.array2string(T[:3, 3], precision=4)} m, wire along {np.array2string(T[:3, 2], precision=3)}")
+    lines.append(f"    holding torques {np.array2string(tau, precision=2)} N·m")
+    return "\n".join(lines)
+
+
+def cmd_robots(args: argparse.Namespace) -> int:
+    args.robots = args.robots or robots.names()
+    unknown = [n for n in args.robots if n not in robots.names()]
+    if unknown:
+        print(f"weldcpp robots: unknown robot {unknown[0]!r}; choose from {', '.join(robots.names())}", file=sys.stderr)
+        return 2
+    print("\n\n".join(_summary(n) for n in args.robots))
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="weldcpp", description="Welding-robot morphology and base placement.")
+    sub = parser.add_subparsers(dest="command", required=True)
+    p = sub.add_parser("robots", help="summary of the bundled robots")
+    p.add_argument("robots", nargs="*", metavar="ROBOT", help=f"default: all ({', '.join(robots.names())})")
+    p.set_defaults(func=cmd_robots)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    return args.func(args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# Set up, then run every test: the C++ suite (ctest) and the Python suite (pytest).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/setup.sh
+
+# C++: the core alone (no Python), its GoogleTest suite, and an installed copy that the
+# example consumer (examples/cpp) is built against by tests/test_cpp_consumer.py.
+cmake -S . -B build/cpp -G Ninja -DCMAKE_BUILD_TYPE=Release -DWELDCPP_BUILD_TESTS=ON \
+  -DCMAKE_INSTALL_PREFIX="$PWD/build/install" >/dev/null
+cmake --build build/cpp
+cmake --install build/cpp --component dev >/dev/null
+(cd build/cpp && ctest --output-on-failure)
+
+export WELDCPP_INSTALL_PREFIX="$PWD/build/install"
+.venv/bin/python -m pytest -q "$@"

@@ -1,0 +1,301 @@
+"""Write urdf/puma_like.urdf and urdf/ur_like.urdf from the tables of spec/robots.md.
+
+The DH tables, masses, torch offsets and limits are the spec's; the collision shapes
+are our reconstruction (the paper's 3D models are not public). Run it after changing a
+number here: `python urdf/make_urdf.py` (add `--check` to verify the files are current).
+
+URDF frames vs standard DH (spec/robots.md "Conventions"): DH row i maps frame i-1 to
+frame i as Rz(q_i) Tz(d_i) Tx(a_i) Rx(alpha_i). URDF turns a joint *after* its origin,
+so the frame of link i is DH frame i-1 turned by Rz(q_i), and the origin of joint i+1
+is the fixed part M_i = Tz(d_i) Tx(a_i) Rx(alpha_i) = xyz (a_i, 0, d_i), rpy (alpha_i, 0, 0).
+DH frame i is therefore link i's frame times M_i; the flange (DH frame 6) is a fixed
+link after link6 with origin M_6. Quantities the spec gives "in DH frame i" (centres of
+mass, the hose) are mapped into link i's frame by M_i.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+
+HERE = Path(__file__).resolve().parent
+PI = math.pi
+
+# spec/robots.md: DH rows (d, a, alpha), i = 1..6.
+DH = {
+    "puma_like": [
+        (0.11, 0.0, PI / 2),
+        (0.0, 0.42, 0.0),
+        (0.0, 0.0, -PI / 2),
+        (0.38, 0.0, PI / 2),  # the forearm is d_4 (spec: the paper prints it on row 3)
+        (0.0, 0.0, -PI / 2),
+        (0.0, 0.0, 0.0),
+    ],
+    "ur_like": [
+        (0.117, 0.0, PI / 2),
+        (0.0, 0.38, 0.0),
+        (0.0, 0.355, 0.0),
+        (-0.11, 0.0, PI / 2),
+        (0.22, 0.0, -PI / 2),
+        (0.19, 0.0, 0.0),
+    ],
+}
+
+# spec/robots.md "Masses": (mass kg, centre of mass in DH frame i), row 6 includes the torch.
+MASSES = {
+    "ur_like": [
+        (1.04, (0, -0.08, 0)),
+        (3.19, (0.362, 0, 0.05)),
+        (0.89, (0.295, 0, 0)),
+        (0.74, (0, 0, 0)),
+        (0.74, (0, 0, 0)),
+        (2.00, (0, -0.03, 0.08)),
+    ],
+    "puma_like": [
+        (1.04, (0, 0.08, 0)),
+        (3.21, (0.4, 0, 0)),
+        (1.04, (0, 0.05, 0)),
+        (0.86, (0, 0.1, -0.05)),
+        (0.74, (0, 0, 0)),
+        (2.00, (-0.03, 0, 0.11)),
+    ],
+}
+HOSE_MASS = 2.0  # spec/robots.md: a 2 kg point mass at the origin of DH frame 2, on body 2
+
+# spec/robots.md "Limits": 5 rpm / 65 N·m for joints 1-3, 10 rpm / 20 N·m for joints 4-6.
+RPM = 2 * PI / 60
+SPEED = [5 * RPM] * 3 + [10 * RPM] * 3
+EFFORT = [65.0] * 3 + [20.0] * 3
+
+# spec/robots.md "Torch": contact tip in the flange frame; wire = Ry(+45 deg) of flange z.
+CONTACT_TIP = {"puma_like": (0.03, 0.0, 0.37), "ur_like": (0.04, 0.0, 0.0)}
+TORCH_BEND = PI / 4
+STICK_OUT = 0.015  # spec/welding.md default; weld_tip is the wire tip
+
+# Collision shapes: spec/robots.md "Collision geometry" asks for actuators of about
+# 0.11 m (joints 1-3) and 0.09 m (joints 4-6) diameter along their axes, 0.08 m tubes
+# between them, a 0.04 m torch tube with a 45-degree neck and a 0.02 m nozzle, a small
+# camera box. Each shape is ("cyl", p0, p1, radius) between two points, or
+# ("box", centre, size), in the URDF frame of its link. The actuator of joint i+1 is
+# carried by link i (its stator). Clearances: bodies that are not adjacent keep more
+# than the 0.01 m margin at every posture where the arm is not folded onto itself; the
+# forearm (link 4 on the PUMA-like arm, link 4's housing on the UR-like arm) reaches the
+# upper arm (link 2) when the elbow folds, the self-collision the paper reports.
+R13, R46, RT = 0.055, 0.045, 0.04  # actuator radii, tube radius
+GEOMETRY = {
+    "puma_like": {
+        "base_link": [("cyl", (0, 0, 0), (0, 0, 0.05), R13)],
+        "link1": [
+            ("cyl", (0, 0, 0.05), (0, 0, 0.11), R13),  # column up to the shoulder
+            ("cyl", (0, -0.06, 0.11), (0, 0.06, 0.11), R13),  # joint 2 actuator
+        ],
+        "link2": [
+            ("cyl", (0, 0, 0), (0.42, 0, 0), RT),  # upper arm
+            ("cyl", (0.42, 0, -0.06), (0.42, 0, 0.06), R13),  # joint 3 actuator
+        ],
+        "link3": [("cyl", (0, 0, 0), (0, 0.10, 0), R46)],  # joint 4 actuator (elbow housing)
+        "link4": [
+            ("cyl", (0, 0, 0.10), (0, 0, 0.38), RT),  # forearm, rolling with joint 4
+            ("cyl", (0, -0.045, 0.38), (0, 0.045, 0.38), R46),  # joint 5 actuator at the wrist centre
+        ],
+        "link5": [("cyl", (0, 0, 0), (0, 0.04, 0), R46)],  # joint 6 actuator
+        "link6": [],
+    },
+    "ur_like": {
+        "base_link": [("cyl", (0, 0, 0), (0, 0, 0.05), R13)],
+        "link1": [
+            ("cyl", (0, 0, 0.05), (0, 0, 0.117), R13),
+            ("cyl", (0, -0.06, 0.117), (0, 0.06, 0.117), R13),  # joint 2 actuator
+        ],
+        "link2": [
+            ("cyl", (0, 0, 0), (0.38, 0, 0), RT),  # upper arm
+            ("cyl", (0.38, 0, -0.06), (0.38, 0, 0.06), R13),  # joint 3 actuator
+        ],
+        "link3": [
+            ("cyl", (0, 0, 0), (0.355, 0, 0), RT),  # forearm
+            ("cyl", (0.355, 0, -0.05), (0.355, 0, 0.05), R46),  # joint 4 actuator
+        ],
+        "link4": [
+            ("cyl", (0, 0, -0.04), (0, 0, -0.11), R46),  # wrist 1 housing, offset d_4
+            ("cyl", (0, -0.05, -0.11), (0, 0.05, -0.11), R46),  # joint 5 actuator
+        ],
+        "link5": [
+            ("cyl", (0, 0, 0.05), (0, 0, 0.22), RT),  # wrist 2 tube along d_5
+            ("cyl", (0, -0.045, 0.22), (0, 0.045, 0.22), R46),  # joint 6 actuator
+        ],
+        "link6": [],
+    },
+}
+# Torch, in the flange frame: straight tube along flange z, the 45-degree neck, and the
+# nozzle = the last 0.03 m of the neck before the contact tip (its own link, so that the
+# allowed-collision list can name it: spec/robots.md excludes it against the workpiece).
+TORCH_START = {"puma_like": 0.06, "ur_like": -0.14}
+NOZZLE_LENGTH = 0.03
+CAMERA = {  # box centre in the flange frame, on the bend side (+x) of the torch tube
+    "puma_like": ((0.04, 0.0, 0.22), (0.03, 0.03, 0.05)),
+    "ur_like": ((0.04, 0.0, -0.09), (0.03, 0.03, 0.05)),
+}
+
+
+def fmt(x: float) -> str:
+    """Shortest repr that round-trips, with -0 written as 0."""
+    return repr(float(x) + 0.0)
+
+
+def vec(v) -> str:
+    return " ".join(fmt(x) for x in v)
+
+
+def rpy_from_matrix(R: np.ndarray) -> tuple[float, float, float]:
+    """URDF rpy with R = Rz(yaw) Ry(pitch) Rx(roll)."""
+    pitch = math.atan2(-R[2, 0], math.hypot(R[0, 0], R[1, 0]))
+    if math.hypot(R[0, 0], R[1, 0]) < 1e-12:  # gimbal lock: put everything in roll
+        return math.atan2(-R[1, 2], R[1, 1]), pitch, 0.0
+    return math.atan2(R[2, 1], R[2, 2]), pitch, math.atan2(R[1, 0], R[0, 0])
+
+
+def rot_z_to(u: np.ndarray) -> np.ndarray:
+    """A rotation taking z to the unit vector u (URDF cylinders lie along z)."""
+    u = u / np.linalg.norm(u)
+    z = np.array([0.0, 0.0, 1.0])
+    c = float(z @ u)
+    if c > 1 - 1e-12:
+        return np.eye(3)
+    if c < -1 + 1e-12:
+        return np.diag([1.0, -1.0, -1.0])
+    k = np.cross(z, u)
+    s = np.linalg.norm(k)
+    k /= s
+    K = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
+    return np.eye(3) + s * K + (1 - c) * K @ K
+
+
+def dh_fixed(d: float, a: float, alpha: float) -> np.ndarray:
+    """M_i = Tz(d) Tx(a) Rx(alpha) as a 4x4 matrix."""
+    c, s = math.cos(alpha), math.sin(alpha)
+    return np.array([[1, 0, 0, a], [0, c, -s, 0], [0, s, c, d], [0, 0, 0, 1.0]])
+
+
+def shape_xml(shape) -> str:
+    if shape[0] == "cyl":
+        _, p0, p1, r = shape
+        p0, p1 = np.asarray(p0, float), np.asarray(p1, float)
+        mid, axis = (p0 + p1) / 2, p1 - p0
+        rpy = rpy_from_matrix(rot_z_to(axis))
+        geom = f'<cylinder radius="{fmt(r)}" length="{fmt(np.linalg.norm(axis))}"/>'
+        origin = f'<origin xyz="{vec(mid)}" rpy="{vec(rpy)}"/>'
+    else:
+        _, centre, size = shape
+        geom = f'<box size="{vec(size)}"/>'
+        origin = f'<origin xyz="{vec(centre)}" rpy="0 0 0"/>'
+    return f"    <collision>\n      {origin}\n      <geometry>{geom}</geometry>\n    </collision>\n"
+
+
+def inertial_xml(mass: float, com) -> str:
+    # Point masses: the spec gives no inertia tensors, and static torques need none.
+    return (
+        f'    <inertial>\n      <origin xyz="{vec(com)}" rpy="0 0 0"/>\n      <mass value="{fmt(mass)}"/>\n'
+        '      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>\n    </inertial>\n'
+    )
+
+
+def link_xml(name: str, shapes=(), inertial: str = "") -> str:
+    body = inertial + "".join(shape_xml(s) for s in shapes)
+    return f'  <link name="{name}">\n{body}  </link>\n' if body else f'  <link name="{name}"/>\n'
+
+
+def fixed_joint_xml(name: str, parent: str, child: str, xyz, rpy=(0, 0, 0)) -> str:
+    return (
+        f'  <joint name="{name}" type="fixed">\n    <parent link="{parent}"/>\n    <child link="{child}"/>\n'
+        f'    <origin xyz="{vec(xyz)}" rpy="{vec(rpy)}"/>\n  </joint>\n'
+    )
+
+
+def torch_shapes(robot: str):
+    """Torch tube, neck and nozzle in the flange frame (spec/robots.md: Torch)."""
+    tip = np.array(CONTACT_TIP[robot])
+    wire = np.array([math.sin(TORCH_BEND), 0.0, math.cos(TORCH_BEND)])
+    # The neck leaves the straight tube (on flange z) at 45 degrees and ends at the tip.
+    neck_length = tip[0] / wire[0]
+    bend = tip - neck_length * wire
+    nozzle_start = tip - NOZZLE_LENGTH * wire
+    tube = [("cyl", (0, 0, TORCH_START[robot]), bend, 0.02), ("cyl", bend, nozzle_start, 0.02)]
+    nozzle = [("cyl", nozzle_start, tip, 0.01)]
+    return tube, nozzle
+
+
+def make(robot: str) -> str:
+    out = [
+        '<?xml version="1.0"?>\n',
+        f"<!-- {robot}: generated by urdf/make_urdf.py from spec/robots.md (DH tables, masses,\n"
+        "     torch offsets, limits); do not edit by hand. Link i's frame is DH frame i-1 turned\n"
+        "     by joint i; joint i+1's origin is DH row i, Tz(d) Tx(a) Rx(alpha). Inertials are the\n"
+        "     spec's point masses mapped from DH frame i; hose_package is the 2 kg hose on body 2.\n"
+        "     Collision shapes are a reconstruction (the paper's models are not public). -->\n",
+        f'<robot name="{robot}">\n',
+    ]
+    geometry = GEOMETRY[robot]
+    out.append(link_xml("base_link", geometry["base_link"]))
+    parent = "base_link"
+    origin = np.eye(4)  # origin of joint i = M_{i-1} (identity for joint 1)
+    for i in range(6):
+        name = f"link{i + 1}"
+        d, a, alpha = DH[robot][i]
+        M = dh_fixed(d, a, alpha)
+        mass, com = MASSES[robot][i]
+        com_link = (M @ np.array([*com, 1.0]))[:3]
+        out.append(link_xml(name, geometry[name], inertial_xml(mass, com_link)))
+        out.append(
+            f'  <joint name="joint{i + 1}" type="continuous">\n    <parent link="{parent}"/>\n'
+            f'    <child link="{name}"/>\n'
+            f'    <origin xyz="{vec(origin[:3, 3])}" rpy="{vec(rpy_from_matrix(origin[:3, :3]))}"/>\n'
+            '    <axis xyz="0 0 1"/>\n'
+            f'    <limit velocity="{fmt(SPEED[i])}" effort="{fmt(EFFORT[i])}"/>\n  </joint>\n'
+        )
+        parent, origin = name, M
+    d, a, alpha = DH[robot][1]
+    out.append(link_xml("hose_package", (), inertial_xml(HOSE_MASS, (0, 0, 0))))
+    out.append(fixed_joint_xml("hose_mount", "link2", "hose_package", (a, 0, d)))
+    out.append(link_xml("flange"))
+    out.append(fixed_joint_xml("flange_mount", "link6", "flange", origin[:3, 3], rpy_from_matrix(origin[:3, :3])))
+    tube, nozzle = torch_shapes(robot)
+    out.append(link_xml("torch", tube))
+    out.append(fixed_joint_xml("torch_mount", "flange", "torch", (0, 0, 0)))
+    out.append(link_xml("nozzle", nozzle))
+    out.append(fixed_joint_xml("nozzle_mount", "torch", "nozzle", (0, 0, 0)))
+    out.append(link_xml("contact_tip"))
+    out.append(fixed_joint_xml("contact_tip_mount", "torch", "contact_tip", CONTACT_TIP[robot], (0, TORCH_BEND, 0)))
+    out.append(link_xml("weld_tip"))
+    out.append(fixed_joint_xml("stick_out", "contact_tip", "weld_tip", (0, 0, STICK_OUT)))
+    centre, size = CAMERA[robot]
+    out.append(link_xml("camera", [("box", centre, size)]))
+    out.append(fixed_joint_xml("camera_mount", "torch", "camera", (0, 0, 0)))
+    out.append("</robot>\n")
+    return "".join(out)
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--check", action="store_true", help="fail if a file differs from what would be written")
+    args = parser.parse_args(argv)
+    stale = []
+    for robot in DH:
+        path = HERE / f"{robot}.urdf"
+        text = make(robot)
+        if args.check:
+            if not path.exists() or path.read_text() != text:
+                stale.append(path.name)
+        else:
+            path.write_text(text)
+    if stale:
+        print("out of date: " + ", ".join(stale) + " (run python urdf/make_urdf.py)", file=sys.stderr)
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

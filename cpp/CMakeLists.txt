@@ -5,6 +5,11 @@ add_library(weldcpp_core
   src/robot.cpp
   src/kinematics.cpp
   src/dynamics.cpp
+  src/dh.cpp
+  src/ik.cpp
+  src/ik_spherical_wrist.cpp
+  src/ik_parallel_axes.cpp
+  src/singularity.cpp
 )
 add_library(weldcpp::core ALIAS weldcpp_core)
 set_target_properties(weldcpp_core PROPERTIES EXPORT_NAME core OUTPUT_NAME weldcpp_core)

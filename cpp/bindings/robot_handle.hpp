@@ -3,15 +3,27 @@
 // Batch calls make their own RobotData so that they can run with the GIL released.
 #include <memory>
 
+#include "weldcpp/ik.hpp"
 #include "weldcpp/kinematics.hpp"
 
 namespace weldcpp::bindings {
 
 struct RobotHandle {
+ public:
   explicit RobotHandle(Robot robot)
       : model(std::make_shared<Robot>(std::move(robot))), data(std::make_unique<RobotData>(*model)) {}
   std::shared_ptr<Robot> model;
   std::unique_ptr<RobotData> data;
+
+  // The IK solver, built on first use: building it reads the DH parameters and throws
+  // (ValueError in Python) for a robot of neither family.
+  const IkSolver& ik() {
+    if (!ik_solver) ik_solver = std::make_unique<IkSolver>(*model);
+    return *ik_solver;
+  }
+
+ private:
+  std::unique_ptr<IkSolver> ik_solver;
 };
 
 }  // namespace weldcpp::bindings

@@ -1,0 +1,184 @@
+// Python bindings of the closed-form IK and the singularity distances, as Robot methods.
+#include <pybind11/stl.h>
+
+#include "arrays.hpp"
+#include "robot_handle.hpp"
+
+namespace weldcpp::bindings {
+
+namespace {
+
+struct IkResult {
+  py::array_t<double> q;
+  std::vector<std::string> labels;
+  py::array_t<bool> singular;
+};
+
+IkResult to_result(const IkSolutions& s) {
+  IkResult r{py::array_t<double>({py::ssize_t(s.count), py::ssize_t(kDof)}), {},
+             py::array_t<bool>(py::ssize_t(s.count))};
+  for (int k = 0; k < s.count; ++k) {
+    for (int i = 0; i < kDof; ++i) r.q.mutable_at(k, i) = s[k].q[i];
+    r.labels.push_back(posture_name(s[k].label));
+    r.singular.mutable_at(k) = s[k].singular;
+  }
+  return r;
+}
+
+py::dict singularity_dict(const SingularityDistances& s) {
+  py::dict d;
+  d["shoulder"] = s.shoulder_deg;
+  d["elbow"] = s.elbow_deg;
+  d["wrist"] = s.wrist_deg;
+  return d;
+}
+
+}  // namespace
+
+void bind_ik(py::module_& m) {
+  m.def("posture_name", [](int label) { return posture_name(PostureLabel(label)); }, py::arg("label"),
+        "Name of a posture label 0..7 (bit 0 shoulder, bit 1 elbow, bit 2 wrist): e.g. 'S+E-W+'.");
+
+  py::class_<IkResult>(m, "IkResult", "All IK solutions of one pose.")
+      .def_readonly("q", &IkResult::q, "(k, 6) joint angles in (-pi, pi]")
+      .def_readonly("labels", &IkResult::labels, "(k,) posture names such as 'S+E-W+'")
+      .def_readonly("singular", &IkResult::singular, "(k,) True where branches coincide (degenerate pose)")
+      .def("__len__", [](const IkResult& r) { return r.labels.size(); })
+      .def("__repr__", [](const IkResult& r) { return "<IkResult " + std::to_string(r.labels.size()) + " solutions>"; });
+
+  auto robot = py::reinterpret_borrow<py::class_<RobotHandle>>(m.attr("Robot"));
+  robot
+      .def_property_readonly(
+          "ik_family",
+          [](RobotHandle& r) {
+            return r.ik().family() == IkFamily::SphericalWrist ? "spherical_wrist" : "parallel_axes";
+          },
+          "The closed-form IK family detected from the URDF's joint axes.")
+      .def(
+          "dh",
+          [](RobotHandle& r) {
+            const DhModel& dh = extract_dh(*r.model);
+            py::array_t<double> out({6, 4});
+            for (int i = 0; i < kDof; ++i) {
+              out.mutable_at(i, 0) = dh.rows[i].d;
+              out.mutable_at(i, 1) = dh.rows[i].a;
+              out.mutable_at(i, 2) = dh.rows[i].alpha;
+              out.mutable_at(i, 3) = dh.rows[i].offset;
+            }
+            return out;
+          },
+          R"doc(
+Standard-DH parameters read from the URDF's joint axes.
+
+Returns
+-------
+ndarray, shape (6, 4)
+    Rows i = 1..6 of (d, a, alpha, offset), with theta_i = q_i + offset.
+)doc")
+      .def(
+          "ik",
+          [](RobotHandle& r, const Array& pose) {
+            const Pose X = to_pose(pose, "pose");
+            IkSolutions s;
+            r.ik().solve(X, s);
+            return to_result(s);
+          },
+          py::arg("pose"), R"doc(
+Every closed-form IK solution of a tool pose.
+
+Parameters
+----------
+pose : array_like, shape (4, 4)
+    The pose of the tool frame in the base frame.
+
+Returns
+-------
+IkResult
+    ``.q`` (k, 6), ``.labels`` (k,), ``.singular`` (k,); k = 0 when unreachable.
+)doc")
+      .def(
+          "ik_batch",
+          [](RobotHandle& r, const Array& poses) {
+            if (poses.ndim() != 3 || poses.shape(1) != 4 || poses.shape(2) != 4)
+              throw py::value_error("poses: expected shape (N, 4, 4), got " + shape_of(poses));
+            const py::ssize_t n = poses.shape(0);
+            const IkSolver& solver = r.ik();
+            py::array_t<double> q({n, py::ssize_t(8), py::ssize_t(kDof)});
+            py::array_t<bool> valid({n, py::ssize_t(8)});
+            double* qo = q.mutable_data();
+            bool* vo = valid.mutable_data();
+            const double* in = poses.data();
+            {
+              py::gil_scoped_release release;
+              IkSolutions s;
+              for (py::ssize_t i = 0; i < n; ++i) {
+                Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>> M(in + 16 * i);
+                Pose X = Pose::Identity();
+                X.linear() = M.topLeftCorner<3, 3>();
+                X.translation() = M.topRightCorner<3, 1>();
+                solver.solve(X, s);
+                std::fill(qo + i * 48, qo + (i + 1) * 48, std::nan(""));
+                std::fill(vo + i * 8, vo + (i + 1) * 8, false);
+                for (int k = 0; k < s.count; ++k) {
+                  const int slot = s[k].label;
+                  Eigen::Map<Vector6d> qk(qo + i * 48 + slot * kDof);
+                  qk = s[k].q;
+                  vo[i * 8 + slot] = true;
+                }
+              }
+            }
+            return py::make_tuple(q, valid);
+          },
+          py::arg("poses"), R"doc(
+IK of many tool poses, with the GIL released.
+
+Parameters
+----------
+poses : array_like, shape (N, 4, 4)
+
+Returns
+-------
+q : ndarray, shape (N, 8, 6)
+    Slot k holds the solution with posture label k (see posture_name), NaN where absent.
+valid : ndarray of bool, shape (N, 8)
+)doc")
+      .def(
+          "singularity",
+          [](RobotHandle& r, const Array& q) -> py::object {
+            const py::ssize_t n = check_joints(q, "q");
+            const IkSolver& solver = r.ik();
+            if (n < 0) return singularity_dict(solver.singularity(row(q, -1)));
+            py::array_t<double> sh(n), el(n), wr(n);
+            for (py::ssize_t i = 0; i < n; ++i) {
+              const auto s = solver.singularity(row(q, i));
+              sh.mutable_at(i) = s.shoulder_deg;
+              el.mutable_at(i) = s.elbow_deg;
+              wr.mutable_at(i) = s.wrist_deg;
+            }
+            py::dict d;
+            d["shoulder"] = sh;
+            d["elbow"] = el;
+            d["wrist"] = wr;
+            return d;
+          },
+          py::arg("q"), R"doc(
+Distance to each singular family in degrees: {'shoulder', 'elbow', 'wrist'} (floats for
+q of shape (6,), arrays for (N, 6)). The shoulder family's equivalent angle is the angle
+between axis 1 and the wrist point seen from the shoulder, in the arm's plane
+(cpp/include/weldcpp/ik.hpp documents each family).
+)doc")
+      .def(
+          "is_singular",
+          [](RobotHandle& r, const Array& q, double margin_deg) -> py::object {
+            const py::ssize_t n = check_joints(q, "q");
+            const IkSolver& solver = r.ik();
+            if (n < 0) return py::bool_(solver.is_singular(row(q, -1), margin_deg));
+            py::array_t<bool> out(n);
+            for (py::ssize_t i = 0; i < n; ++i) out.mutable_at(i) = solver.is_singular(row(q, i), margin_deg);
+            return out;
+          },
+          py::arg("q"), py::arg("margin_deg") = 6.0,
+          "True where a configuration is within margin_deg of a singular family (spec: 6 degrees).");
+}
+
+}  // namespace weldcpp::bindings

@@ -1,0 +1,81 @@
+#pragma once
+// Closed-form inverse kinematics of the two 6R families (spec/robots.md), every posture,
+// in a fixed-capacity result (design.md: no heap allocation per call), and the distances
+// to the three singular families.
+#include <array>
+#include <cstdint>
+#include <string>
+
+#include "weldcpp/dh.hpp"
+
+namespace weldcpp {
+
+enum class IkFamily {
+  SphericalWrist,  // PUMA-like: axes 4, 5, 6 meet at the wrist centre (Pieper)
+  ParallelAxes,    // UR-like: axes 2, 3, 4 parallel
+};
+
+// A posture label: bit 0 shoulder, bit 1 elbow, bit 2 wrist; a set bit is the "-" branch.
+// Shoulder: the sign of the square root that places the wrist in front of or behind axis 1;
+// elbow: the sign of the elbow angle's sine; wrist: the sign of sin(theta_5).
+using PostureLabel = std::uint8_t;
+std::string posture_name(PostureLabel label);  // e.g. "S+E-W+"
+
+struct IkSolution {
+  Vector6d q = Vector6d::Zero();  // joint angles, wrapped to (-pi, pi]
+  PostureLabel label = 0;
+  bool singular = false;  // a degenerate pose: some of the 8 branches coincide here
+};
+
+// Up to 8 solutions, no heap allocation.
+struct IkSolutions {
+  std::array<IkSolution, 8> solutions;
+  int count = 0;
+  const IkSolution& operator[](int i) const { return solutions[i]; }
+};
+
+// Distances to the singular families, in degrees (0 on the family, at most 90).
+//  wrist:    theta_5 to the nearest multiple of pi (axes 4 and 6 aligned);
+//  elbow:    the elbow angle to 0 or pi (the arm stretched or folded; for the spherical
+//            wrist the angle between the upper arm and the elbow-to-wrist-centre line);
+//  shoulder: no joint angle of its own (spec/robots.md). Its 6-degree equivalent is the
+//            angle, seen from the shoulder (DH frame 0 origin raised by d_1 on axis 1),
+//            between axis 1 and the wrist point (the wrist centre; for three parallel
+//            axes the point where axes 5 and 6 meet), measured in the arm's plane:
+//            atan2(|rho|, |h|), rho the wrist point's distance from the plane of axis 1
+//            and axis 2's normal, h its height above the shoulder. rho = 0 is exactly
+//            where the shoulder's two IK branches meet and the Jacobian loses rank.
+struct SingularityDistances {
+  double shoulder_deg = 90, elbow_deg = 90, wrist_deg = 90;
+  double min() const { return std::min(shoulder_deg, std::min(elbow_deg, wrist_deg)); }
+};
+
+class IkSolver {
+ public:
+  // Reads the DH parameters from the robot's axes and picks the family; throws
+  // std::invalid_argument naming why a robot belongs to neither.
+  explicit IkSolver(const Robot& robot);
+
+  IkFamily family() const { return family_; }
+  const DhModel& dh() const { return dh_; }
+
+  // All solutions for the pose of the tool frame in the base frame. An unreachable pose
+  // gives count = 0. At a wrist singularity joint 4 keeps 0 (spherical wrist) or joint 6
+  // keeps 0 (parallel axes) and the other takes the whole rotation; such solutions are
+  // flagged singular. Never NaN for a finite pose.
+  void solve(const Pose& tool_in_base, IkSolutions& out) const;
+
+  SingularityDistances singularity(const Vector6d& q) const;
+  bool is_singular(const Vector6d& q, double margin_deg = 6.0) const { return singularity(q).min() < margin_deg; }
+
+ private:
+  void solve_spherical_wrist(const Pose& T06, IkSolutions& out) const;
+  void solve_parallel_axes(const Pose& T06, IkSolutions& out) const;
+  void add(IkSolutions& out, const double (&theta)[6], PostureLabel label, bool singular) const;
+
+  DhModel dh_;
+  IkFamily family_;
+  Pose frame0_from_base_, tool_to_frame6_, m6_inverse_;
+};
+
+}  // namespace weldcpp

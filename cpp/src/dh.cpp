@@ -1,0 +1,135 @@
+#include "weldcpp/dh.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "weldcpp/kinematics.hpp"
+
+namespace weldcpp {
+namespace {
+
+constexpr double kEps = 1e-9;
+
+struct Line {
+  Eigen::Vector3d p, u;  // a point and the unit direction
+};
+
+double signed_angle(const Eigen::Vector3d& from, const Eigen::Vector3d& to, const Eigen::Vector3d& about) {
+  return std::atan2(from.cross(to).dot(about), from.dot(to));
+}
+
+Eigen::Vector3d any_perpendicular(const Eigen::Vector3d& z) {
+  const Eigen::Vector3d t = std::abs(z.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+  return (t - t.dot(z) * z).normalized();
+}
+
+// Joint axes at q = 0 in the base frame, walked along the KDL chain.
+std::array<Line, kDof> joint_axes(const Robot& robot) {
+  std::array<Line, kDof> axes;
+  KDL::Frame f = KDL::Frame::Identity();
+  int j = 0;
+  const KDL::Chain& chain = robot.chain();
+  for (unsigned s = 0; s < chain.getNrOfSegments(); ++s) {
+    const KDL::Segment& seg = chain.getSegment(s);
+    if (seg.getJoint().getType() != KDL::Joint::Fixed) {
+      const KDL::Vector p = f * seg.getJoint().JointOrigin();
+      const KDL::Vector u = f.M * seg.getJoint().JointAxis();
+      axes[j].p = Eigen::Vector3d(p.x(), p.y(), p.z());
+      axes[j].u = Eigen::Vector3d(u.x(), u.y(), u.z()).normalized();
+      ++j;
+    }
+    f = f * seg.pose(0.0);
+  }
+  return axes;
+}
+
+}  // namespace
+
+DhModel extract_dh(const Robot& robot) {
+  const auto axes = joint_axes(robot);
+  RobotData data(robot);
+  std::vector<Pose> links(robot.links().size());
+  link_poses(robot, data, Vector6d::Zero(), Pose::Identity(), links.data());
+  const Pose tool = links[robot.link_index(robot.tool_link())];
+
+  DhModel dh;
+  // Frame 0.
+  Eigen::Vector3d z = axes[0].u;
+  Eigen::Vector3d o = axes[0].p + (-axes[0].p).dot(z) * z;  // foot of the base origin on axis 1
+  Eigen::Vector3d x = Eigen::Vector3d::UnitX() - Eigen::Vector3d::UnitX().dot(z) * z;
+  if (x.norm() < 1e-6) x = Eigen::Vector3d::UnitY() - Eigen::Vector3d::UnitY().dot(z) * z;
+  x.normalize();
+  dh.base_to_frame0.linear() << x, z.cross(x), z;
+  dh.base_to_frame0.translation() = o;
+
+  // Frames 1..5 from consecutive axes.
+  for (int i = 0; i < kDof - 1; ++i) {
+    const Line& next = axes[i + 1];
+    const Eigen::Vector3d n = z.cross(next.u);
+    Eigen::Vector3d foot_here, foot_next;  // ends of the common normal on axis i+1 and i+2
+    Eigen::Vector3d x_new;
+    if (n.norm() > kEps) {
+      // Closest points of the lines o + t z and next.p + s next.u.
+      const Eigen::Vector3d w = o - next.p;
+      const double b = z.dot(next.u), dd = z.dot(w), e = next.u.dot(w), den = 1 - b * b;
+      const double t = (b * e - dd) / den, s = (e - b * dd) / den;
+      foot_here = o + t * z;
+      foot_next = next.p + s * next.u;
+      const Eigen::Vector3d between = foot_next - foot_here;
+      if (between.norm() > kEps) {
+        x_new = between.normalized();
+      } else {  // intersecting axes: x = +-(z x z'), keeping the offset within +-pi/2
+        x_new = n.normalized();
+        if (x_new.dot(x) < -kEps) x_new = -x_new;
+      }
+    } else {  // parallel axes: the common normal through o (d = 0)
+      foot_here = o;
+      foot_next = next.p + (o - next.p).dot(next.u) * next.u;
+      const Eigen::Vector3d between = foot_next - foot_here;
+      x_new = between.norm() > kEps ? Eigen::Vector3d(between.normalized()) : x;
+    }
+    DhRow& row = dh.rows[i];
+    row.d = (foot_here - o).dot(z);
+    row.a = (foot_next - foot_here).dot(x_new);
+    row.alpha = signed_angle(z, next.u, x_new);
+    row.offset = signed_angle(x, x_new, z);
+    z = next.u;
+    x = x_new;
+    o = foot_next;
+  }
+
+  // Frame 6: the flange if it sits on axis 6 along it, else the foot of the tool origin.
+  Pose frame6 = Pose::Identity();
+  const int flange = robot.link_index("flange");
+  Eigen::Vector3d o6, x6;
+  if (flange >= 0 && links[flange].linear().col(2).cross(z).norm() < 1e-9 &&
+      (links[flange].translation() - o).cross(z).norm() < 1e-9) {
+    o6 = links[flange].translation();
+    x6 = links[flange].linear().col(0);
+  } else {
+    o6 = o + (tool.translation() - o).dot(z) * z;
+    x6 = tool.linear().col(0) - tool.linear().col(0).dot(z) * z;
+    x6 = x6.norm() > 1e-6 ? Eigen::Vector3d(x6.normalized()) : any_perpendicular(z);
+  }
+  DhRow& last = dh.rows[kDof - 1];
+  last.d = (o6 - o).dot(z);
+  last.a = 0.0;
+  last.alpha = 0.0;
+  last.offset = signed_angle(x, x6, z);
+  frame6.linear() << x6, z.cross(x6), z;
+  frame6.translation() = o6;
+  dh.frame6_to_tool = frame6.inverse() * tool;
+  return dh;
+}
+
+Pose dh_frame(const DhModel& dh, const Vector6d& q, int k) {
+  Pose T = Pose::Identity();
+  for (int i = 0; i < k; ++i) T = T * dh_transform(dh.rows[i], q[i] + dh.rows[i].offset);
+  return T;
+}
+
+Pose dh_tool_pose(const DhModel& dh, const Vector6d& q) {
+  return dh.base_to_frame0 * dh_frame(dh, q, kDof) * dh.frame6_to_tool;
+}
+
+}  // namespace weldcpp

@@ -1,0 +1,104 @@
+// IkSolver: family detection from the DH parameters, and the shared parts of the solve.
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "weldcpp/ik.hpp"
+
+namespace weldcpp {
+namespace {
+
+constexpr double kTol = 1e-9;
+
+bool zero(double v) { return std::abs(v) < kTol; }
+bool right_angle(double alpha) { return zero(std::abs(std::sin(alpha)) - 1.0); }
+bool parallel(double alpha) { return zero(std::sin(alpha)) && std::cos(alpha) > 0; }
+
+double wrap(double a) {
+  a = std::remainder(a, 2 * M_PI);  // [-pi, pi]
+  return a <= -M_PI ? a + 2 * M_PI : a;
+}
+
+}  // namespace
+
+std::string posture_name(PostureLabel label) {
+  std::string s = "S+E+W+";
+  if (label & 1) s[1] = '-';
+  if (label & 2) s[3] = '-';
+  if (label & 4) s[5] = '-';
+  return s;
+}
+
+IkSolver::IkSolver(const Robot& robot) : dh_(extract_dh(robot)) {
+  const auto& r = dh_.rows;
+  // Both families: a perpendicular shoulder, a 2-axis wrist of right angles, a_4 = a_5 = 0.
+  std::ostringstream why;
+  auto need = [&](bool ok, const char* what) {
+    if (!ok) why << (why.tellp() > 0 ? ", " : "") << what;
+    return ok;
+  };
+  const bool common = need(right_angle(r[0].alpha), "alpha_1 = +-pi/2") &
+                      need(right_angle(r[3].alpha), "alpha_4 = +-pi/2") &
+                      need(right_angle(r[4].alpha), "alpha_5 = +-pi/2") & need(zero(r[3].a), "a_4 = 0") &
+                      need(zero(r[4].a), "a_5 = 0") & need(r[1].a > kTol, "a_2 > 0");
+  std::ostringstream spherical_why, parallel_why;
+  const bool spherical = parallel(r[1].alpha) && right_angle(r[2].alpha) && zero(r[4].d) &&
+                         std::hypot(r[2].a, r[3].d) > kTol;
+  if (!parallel(r[1].alpha)) spherical_why << "alpha_2 = 0; ";
+  if (!right_angle(r[2].alpha)) spherical_why << "alpha_3 = +-pi/2; ";
+  if (!zero(r[4].d)) spherical_why << "d_5 = 0; ";
+  const bool parallel_axes = parallel(r[1].alpha) && parallel(r[2].alpha) && r[2].a > kTol;
+  if (!parallel(r[1].alpha)) parallel_why << "alpha_2 = 0; ";
+  if (!parallel(r[2].alpha)) parallel_why << "alpha_3 = 0; ";
+  if (!(r[2].a > kTol)) parallel_why << "a_3 > 0; ";
+  if (common && spherical) {
+    family_ = IkFamily::SphericalWrist;
+  } else if (common && parallel_axes) {
+    family_ = IkFamily::ParallelAxes;
+  } else {
+    std::ostringstream msg;
+    msg << "robot '" << robot.name()
+        << "' has no closed-form IK here: it is neither a spherical-wrist 6R arm nor a 6R arm with three "
+           "parallel axes (DH read from the URDF: ";
+    for (int i = 0; i < kDof; ++i)
+      msg << (i ? "; " : "") << "d" << i + 1 << "=" << r[i].d << " a" << i + 1 << "=" << r[i].a << " alpha" << i + 1
+          << "=" << r[i].alpha;
+    msg << "). ";
+    if (!common) msg << "Both need " << why.str() << ". ";
+    msg << "Spherical wrist needs " << spherical_why.str() << "three parallel axes need " << parallel_why.str();
+    throw std::invalid_argument(msg.str());
+  }
+  frame0_from_base_ = dh_.base_to_frame0.inverse();
+  tool_to_frame6_ = dh_.frame6_to_tool.inverse();
+  m6_inverse_ = dh_transform(r[5], 0.0).inverse();
+}
+
+void IkSolver::solve(const Pose& tool_in_base, IkSolutions& out) const {
+  out.count = 0;
+  if (!tool_in_base.matrix().allFinite()) return;
+  const Pose T06 = frame0_from_base_ * tool_in_base * tool_to_frame6_;
+  if (family_ == IkFamily::SphericalWrist)
+    solve_spherical_wrist(T06, out);
+  else
+    solve_parallel_axes(T06, out);
+}
+
+void IkSolver::add(IkSolutions& out, const double (&theta)[6], PostureLabel label, bool singular) const {
+  IkSolution& s = out.solutions[out.count];
+  for (int i = 0; i < kDof; ++i) s.q[i] = wrap(theta[i] - dh_.rows[i].offset);
+  if (!s.q.allFinite()) return;
+  // Branches that coincide at a degenerate pose are returned once (strictness).
+  for (int k = 0; k < out.count; ++k) {
+    Vector6d d = out.solutions[k].q - s.q;
+    for (int i = 0; i < kDof; ++i) d[i] = wrap(d[i]);
+    if (d.cwiseAbs().maxCoeff() < 1e-9) {
+      out.solutions[k].singular = true;
+      return;
+    }
+  }
+  s.label = label;
+  s.singular = singular;
+  ++out.count;
+}
+
+}  // namespace weldcpp

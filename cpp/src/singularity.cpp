@@ -1,0 +1,39 @@
+// Distances to the three singular families (spec/robots.md "Singularities"); the
+// definitions are documented on SingularityDistances in ik.hpp.
+#include <cmath>
+
+#include "weldcpp/ik.hpp"
+
+namespace weldcpp {
+namespace {
+constexpr double kDeg = 180.0 / M_PI;
+// Distance of an angle to the nearest multiple of pi, in degrees.
+double to_multiple_of_pi_deg(double a) { return std::abs(std::remainder(a, M_PI)) * kDeg; }
+}  // namespace
+
+SingularityDistances IkSolver::singularity(const Vector6d& q) const {
+  const auto& r = dh_.rows;
+  double theta[6];
+  for (int i = 0; i < kDof; ++i) theta[i] = q[i] + r[i].offset;
+  SingularityDistances s;
+  s.wrist_deg = to_multiple_of_pi_deg(theta[4]);
+  // Elbow: the angle of the second link of the planar 2R arm, from stretched or folded.
+  if (family_ == IkFamily::SphericalWrist) {
+    const double phi = std::atan2(-std::sin(r[2].alpha) * r[3].d, r[2].a);
+    s.elbow_deg = to_multiple_of_pi_deg(theta[2] + phi);
+  } else {
+    s.elbow_deg = to_multiple_of_pi_deg(theta[2]);
+  }
+  // Shoulder: the wrist point (o_4 = o_5 for the spherical wrist, o_5 for parallel axes;
+  // both are the origin of DH frame 5) against axis 1, in the arm's plane.
+  Pose T = Pose::Identity();
+  for (int i = 0; i < 5; ++i) T = T * dh_transform(r[i], theta[i]);
+  const Eigen::Vector3d p = T.translation();
+  const Eigen::Vector3d x1 = dh_transform(r[0], theta[0]).linear().col(0);
+  const double rho = x1.dot(p);  // axis 1 is the z axis of frame 0
+  const double h = p.z() - r[0].d;
+  s.shoulder_deg = std::atan2(std::abs(rho), std::abs(h)) * kDeg;
+  return s;
+}
+
+}  // namespace weldcpp

@@ -23,7 +23,7 @@ void IkSolver::solve_spherical_wrist(const Pose& T06, IkSolutions& out) const {
   const double scale = std::max({rxy, std::abs(Z), r[1].a});
   const double rho_abs = sqrt_diff_squares(rxy, std::abs(Z), scale);
   if (std::isnan(rho_abs)) return;
-  const bool shoulder_singular = rho_abs < kSingularTol * scale;
+  const bool shoulder_singular = rho_abs < kSnapTol * scale;
   const double L = std::hypot(r[2].a, r[3].d);
   const double phi = std::atan2(-s3 * r[3].d, r[2].a);
 
@@ -47,7 +47,7 @@ void IkSolver::solve_spherical_wrist(const Pose& T06, IkSolutions& out) const {
       for (int wrist = 0; wrist < 2; ++wrist) {
         const double sin5 = wrist ? -sin5_abs : sin5_abs;
         const double t5 = std::atan2(sin5, c5);
-        const bool wrist_singular = sin5_abs < kSingularTol;
+        const bool wrist_singular = sin5_abs < kWristTol;
         // Wrist singularity: joint 4 keeps 0 and joint 6 takes the whole rotation.
         const double t4 = wrist_singular ? 0.0 : std::atan2(s5 * sin5 * W(1, 2), s5 * sin5 * W(0, 2));
         const Eigen::Matrix3d A = (Eigen::AngleAxisd(t4, Eigen::Vector3d::UnitZ()) *

@@ -60,9 +60,11 @@ class IkSolver {
   const DhModel& dh() const { return dh_; }
 
   // All solutions for the pose of the tool frame in the base frame. An unreachable pose
-  // gives count = 0. At a wrist singularity joint 4 keeps 0 (spherical wrist) or joint 6
-  // keeps 0 (parallel axes) and the other takes the whole rotation; such solutions are
-  // flagged singular. Never NaN for a finite pose.
+  // gives count = 0. At a wrist singularity the solutions form a continuum; one is returned
+  // per branch and flagged singular: for the spherical wrist joint 4 keeps 0 and joint 6
+  // takes the whole rotation about the aligned axes; for three parallel axes (axes 4 and 6
+  // aligned) joint 6 puts o_4 at the planar arm's mid reach (ik_parallel_axes.cpp).
+  // Never NaN for a finite pose.
   void solve(const Pose& tool_in_base, IkSolutions& out) const;
 
   SingularityDistances singularity(const Vector6d& q) const;

@@ -6,6 +6,7 @@
 #include <cstdlib>
 
 #include "weldcpp/dynamics.hpp"
+#include "weldcpp/ik.hpp"
 
 extern "C" {
 void* __libc_malloc(size_t);
@@ -66,6 +67,30 @@ TEST(NoAlloc, FkJacobianGravityLinkPoses) {
     }
     counting = false;
     EXPECT_EQ(allocations, 0) << name;
+    EXPECT_TRUE(std::isfinite(sink));
+  }
+}
+
+TEST(NoAlloc, IkAndSingularity) {
+  for (const char* name : {"puma_like", "ur_like"}) {
+    const Robot robot = Robot::from_urdf_file(std::string(WELDCPP_URDF_DIR) + "/" + name + ".urdf");
+    RobotData data(robot);
+    const IkSolver solver(robot);
+    IkSolutions solutions;
+    Vector6d q = (Vector6d() << 0.2, -0.6, 0.9, 0.3, 1.1, -0.4).finished();
+    int total = 0;
+    double sink = 0;
+    counting = true;
+    allocations = 0;
+    for (int k = 0; k < 100; ++k) {
+      q[k % 6] += 0.01;
+      solver.solve(fk(robot, data, q), solutions);
+      total += solutions.count;
+      sink += solver.singularity(q).min();
+    }
+    counting = false;
+    EXPECT_EQ(allocations, 0) << name;
+    EXPECT_GE(total, 100);
     EXPECT_TRUE(std::isfinite(sink));
   }
 }

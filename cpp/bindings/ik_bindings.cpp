@@ -2,6 +2,7 @@
 #include <pybind11/stl.h>
 
 #include "arrays.hpp"
+#include "parallel.hpp"
 #include "robot_handle.hpp"
 
 namespace weldcpp::bindings {
@@ -110,22 +111,24 @@ IkResult
             const double* in = poses.data();
             {
               py::gil_scoped_release release;
-              IkSolutions s;
-              for (py::ssize_t i = 0; i < n; ++i) {
-                Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>> M(in + 16 * i);
-                Pose X = Pose::Identity();
-                X.linear() = M.topLeftCorner<3, 3>();
-                X.translation() = M.topRightCorner<3, 1>();
-                solver.solve(X, s);
-                std::fill(qo + i * 48, qo + (i + 1) * 48, std::nan(""));
-                std::fill(vo + i * 8, vo + (i + 1) * 8, false);
-                for (int k = 0; k < s.count; ++k) {
-                  const int slot = s[k].label;
-                  Eigen::Map<Vector6d> qk(qo + i * 48 + slot * kDof);
-                  qk = s[k].q;
-                  vo[i * 8 + slot] = true;
+              parallel_for(n, [&](py::ssize_t begin, py::ssize_t end) {
+                IkSolutions s;
+                for (py::ssize_t i = begin; i < end; ++i) {
+                  Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>> M(in + 16 * i);
+                  Pose X = Pose::Identity();
+                  X.linear() = M.topLeftCorner<3, 3>();
+                  X.translation() = M.topRightCorner<3, 1>();
+                  solver.solve(X, s);
+                  std::fill(qo + i * 48, qo + (i + 1) * 48, std::nan(""));
+                  std::fill(vo + i * 8, vo + (i + 1) * 8, false);
+                  for (int k = 0; k < s.count; ++k) {
+                    const int slot = s[k].label;
+                    Eigen::Map<Vector6d> qk(qo + i * 48 + slot * kDof);
+                    qk = s[k].q;
+                    vo[i * 8 + slot] = true;
+                  }
                 }
-              }
+              });
             }
             return py::make_tuple(q, valid);
           },

@@ -4,6 +4,7 @@
 #include <optional>
 
 #include "arrays.hpp"
+#include "parallel.hpp"
 #include "robot_handle.hpp"
 #include "weldcpp/dynamics.hpp"
 
@@ -22,12 +23,15 @@ Pose base_or_identity(const std::optional<Array>& base_pose) {
   return base_pose ? to_pose(*base_pose, "base_pose") : Pose::Identity();
 }
 
-// Runs f(data, i, q_i) for every row of q, with the GIL released, on a fresh workspace.
+// Runs f(data, i, q_i) for every row of q, with the GIL released.
+// Rows are split over the cores; each thread has its own workspace.
 template <class F>
 void for_each_row(const Robot& robot, const Array& q, py::ssize_t n, F&& f) {
   py::gil_scoped_release release;
-  RobotData data(robot);
-  for (py::ssize_t i = 0; i < n; ++i) f(data, i, row(q, i));
+  parallel_for(n, [&](py::ssize_t begin, py::ssize_t end) {
+    RobotData data(robot);
+    for (py::ssize_t i = begin; i < end; ++i) f(data, i, row(q, i));
+  });
 }
 
 // Batch calls check every row for NaN before releasing the GIL, so a bad row raises cleanly.

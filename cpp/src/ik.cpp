@@ -3,6 +3,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "ik_common.hpp"
 #include "weldcpp/ik.hpp"
 
 namespace weldcpp {
@@ -14,10 +15,6 @@ bool zero(double v) { return std::abs(v) < kTol; }
 bool right_angle(double alpha) { return zero(std::abs(std::sin(alpha)) - 1.0); }
 bool parallel(double alpha) { return zero(std::sin(alpha)) && std::cos(alpha) > 0; }
 
-double wrap(double a) {
-  a = std::remainder(a, 2 * M_PI);  // [-pi, pi]
-  return a <= -M_PI ? a + 2 * M_PI : a;
-}
 
 }  // namespace
 
@@ -71,6 +68,10 @@ IkSolver::IkSolver(const Robot& robot) : dh_(extract_dh(robot)) {
   frame0_from_base_ = dh_.base_to_frame0.inverse();
   tool_to_frame6_ = dh_.frame6_to_tool.inverse();
   m6_inverse_ = dh_transform(r[5], 0.0).inverse();
+  m1_inverse_ = dh_transform(r[0], 0.0).inverse();
+  m5_inverse_ = dh_transform(r[4], 0.0).inverse();
+  rx_minus_alpha6_ = Eigen::AngleAxisd(-r[5].alpha, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  undo_row4_ = Eigen::AngleAxisd(-r[3].alpha, Eigen::Vector3d::UnitX()) * Eigen::Translation3d(0, 0, -r[3].d);
 }
 
 void IkSolver::solve(const Pose& tool_in_base, IkSolutions& out) const {
@@ -85,15 +86,18 @@ void IkSolver::solve(const Pose& tool_in_base, IkSolutions& out) const {
 
 void IkSolver::add(IkSolutions& out, const double (&theta)[6], PostureLabel label, bool singular) const {
   IkSolution& s = out.solutions[out.count];
-  for (int i = 0; i < kDof; ++i) s.q[i] = wrap(theta[i] - dh_.rows[i].offset);
+  for (int i = 0; i < kDof; ++i) s.q[i] = ik_detail::wrap_angle(theta[i] - dh_.rows[i].offset);
   if (!s.q.allFinite()) return;
-  // Branches that coincide at a degenerate pose are returned once (strictness).
-  for (int k = 0; k < out.count; ++k) {
-    Vector6d d = out.solutions[k].q - s.q;
-    for (int i = 0; i < kDof; ++i) d[i] = wrap(d[i]);
-    if (d.cwiseAbs().maxCoeff() < 1e-9) {
-      out.solutions[k].singular = true;
-      return;
+  // Branches can only coincide at a degenerate pose, where the branch quantity (shoulder
+  // offset, elbow sine, wrist sine) was snapped to zero; there they are returned once.
+  if (singular) {
+    for (int k = 0; k < out.count; ++k) {
+      Vector6d d = out.solutions[k].q - s.q;
+      for (int i = 0; i < kDof; ++i) d[i] = ik_detail::wrap_angle(d[i]);
+      if (d.cwiseAbs().maxCoeff() < 1e-9) {
+        out.solutions[k].singular = true;
+        return;
+      }
     }
   }
   s.label = label;

@@ -45,46 +45,49 @@ void IkSolver::solve_parallel_axes(const Pose& T06, IkSolutions& out) const {
   // o_5 . z_1 = D (axes 2-4 parallel to z_1, axis 5 normal to it), z_1 = s1 (sin t1, -cos t1, 0):
   // R sin(t1 - psi) = s1 D.
   const double D = r[1].d + r[2].d + r[3].d;
-  const double R = std::hypot(p5.x(), p5.y());
+  const double R = norm2(p5.x(), p5.y());
   const double scale = std::max({R, std::abs(D), r[1].a});
   const double rho_abs = sqrt_diff_squares(R, std::abs(D), scale);
   if (std::isnan(rho_abs)) return;
   const bool shoulder_singular = rho_abs < kSnapTol * scale;
-  const double psi = std::atan2(p5.y(), p5.x());
 
   for (int shoulder = 0; shoulder < 2; ++shoulder) {
-    const double t1 = psi + std::atan2(s1 * D, shoulder ? -rho_abs : rho_abs);
-    const Pose T01 = dh_transform(r[0], t1);
-    const Eigen::Vector3d x1 = T01.linear().col(0), y1 = T01.linear().col(1), z1 = T01.linear().col(2);
+    // t1 = psi + atan2(s1 D, +-rho), psi = atan2(p5y, p5x), as one atan2.
+    const double rho = shoulder ? -rho_abs : rho_abs;
+    const Direction d1 = direction(p5.x() * rho - p5.y() * s1 * D, p5.y() * rho + p5.x() * s1 * D);
+    // T01^-1 T05 Rz(t6) = M1^-1 Rz(-t1) T05 Rz(t6).
+    const Pose P = m1_inverse_ * rot_z(d1.c, -d1.s) * T05_rz;
+    const Eigen::Matrix3d R01 = rot_z(d1.c, d1.s).linear() * m1_inverse_.linear().transpose();
+    const Eigen::Vector3d x1 = R01.col(0), y1 = R01.col(1), z1 = R01.col(2);
     // z_5 in frame 1: (s5' sin t5 cos t234, s5' sin t5 sin t234, -s4 s5' cos t5).
     const double s5 = std::sin(r[4].alpha);
     const double c5 = -s4 * s5 * z1.dot(z5);
-    const double sin5_abs = std::hypot(x1.dot(z5), y1.dot(z5));
+    const double sin5_abs = norm2(x1.dot(z5), y1.dot(z5));
+    const bool wrist_singular = sin5_abs < kWristTol;
     // z_1 seen from T05 Rz(t6): (s4 sin t5 cos t6, -s4 sin t5 sin t6, -s4 s5' cos t5).
     const Eigen::Vector3d v = T05_rz.linear().transpose() * z1;
-    for (int wrist = 0; wrist < 2; ++wrist) {
+    for (int wrist = 0; wrist < (wrist_singular ? 1 : 2); ++wrist) {
       const double sin5 = wrist ? -sin5_abs : sin5_abs;
-      const double t5 = std::atan2(sin5, c5);
-      const bool wrist_singular = sin5_abs < kWristTol;
-      // T14 = T01^-1 T05 T45^-1; removing Rx(alpha4) Tz(d4) leaves Rz(t234) and the 2R point.
-      auto planar = [&](double t6) {
-        const Pose T05 = T05_rz * Eigen::AngleAxisd(-t6, Eigen::Vector3d::UnitZ());
-        return Pose(T01.inverse() * T05 * dh_transform(r[4], t5).inverse() *
-                    Eigen::AngleAxisd(-r[3].alpha, Eigen::Vector3d::UnitX()) * Eigen::Translation3d(0, 0, -r[3].d));
-      };
-      const double t6 = wrist_singular ? singular_wrist_joint6(planar, r[1].a, r[2].a)
-                                       : std::atan2(-v.y() * s4 * sin5, v.x() * s4 * sin5);
-      const Pose T14 = planar(t6);
+      const Direction d5 = direction(c5, sin5);
+      const Pose tail = m5_inverse_ * rot_z(d5.c, -d5.s) * undo_row4_;  // (Rz(t5) M5)^-1 Rx(-alpha4) Tz(-d4)
+      // T14 = T01^-1 T05 T45^-1 with Rx(alpha4) Tz(d4) removed: Rz(t234) and the 2R point.
+      auto planar = [&](double t6) { return Pose(P * rot_z(-t6) * tail); };
+      Direction d6;
+      if (wrist_singular) {
+        d6.angle = singular_wrist_joint6(planar, r[1].a, r[2].a);
+        d6.c = std::cos(d6.angle);
+        d6.s = std::sin(d6.angle);
+      } else {
+        d6 = direction(v.x() * s4 * sin5, -v.y() * s4 * sin5);
+      }
+      const Pose T14 = P * rot_z(d6.c, -d6.s) * tail;
       const double t234 = std::atan2(T14.linear()(1, 0), T14.linear()(0, 0));
       for (int elbow = 0; elbow < 2; ++elbow) {
-        double t2, t3;
-        bool elbow_singular;
-        if (!planar_2r(T14.translation().x(), T14.translation().y(), r[1].a, r[2].a, elbow ? -1 : 1, t2, t3,
-                       elbow_singular))
-          continue;
-        const double theta[6] = {t1, t2, t3, t234 - t2 - t3, t5, t6};
+        Planar2R arm;
+        if (!planar_2r(T14.translation().x(), T14.translation().y(), r[1].a, r[2].a, elbow ? -1 : 1, arm)) continue;
+        const double theta[6] = {d1.angle, arm.t1, arm.t2, t234 - arm.t1 - arm.t2, d5.angle, d6.angle};
         add(out, theta, PostureLabel(shoulder | elbow << 1 | wrist << 2),
-            shoulder_singular || elbow_singular || wrist_singular);
+            shoulder_singular || arm.singular || wrist_singular);
       }
     }
   }

@@ -167,6 +167,7 @@ Robot UrdfConverter::convert(const urdf::ModelInterface& model, const std::strin
       if (axis.Norm() < 1e-12) fail("joint '" + j->name + "' has a zero axis");
       const KDL::Joint kj(j->name, origin.p, origin.M * (axis / axis.Norm()), KDL::Joint::RotAxis);
       r.chain_.addSegment(KDL::Segment(j->child_link_name, kj, origin, body[count]));
+      r.arm_chain_ = r.chain_;
     } else {
       r.chain_.addSegment(KDL::Segment(j->child_link_name, KDL::Joint(j->name, KDL::Joint::Fixed), origin));
     }

@@ -77,7 +77,9 @@ class IkSolver {
 
   DhModel dh_;
   IkFamily family_;
-  Pose frame0_from_base_, tool_to_frame6_, m6_inverse_;
+  // Constant pieces of the DH chain, precomputed for the hot path.
+  Pose frame0_from_base_, tool_to_frame6_, m6_inverse_, m1_inverse_, m5_inverse_, undo_row4_;
+  Eigen::Matrix3d rx_minus_alpha6_;
 };
 
 }  // namespace weldcpp

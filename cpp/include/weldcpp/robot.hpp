@@ -39,6 +39,9 @@ class Robot {
   // The chain from the base link to the tool frame; each movable segment carries the
   // inertia of its body and of every link fixed to it.
   const KDL::Chain& chain() const { return chain_; }
+  // The chain up to the child of joint 6: every inertia sits on it (fixed links are lumped
+  // into the body they move with), so the statics need no more (dynamics.cpp).
+  const KDL::Chain& arm_chain() const { return arm_chain_; }
   // spec/robots.md "Limits": <limit velocity= effort=> of each joint (rad/s, N·m).
   const Vector6d& speed_limits() const { return speed_limits_; }
   const Vector6d& torque_limits() const { return torque_limits_; }
@@ -55,7 +58,7 @@ class Robot {
   std::string name_, base_link_, tool_link_;
   std::vector<std::string> joint_names_;
   std::vector<LinkFrame> links_;
-  KDL::Chain chain_;
+  KDL::Chain chain_, arm_chain_;
   // For each chain segment, the number of movable joints up to and including it.
   std::vector<int> segment_joint_count_;
   Vector6d speed_limits_ = Vector6d::Zero();

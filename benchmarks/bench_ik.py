@@ -11,12 +11,11 @@ from pathlib import Path
 
 import numpy as np
 import ur_analytic_ik
-
 import weldcpp
 from common import once_us, per_call_us, table
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
-from dh_urdf import TEST_DH, urdf_from_dh  # noqa: E402
+from dh_urdf import TEST_DH, urdf_from_dh
 
 
 def main() -> None:
@@ -24,7 +23,6 @@ def main() -> None:
     ur5e = weldcpp.Robot.from_urdf_string(urdf_from_dh("ur5e", TEST_DH["ur5e"]), tool="flange")
     X = ur5e.fk(rng.uniform(-np.pi, np.pi, (100_000, 6)))
     few = X[:20_000]
-    i = iter(range(10**9))
 
     def theirs_loop():
         for x in few:
@@ -41,15 +39,18 @@ def main() -> None:
     ]
     print("UR5e, all solutions per pose (ur-analytic-ik has no batch call: a Python loop)")
     print(table(rows, "weldcpp", "ur-analytic-ik"))
-    del i
     print("\nBundled robots, batch of 100,000 poses (weld-tip frame, tool handled inside)")
     print("| robot | batch µs/pose | single call µs/pose |\n|---|---|---|")
     for name in weldcpp.robots.names():
-        robot = weldcpp.robots.load(name)
-        Xr = robot.fk(rng.uniform(-np.pi, np.pi, (100_000, 6)))
-        one = Xr[0]
-        print(f"| {name} | {once_us(lambda: robot.ik_batch(Xr), len(Xr)):.3f} | "
-              f"{per_call_us(lambda: robot.ik(one), 20_000):.3f} |")
+        print(bundled_row(name, rng))
+
+
+def bundled_row(name: str, rng: np.random.Generator) -> str:
+    robot = weldcpp.robots.load(name)
+    X = robot.fk(rng.uniform(-np.pi, np.pi, (100_000, 6)))
+    one = X[0]
+    return (f"| {name} | {once_us(lambda: robot.ik_batch(X), len(X)):.3f} | "
+            f"{per_call_us(lambda: robot.ik(one), 20_000):.3f} |")
 
 
 if __name__ == "__main__":

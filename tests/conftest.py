@@ -1,6 +1,5 @@
 import numpy as np
 import pytest
-
 import weldcpp
 
 ROBOTS = ["puma_like", "ur_like"]

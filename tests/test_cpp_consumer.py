@@ -8,7 +8,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
 import weldcpp
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -45,5 +44,5 @@ def test_consumer_prints_python_fk(example, robot_name, rng):
 
 
 def test_consumer_reports_bad_file(example):
-    r = subprocess.run([example, "/no/such.urdf", *["0"] * 6], capture_output=True, text=True)
+    r = subprocess.run([example, "/no/such.urdf", *["0"] * 6], capture_output=True, text=True, check=False)
     assert r.returncode == 1 and "/no/such.urdf" in r.stderr

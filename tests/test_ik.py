@@ -7,7 +7,6 @@ import math
 
 import numpy as np
 import pytest
-
 import weldcpp
 from dh_urdf import TEST_DH, urdf_from_dh
 from oracles import pose

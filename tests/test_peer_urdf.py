@@ -2,9 +2,8 @@
 
 import numpy as np
 import pinocchio as pin
-import yourdfpy
-
 import weldcpp
+import yourdfpy
 from test_statics import pinocchio_q
 
 

@@ -2,7 +2,6 @@
 
 import numpy as np
 import pytest
-
 import weldcpp
 
 UR = weldcpp.robots.urdf_path("ur_like")

@@ -7,9 +7,8 @@ import math
 
 import numpy as np
 import pytest
-from scipy.optimize import brentq
-
 from oracles import frames
+from scipy.optimize import brentq
 from test_ik import ALL, load, pose_error
 
 

@@ -4,7 +4,6 @@ point masses (tests/oracles.py) and Pinocchio's generalized gravity on the same 
 import numpy as np
 import pinocchio as pin
 import pytest
-
 import weldcpp
 from oracles import BASES, holding_torques_virtual_work
 

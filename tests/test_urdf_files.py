@@ -8,7 +8,7 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 def test_urdf_files_are_current():
-    r = subprocess.run([sys.executable, ROOT / "urdf" / "make_urdf.py", "--check"], capture_output=True, text=True)
+    r = subprocess.run([sys.executable, ROOT / "urdf" / "make_urdf.py", "--check"], capture_output=True, text=True, check=False)
     assert r.returncode == 0, r.stderr
 
 

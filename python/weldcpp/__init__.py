@@ -4,8 +4,8 @@ The C++ core (weldcpp._core) does the per-sample work; this package adds the bun
 robots, welding rules, case files, studies and the command line.
 """
 
-from ._core import IkResult, Robot, posture_name
 from . import robots
+from ._core import IkResult, Robot, posture_name
 
 __all__ = ["IkResult", "Robot", "posture_name", "robots"]
 __version__ = "0.1.0"

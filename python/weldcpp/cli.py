@@ -12,7 +12,12 @@ from . import robots
 
 def _summary(name: str) -> str:
     robot = robots.load(name)
-    lines = [f"{name}  (URDF {robots.urdf_path(name)})", f"  L_arm = {robot.l_arm:.3f} m"]
+    lines = [f"{name}  (URDF {robots.urdf_path(name)}; IK family: {robot.ik_family})"]
+    lines.append("  standard DH, read from the URDF:")
+    lines.append("   i     d [m]     a [m]  alpha [rad]  offset [rad]")
+    for i, (d, a, alpha, offset) in enumerate(robot.dh(), start=1):
+        lines.append(f"  {i:>2} {d + 0:9.4f} {a + 0:9.4f} {alpha + 0:12.4f} {offset + 0:13.4f}")
+    lines.append(f"  L_arm = {robot.l_arm:.3f} m")
     lines.append("  joint   speed limit         torque limit")
     for j, (v, t) in enumerate(zip(robot.speed_limits, robot.torque_limits), start=1):
         lines.append(f"  {j}       {v:.4f} rad/s ({v * 60 / (2 * np.pi):.0f} rpm)  {t:.0f} N·m")

@@ -1,0 +1,206 @@
+"""The schema of a case file (YAML), as pydantic models.
+
+Units are in the keys (``_m``, ``_deg``, ``_rad``, ``_cm_min``); unknown keys are errors so
+that a misspelt key cannot silently fall back to a default. Geometry (normals, arcs) is
+checked here by building the seam segments, so that an error names its field.
+"""
+
+import math
+from typing import Annotated, Literal, Optional, Union
+
+from pydantic import AfterValidator, BaseModel, ConfigDict, Field, PositiveFloat, model_validator
+
+from .seams import Arc, Line
+
+Vec3 = tuple[float, float, float]
+# Aliases, not annotations: pydantic evaluates these at run time, also on Python 3.9.
+OptVec3 = Optional[Vec3]
+OptPair = Optional[tuple[str, str]]
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class PoseSpec(_Strict):
+    """A placement: position and roll, pitch, yaw with R = Rz(yaw) Ry(pitch) Rx(roll)
+    (spec/robots.md), the angles in degrees or radians (one of the two)."""
+
+    xyz_m: Vec3 = (0.0, 0.0, 0.0)
+    rpy_deg: OptVec3 = None
+    rpy_rad: OptVec3 = None
+
+    @model_validator(mode="after")
+    def _one_angle_unit(self):
+        if self.rpy_deg is not None and self.rpy_rad is not None:
+            raise ValueError("give rpy_deg or rpy_rad, not both")
+        return self
+
+    @property
+    def rpy(self) -> Vec3:
+        if self.rpy_rad is not None:
+            return self.rpy_rad
+        return tuple(math.radians(a) for a in (self.rpy_deg or (0.0, 0.0, 0.0)))
+
+
+class BoxSpec(_Strict):
+    kind: Literal["box"]
+    size_m: tuple[PositiveFloat, PositiveFloat, PositiveFloat]
+    pose: PoseSpec = PoseSpec()
+
+
+class CylinderSpec(_Strict):
+    """A solid cylinder along its local z, centred on its pose."""
+
+    kind: Literal["cylinder"]
+    radius_m: PositiveFloat
+    length_m: PositiveFloat
+    pose: PoseSpec = PoseSpec()
+
+
+class MeshSpec(_Strict):
+    """A mesh file (any format assimp reads), relative to the case file."""
+
+    kind: Literal["mesh"]
+    path: str
+    scale: PositiveFloat = 1.0
+    pose: PoseSpec = PoseSpec()
+
+
+SceneObjectSpec = Annotated[Union[BoxSpec, CylinderSpec, MeshSpec], Field(discriminator="kind")]
+
+
+class BaseSpec(PoseSpec):
+    """A robot base placement and the scene object it is bolted to."""
+
+    mounted_on: str
+
+
+class LineSpec(_Strict):
+    kind: Literal["line"]
+    start_m: Vec3
+    end_m: Vec3
+    n1: Vec3
+    n2: Vec3
+    contour: bool = False
+
+    @model_validator(mode="after")
+    def _geometry(self):
+        self.build()
+        return self
+
+    def build(self) -> Line:
+        return Line(self.start_m, self.end_m, self.n1, self.n2, self.contour)
+
+
+class ArcSpec(_Strict):
+    """A circular arc; ``n1``, ``n2`` are the normals at its start and turn with it."""
+
+    kind: Literal["arc"]
+    center_m: Vec3
+    axis: Vec3
+    start_m: Vec3
+    sweep_deg: float
+    n1: Vec3
+    n2: Vec3
+    contour: bool = False
+
+    @model_validator(mode="after")
+    def _geometry(self):
+        self.build()
+        return self
+
+    def build(self) -> Arc:
+        return Arc(self.center_m, self.axis, self.start_m, math.radians(self.sweep_deg), self.n1, self.n2,
+                   self.contour)
+
+
+SegmentSpec = Annotated[Union[LineSpec, ArcSpec], Field(discriminator="kind")]
+
+
+class SeamSpec(_Strict):
+    """An ordered chain of segments; ``surfaces`` names the scene objects of n1 and n2."""
+
+    segments: list[SegmentSpec] = Field(min_length=1)
+    surfaces: OptPair = None
+
+
+class Range(_Strict):
+    """A welding parameter: its default and the range a study may move it in."""
+
+    default: float
+    min: float
+    max: float
+
+    @model_validator(mode="after")
+    def _ordered(self):
+        if not self.min <= self.default <= self.max:
+            raise ValueError(f"expected min <= default <= max, got {self.min} <= {self.default} <= {self.max}")
+        return self
+
+
+def _within(lo: float, hi: float, lo_open: bool = False):
+    """A validator keeping a Range inside the physically meaningful interval."""
+
+    def check(r: Range) -> Range:
+        if (r.min <= lo if lo_open else r.min < lo) or r.max > hi:
+            raise ValueError(f"range [{r.min}, {r.max}] must lie in {'(' if lo_open else '['}{lo}, {hi}]")
+        return r
+
+    return check
+
+
+class WeldingSpec(_Strict):
+    """Welding parameters (spec/welding.md defaults and the paper's usual ranges)."""
+
+    tilt_deg: Annotated[Range, AfterValidator(_within(0, 90, lo_open=True))] = Range(default=45, min=40, max=50)
+    drag_deg: Annotated[Range, AfterValidator(_within(-90, 90))] = Range(default=7, min=-10, max=15)
+    stick_out_m: Annotated[Range, AfterValidator(_within(0, 1))] = Range(default=0.015, min=0.010, max=0.020)
+    speed_cm_min: Annotated[Range, AfterValidator(_within(0, math.inf, lo_open=True))] = Range(
+        default=90, min=15, max=90)
+    # spec/welding.md: the transition is at most 0.20 m; a zero one would turn the torch
+    # in place.
+    corner_transition_m: Annotated[Range, AfterValidator(_within(0, 0.20, lo_open=True))] = Range(
+        default=0.20, min=0.01, max=0.20)
+    contour_speed_factor: PositiveFloat = 1.15
+    # spec/welding.md sampling limits: a case may sample finer, never coarser.
+    max_step_m: float = Field(default=0.002, gt=0, le=0.002)
+    max_rotation_deg: float = Field(default=0.5, gt=0, le=0.5)
+
+
+class CriterionSpec(_Strict):
+    """The case's criterion (spec/welding.md, criteria of the application cases)."""
+
+    number: Literal[1, 2, 3, 4, 5]
+    name: str
+    description: str = ""
+
+
+class PictureSpec(_Strict):
+    """The camera of ``weldcpp show``."""
+
+    elev_deg: float = 25.0
+    azim_deg: float = -60.0
+
+
+class CaseSpec(_Strict):
+    id: str = Field(pattern=r"^[A-Za-z0-9_.-]+$")
+    title: str
+    scene: dict[str, SceneObjectSpec] = Field(min_length=1)
+    bases: dict[str, BaseSpec] = Field(min_length=1)
+    seams: dict[str, SeamSpec] = Field(min_length=1)
+    welding: WeldingSpec = WeldingSpec()
+    criterion: CriterionSpec
+    picture: PictureSpec = PictureSpec()
+
+    @model_validator(mode="after")
+    def _references(self):
+        for name, base in self.bases.items():
+            if base.mounted_on not in self.scene:
+                raise ValueError(f"bases.{name}.mounted_on: no scene object {base.mounted_on!r} "
+                                 f"(scene has {', '.join(self.scene)})")
+        for name, seam in self.seams.items():
+            for obj in seam.surfaces or ():
+                if obj not in self.scene:
+                    raise ValueError(f"seams.{name}.surfaces: no scene object {obj!r}")
+        return self

@@ -1,0 +1,210 @@
+"""Application cases: YAML case files, validated (weldcpp.case_schema), turned into
+world poses, a collision scene and sampled torch paths.
+
+>>> case = weldcpp.load_case(weldcpp.cases.bundled()[0])
+>>> case.bases["A"].pose, case.seams, case.path(case.seams[0], camera="front")
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import yaml
+from pydantic import ValidationError
+from scipy.spatial.transform import Rotation
+
+from .case_schema import BoxSpec, CaseSpec, CylinderSpec, MeshSpec, PoseSpec
+from .path import Path as TorchPath
+from .path import WeldParams, sample_path
+from .seams import Seam
+from .torch import CAMERAS
+
+_PACKAGE_CASES = Path(__file__).resolve().parent / "data" / "cases"  # installed by pyproject.toml
+_SOURCE_CASES = Path(__file__).resolve().parents[2] / "cases"  # a source checkout
+
+# Welding parameters a path may override, checked against the case's ranges.
+_RANGED = ("tilt_deg", "drag_deg", "stick_out_m", "speed_cm_min", "corner_transition_m")
+_BOUNDED = {"max_step_m": 0.002, "max_rotation_deg": 0.5}  # spec/welding.md: finer only
+
+
+class CaseError(ValueError):
+    """A case file that cannot be read or is invalid; the message names the file and field."""
+
+
+def placement(xyz, rpy) -> np.ndarray:
+    """4x4 pose of (x, y, z, roll, pitch, yaw) with R = Rz(yaw) Ry(pitch) Rx(roll) (spec/robots.md)."""
+    T = np.eye(4)
+    # Intrinsic Z-Y-X Euler angles (yaw, pitch, roll) are exactly Rz(yaw) Ry(pitch) Rx(roll).
+    T[:3, :3] = Rotation.from_euler("ZYX", [rpy[2], rpy[1], rpy[0]]).as_matrix()
+    T[:3, 3] = xyz
+    return T
+
+
+def _pose(spec: PoseSpec) -> np.ndarray:
+    return placement(spec.xyz_m, spec.rpy)
+
+
+@dataclass(frozen=True)
+class Base:
+    """A named base placement: its 4x4 world ``pose`` and the scene object it is bolted to."""
+
+    name: str
+    pose: np.ndarray
+    mounted_on: str
+
+
+@dataclass(frozen=True)
+class SceneObject:
+    """One object of a case's scene: ``kind`` "box" (``size``), "cylinder" (``radius``,
+    ``length``, along local z, centred) or "mesh" (``path``, ``scale``); ``pose`` 4x4 world."""
+
+    name: str
+    kind: str
+    pose: np.ndarray
+    size: tuple | None = None
+    radius: float | None = None
+    length: float | None = None
+    path: Path | None = None
+    scale: float = 1.0
+
+
+def _loc(loc) -> str:
+    out = ""
+    for part in loc:
+        if isinstance(part, int):
+            out += f"[{part}]"
+        elif part in ("line", "arc", "box", "cylinder", "mesh"):
+            continue  # the tag pydantic adds for a discriminated union: not a key of the file
+        else:
+            out += f".{part}" if out else str(part)
+    return out or "(top level)"
+
+
+def _format(file: Path, err: ValidationError) -> str:
+    lines = [f"{file}: invalid case file:"]
+    for e in err.errors():
+        msg = e["msg"].removeprefix("Value error, ")
+        where = _loc(e["loc"])
+        if e["type"] == "extra_forbidden":
+            lines.append(f"  {where}: unknown key")
+        elif e["type"] == "missing":
+            lines.append(f"  {where}: missing field")
+        else:
+            got = repr(e.get("input"))
+            lines.append(f"  {where}: {msg} (got {got[:77] + '...' if len(got) > 80 else got})")
+    if any(isinstance(p, (int, float)) and not isinstance(p, bool) and "seams" == e["loc"][0]
+           for e in err.errors() for p in e["loc"][1:2]):
+        lines.append("  (seam names are strings: quote them, e.g. \"1.1\":)")
+    return "\n".join(lines)
+
+
+class Case:
+    """An application case loaded from a case file (see :func:`load_case`)."""
+
+    def __init__(self, spec: CaseSpec, file: Path):
+        self.spec, self.file = spec, file
+        self.id, self.title, self.criterion, self.welding = spec.id, spec.title, spec.criterion, spec.welding
+        self.bases = {n: Base(n, _pose(b), b.mounted_on) for n, b in spec.bases.items()}
+        self.seams = tuple(spec.seams)
+        self.scene_objects = {n: self._object(n, o) for n, o in spec.scene.items()}
+        self._seams = {}
+        for name, s in spec.seams.items():
+            try:
+                self._seams[name] = Seam(name, tuple(seg.build() for seg in s.segments))
+            except ValueError as e:
+                raise CaseError(f"{file}: seams.{name}.segments: {e}") from None
+
+    def _object(self, name: str, o) -> SceneObject:
+        pose = _pose(o.pose)
+        if isinstance(o, BoxSpec):
+            return SceneObject(name, "box", pose, size=tuple(o.size_m))
+        if isinstance(o, CylinderSpec):
+            return SceneObject(name, "cylinder", pose, radius=o.radius_m, length=o.length_m)
+        assert isinstance(o, MeshSpec)
+        path = (self.file.parent / o.path).resolve()
+        if not path.is_file():
+            raise CaseError(f"{self.file}: scene.{name}.path: mesh file {o.path!r} does not exist ({path})")
+        return SceneObject(name, "mesh", pose, path=path, scale=o.scale)
+
+    def __repr__(self) -> str:
+        return f"<Case {self.id}: {self.title}; bases {', '.join(self.bases)}; seams {', '.join(self.seams)}>"
+
+    def seam(self, name: str) -> Seam:
+        """The seam geometry (weldcpp.seams.Seam) of a named seam."""
+        if name not in self._seams:
+            raise ValueError(f"case {self.id}: no seam {name!r}; seams: {', '.join(self.seams)}")
+        return self._seams[name]
+
+    def params(self, **overrides) -> WeldParams:
+        """Welding parameters: the case's defaults, with ``overrides`` checked against its ranges."""
+        w = self.welding
+        values = {k: getattr(w, k).default for k in _RANGED}
+        values.update(contour_speed_factor=w.contour_speed_factor, max_step_m=w.max_step_m,
+                      max_rotation_deg=w.max_rotation_deg)
+        for key, value in overrides.items():
+            if key not in values:
+                raise ValueError(f"unknown welding parameter {key!r}; known: {', '.join(values)}")
+            value = float(value)
+            if key in _RANGED:
+                r = getattr(w, key)
+                if not (r.min <= value <= r.max):
+                    raise ValueError(f"case {self.id}: {key} = {value} is outside its range [{r.min}, {r.max}]")
+            elif not (value > 0 and (key not in _BOUNDED or value <= _BOUNDED[key])):
+                bound = f" and at most {_BOUNDED[key]}" if key in _BOUNDED else ""
+                raise ValueError(f"case {self.id}: {key} = {value} must be positive{bound}")
+            values[key] = value
+        return WeldParams(**values)
+
+    def path(self, seam: str, camera: str = "front", **overrides) -> TorchPath:
+        """The sampled torch path of a seam (weldcpp.path.Path): ``camera`` "front",
+        "behind" or "free"; ``overrides`` of welding parameters by name (``tilt_deg=42``)."""
+        if camera not in CAMERAS:
+            raise ValueError(f"camera: expected one of {', '.join(CAMERAS)}, got {camera!r}")
+        return sample_path(self.seam(seam), self.params(**overrides), camera)
+
+    def scene(self):
+        """The collision scene (weldcpp.Scene) of the case's objects."""
+        from . import _core
+
+        if not hasattr(_core, "Scene"):
+            raise RuntimeError("this build of weldcpp has no collision scene (weldcpp.Scene)")
+        scene = _core.Scene()
+        for o in self.scene_objects.values():
+            if o.kind == "box":
+                scene.add_box(o.name, np.array(o.size), o.pose)
+            elif o.kind == "cylinder":
+                scene.add_cylinder(o.name, o.radius, o.length, o.pose)
+            else:
+                scene.add_mesh(o.name, str(o.path), pose=o.pose, scale=o.scale)
+        return scene
+
+
+def load_case(path: str | Path) -> Case:
+    """Read and validate a case file; raises :class:`CaseError` naming the file and field."""
+    file = Path(path).resolve()
+    try:
+        text = file.read_text()
+    except OSError as e:
+        raise CaseError(f"{file}: cannot read the case file ({e.strerror})") from None
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as e:
+        raise CaseError(f"{file}: not valid YAML: {e}") from None
+    if not isinstance(data, dict):
+        raise CaseError(f"{file}: expected a mapping of keys (id, title, scene, ...), got {type(data).__name__}")
+    try:
+        spec = CaseSpec.model_validate(data)
+    except ValidationError as e:
+        raise CaseError(_format(file, e)) from None
+    return Case(spec, file)
+
+
+def bundled() -> list:
+    """Paths of the bundled case files (case1 ... case5), in order."""
+    folder = _PACKAGE_CASES if _PACKAGE_CASES.is_dir() else _SOURCE_CASES
+    return sorted(folder.glob("case*.yaml"))
+
+
+__all__ = ["Base", "Case", "CaseError", "SceneObject", "bundled", "load_case", "placement"]

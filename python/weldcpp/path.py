@@ -1,0 +1,172 @@
+"""The sampled torch path along a seam (spec/welding.md): weld-tip poses, times, arc
+lengths, with corner transitions (slerp over at most 0.20 m), the contour speed-up, and
+sampling fine enough for the 2 mm and 0.5 deg limits."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.spatial.transform import Rotation, Slerp
+
+from .seams import Seam
+from .torch import CAMERAS, poses, torch_frames
+
+# Two rule frames closer than this (radians) meet without a corner.
+_CORNER_TOL = 1e-9
+_SAFE = 1.0 + 1e-9
+
+
+@dataclass(frozen=True)
+class WeldParams:
+    """Welding parameters, in the units of their names (spec/welding.md defaults)."""
+
+    tilt_deg: float = 45.0
+    drag_deg: float = 7.0
+    stick_out_m: float = 0.015
+    speed_cm_min: float = 90.0
+    corner_transition_m: float = 0.20
+    contour_speed_factor: float = 1.15
+    max_step_m: float = 0.002
+    max_rotation_deg: float = 0.5
+
+    @property
+    def speed_m_s(self) -> float:
+        return self.speed_cm_min / 100.0 / 60.0
+
+
+@dataclass(frozen=True)
+class Path:
+    """A sampled torch path, in SI units.
+
+    ``poses`` (N, 4, 4): world poses of the weld tip (the wire tip, on the seam), the
+    robots' ``weld_tip`` frame; ``contact_tips`` (N, 4, 4): the contact tip, ``stick_out_m``
+    back along tool z; ``times`` (N,) s; ``s`` (N,) arc length in m; ``segment`` (N,) the
+    segment index (a sample on a joint belongs to the segment that starts there);
+    ``speeds`` (N,) travel speed in m/s from each sample to the next (the last repeats);
+    ``transitions``: the (s_start, s_end) of each corner transition. With ``camera``
+    "free", ``spin_free`` is true and the poses carry the "front" spin as a nominal value.
+    """
+
+    seam: str
+    camera: str
+    params: WeldParams
+    poses: np.ndarray
+    contact_tips: np.ndarray
+    times: np.ndarray
+    s: np.ndarray
+    segment: np.ndarray
+    speeds: np.ndarray
+    transitions: tuple
+
+    @property
+    def spin_free(self) -> bool:
+        return self.camera == "free"
+
+    def __len__(self) -> int:
+        return len(self.s)
+
+
+def _rule_frames(seam: Seam, k: int, u, p: WeldParams, camera: str) -> np.ndarray:
+    _, t, n1, n2 = seam.segments[k].evaluate(u)
+    return torch_frames(t, n1, n2, math.radians(p.tilt_deg), math.radians(p.drag_deg), camera)
+
+
+def _angle(Ra: np.ndarray, Rb: np.ndarray) -> float:
+    return float(Rotation.from_matrix(Ra.T @ Rb).magnitude())
+
+
+def _transition_windows(seam: Seam, p: WeldParams, camera: str):
+    """Corner transitions: [(w0, w1, key_s, key_R)], each spread over at most
+    ``corner_transition_m`` of seam around one corner or a cluster of close corners (a
+    contour: two corners 0.01 m apart), as a slerp through key frames."""
+    starts, lengths, total = seam.starts, seam.lengths, seam.length
+    corners = [k for k in range(1, len(seam.segments))
+               if _angle(_rule_frames(seam, k - 1, lengths[k - 1], p, camera)[0],
+                         _rule_frames(seam, k, 0.0, p, camera)[0]) > _CORNER_TOL]
+    # Group corners that one window of the allowed length can cover.
+    clusters: list[list[int]] = []
+    for k in corners:
+        if clusters and starts[k] - starts[clusters[-1][0]] <= p.corner_transition_m:
+            clusters[-1].append(k)
+        else:
+            clusters.append([k])
+    windows = []
+    left_bound = 0.0
+    for i, cl in enumerate(clusters):
+        a, b = starts[cl[0]], starts[cl[-1]]
+        margin = (p.corner_transition_m - (b - a)) / 2
+        right_bound = (b + starts[clusters[i + 1][0]]) / 2 if i + 1 < len(clusters) else total
+        w0, w1 = max(a - margin, left_bound), min(b + margin, right_bound)
+        left_bound = w1
+        # Key frames: the rule frames where the window starts and ends, and the middle
+        # of every segment inside the cluster, so that the torch turns the way the seam
+        # turns (a 180 deg contour has no unique shortest rotation).
+        # The window's ends take the frame of the seam outside it (left and right limits).
+        k0 = max(int(np.searchsorted(starts, w0, side="left") - 1), 0)
+        k1 = int(np.searchsorted(starts, w1, side="right") - 1)
+        inner = range(cl[0], cl[-1])
+        key_s = [w0] + [starts[k] + lengths[k] / 2 for k in inner] + [w1]
+        key_R = [_rule_frames(seam, k0, w0 - starts[k0], p, camera)[0]]
+        key_R += [_rule_frames(seam, k, lengths[k] / 2, p, camera)[0] for k in inner]
+        key_R += [_rule_frames(seam, k1, min(w1 - starts[k1], lengths[k1]), p, camera)[0]]
+        windows.append((float(w0), float(w1), np.array(key_s), np.array(key_R)))
+    return windows
+
+
+def sample_path(seam: Seam, params: WeldParams = WeldParams(), camera: str = "front") -> Path:
+    """Sample ``seam`` into a :class:`Path` by the welding rules (spec/welding.md)."""
+    if camera not in CAMERAS:
+        raise ValueError(f"camera: expected one of {', '.join(CAMERAS)}, got {camera!r}")
+    p = params
+    starts, lengths, total = seam.starts, seam.lengths, seam.length
+    windows = _transition_windows(seam, p, camera)
+    max_rot = math.radians(p.max_rotation_deg)
+
+    # Pieces between break points (joints of segments, transition bounds and key
+    # frames) turn the torch at a uniform rate, so an even split of each meets both limits.
+    breaks = set(starts.tolist()) | {total}
+    for w0, w1, key_s, _ in windows:
+        breaks |= {w0, w1, *key_s.tolist()}
+    breaks = np.array(sorted(breaks))
+    s_list = []
+    for u0, u1 in zip(breaks[:-1], breaks[1:]):
+        mid = (u0 + u1) / 2
+        win = next((w for w in windows if w[0] <= mid <= w[1]), None)
+        if win is None:
+            k = int(np.searchsorted(starts, mid, side="right") - 1)
+            angle = seam.segments[k].rotation_angle(u0, u1)
+        else:
+            key_s, key_R = win[2], win[3]
+            j = int(np.clip(np.searchsorted(key_s, mid) - 1, 0, len(key_s) - 2))
+            angle = _angle(key_R[j], key_R[j + 1]) * (u1 - u0) / (key_s[j + 1] - key_s[j])
+        # The factor keeps rounding from landing a step a hair above a limit.
+        n = max(1, math.ceil((u1 - u0) / p.max_step_m * _SAFE), math.ceil(angle / max_rot * _SAFE))
+        s_list.append(np.linspace(u0, u1, n + 1)[:-1])
+    s = np.concatenate(s_list + [[total]])
+
+    segment = np.clip(np.searchsorted(starts, s, side="right") - 1, 0, len(lengths) - 1)
+    points = np.empty((len(s), 3))
+    R = np.empty((len(s), 3, 3))
+    for k, seg in enumerate(seam.segments):
+        m = segment == k
+        u = np.clip(s[m] - starts[k], 0.0, lengths[k])
+        points[m] = seg.evaluate(u)[0]
+        R[m] = _rule_frames(seam, k, u, p, camera)
+    for w0, w1, key_s, key_R in windows:
+        m = (s >= w0) & (s <= w1)
+        R[m] = Slerp(key_s, Rotation.from_matrix(key_R))(s[m]).as_matrix()
+
+    # spec/welding.md: the travel speed, raised by 15 % along a contour.
+    seg_of_interval = np.clip(np.searchsorted(starts, (s[:-1] + s[1:]) / 2, side="right") - 1, 0, len(lengths) - 1)
+    contour = np.array([seg.contour for seg in seam.segments])
+    v = p.speed_m_s * np.where(contour[seg_of_interval], p.contour_speed_factor, 1.0)
+    times = np.concatenate([[0.0], np.cumsum(np.diff(s) / v)])
+    speeds = np.concatenate([v, v[-1:]])
+
+    T = poses(points, R)
+    tips = T.copy()
+    tips[:, :3, 3] -= p.stick_out_m * R[:, :, 2]
+    return Path(seam=seam.name, camera=camera, params=p, poses=T, contact_tips=tips, times=times, s=s,
+                segment=segment, speeds=speeds, transitions=tuple((w[0], w[1]) for w in windows))

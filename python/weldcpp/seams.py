@@ -1,0 +1,179 @@
+"""Seams: chains of straight lines and circular arcs, each carrying the outward unit
+normals of the two surfaces the fillet joins (spec/welding.md, "A seam").
+
+A segment is evaluated at local arc lengths ``u`` in ``[0, length]`` and returns points,
+unit travel directions ``t`` and the normals ``n1``, ``n2`` there, all as ``(N, 3)``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Union
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+# Tolerances of the geometric checks: a normal shorter than this is no direction, and a
+# normal must be perpendicular to the travel (the seam lies in both surfaces) to this.
+_TINY = 1e-9
+_PERP_TOL = 1e-6
+# Consecutive segments of a chain must meet to this (metres).
+_GAP_TOL = 1e-6
+
+
+class SeamError(ValueError):
+    """A seam whose geometry is degenerate (zero length, bad normals, broken chain)."""
+
+
+def _unit(v, what: str) -> np.ndarray:
+    v = np.asarray(v, dtype=float)
+    if v.shape != (3,) or not np.all(np.isfinite(v)):
+        raise SeamError(f"{what}: expected 3 finite numbers, got {v.tolist()}")
+    n = np.linalg.norm(v)
+    if n < _TINY:
+        raise SeamError(f"{what}: degenerate (zero-length) vector {v.tolist()}")
+    return v / n
+
+
+def _check_normals(t: np.ndarray, n1: np.ndarray, n2: np.ndarray) -> None:
+    """The two surfaces must be distinct and both contain the travel direction."""
+    if np.linalg.norm(np.cross(n1, n2)) < _PERP_TOL:
+        raise SeamError(f"degenerate normals: n1 {n1.tolist()} and n2 {n2.tolist()} are parallel (no joint)")
+    for name, n in (("n1", n1), ("n2", n2)):
+        if abs(float(n @ t)) > _PERP_TOL:
+            raise SeamError(f"degenerate normals: {name} {n.tolist()} is not perpendicular to the travel "
+                            f"direction {t.tolist()} (the seam must lie in both surfaces)")
+
+
+@dataclass(frozen=True)
+class Line:
+    """A straight segment from ``start`` to ``end`` on two planes of normals ``n1``, ``n2``.
+
+    ``contour`` marks the turn around the end of a plate, welded 15 % faster
+    (spec/welding.md, corners).
+    """
+
+    start: np.ndarray
+    end: np.ndarray
+    n1: np.ndarray
+    n2: np.ndarray
+    contour: bool = False
+
+    def __post_init__(self):
+        start, end = (np.asarray(p, dtype=float) for p in (self.start, self.end))
+        for name, p in (("start", start), ("end", end)):
+            if p.shape != (3,) or not np.all(np.isfinite(p)):
+                raise SeamError(f"line {name}: expected 3 finite numbers, got {p.tolist()}")
+        t = _unit(end - start, "line from start to end")
+        n1, n2 = _unit(self.n1, "n1"), _unit(self.n2, "n2")
+        _check_normals(t, n1, n2)
+        for k, v in (("start", start), ("end", end), ("n1", n1), ("n2", n2)):
+            object.__setattr__(self, k, v)
+
+    @property
+    def length(self) -> float:
+        return float(np.linalg.norm(self.end - self.start))
+
+    def rotation_angle(self, u0: float, u1: float) -> float:
+        """Angle through which the surfaces (and so the rule torch frame) turn on [u0, u1]."""
+        return 0.0
+
+    def evaluate(self, u):
+        u = np.atleast_1d(np.asarray(u, dtype=float))
+        t = (self.end - self.start) / self.length
+        ones = np.ones((u.size, 1))
+        return self.start + u[:, None] * t, ones * t, ones * self.n1, ones * self.n2
+
+
+@dataclass(frozen=True)
+class Arc:
+    """A circular arc about ``axis`` through ``center``, from ``start``, sweeping
+    ``sweep`` radians (right-handed about ``axis``; negative turns the other way).
+
+    ``n1``, ``n2`` are the normals at the start; they rotate with the arc (the surfaces
+    are surfaces of revolution about the axis, e.g. a tube and a plate normal to it).
+    """
+
+    center: np.ndarray
+    axis: np.ndarray
+    start: np.ndarray
+    sweep: float
+    n1: np.ndarray
+    n2: np.ndarray
+    contour: bool = False
+
+    def __post_init__(self):
+        center, start = (np.asarray(p, dtype=float) for p in (self.center, self.start))
+        for name, p in (("center", center), ("start", start)):
+            if p.shape != (3,) or not np.all(np.isfinite(p)):
+                raise SeamError(f"arc {name}: expected 3 finite numbers, got {p.tolist()}")
+        axis = _unit(self.axis, "arc axis")
+        radial = start - center
+        if abs(float(radial @ axis)) > _PERP_TOL:
+            raise SeamError(f"arc: start {start.tolist()} is not in the plane through center {center.tolist()} "
+                            f"normal to the axis {axis.tolist()}")
+        _unit(radial, "arc radius (start - center)")
+        sweep = float(self.sweep)
+        if not np.isfinite(sweep) or abs(sweep) < _TINY or abs(sweep) > 2 * np.pi + _TINY:
+            raise SeamError(f"arc sweep: expected a non-zero angle of at most one turn, got {sweep} rad")
+        n1, n2 = _unit(self.n1, "n1"), _unit(self.n2, "n2")
+        for k, v in (("center", center), ("axis", axis), ("start", start), ("sweep", sweep), ("n1", n1), ("n2", n2)):
+            object.__setattr__(self, k, v)
+        _check_normals(self.evaluate(0.0)[1][0], n1, n2)
+
+    @property
+    def radius(self) -> float:
+        return float(np.linalg.norm(self.start - self.center))
+
+    @property
+    def length(self) -> float:
+        return self.radius * abs(self.sweep)
+
+    def rotation_angle(self, u0: float, u1: float) -> float:
+        return abs(u1 - u0) / self.radius
+
+    def _rotations(self, u) -> Rotation:
+        theta = np.sign(self.sweep) * u / self.radius
+        return Rotation.from_rotvec(theta[:, None] * self.axis)
+
+    def evaluate(self, u):
+        u = np.atleast_1d(np.asarray(u, dtype=float))
+        R = self._rotations(u)
+        radial = self.start - self.center
+        t0 = np.sign(self.sweep) * np.cross(self.axis, radial) / self.radius
+        return self.center + R.apply(radial), R.apply(t0), R.apply(self.n1), R.apply(self.n2)
+
+
+Segment = Union[Line, Arc]
+
+
+@dataclass(frozen=True)
+class Seam:
+    """An ordered chain of segments, welded in one go."""
+
+    name: str
+    segments: tuple
+
+    def __post_init__(self):
+        segs = tuple(self.segments)
+        if not segs:
+            raise SeamError(f"seam {self.name!r}: no segments")
+        for i in range(1, len(segs)):
+            gap = np.linalg.norm(segs[i - 1].evaluate(segs[i - 1].length)[0][0] - segs[i].evaluate(0.0)[0][0])
+            if gap > _GAP_TOL:
+                raise SeamError(f"seam {self.name!r}: segment {i} does not start where segment {i - 1} ends "
+                                f"(gap {gap:.3g} m)")
+        object.__setattr__(self, "segments", segs)
+
+    @property
+    def lengths(self) -> np.ndarray:
+        return np.array([s.length for s in self.segments])
+
+    @property
+    def starts(self) -> np.ndarray:
+        """Arc length at the start of each segment."""
+        return np.concatenate([[0.0], np.cumsum(self.lengths)[:-1]])
+
+    @property
+    def length(self) -> float:
+        return float(self.lengths.sum())

@@ -4,8 +4,9 @@ The C++ core (weldcpp._core) does the per-sample work; this package adds the bun
 robots, welding rules, case files, studies and the command line.
 """
 
+from . import cases, robots
 from ._core import Robot
-from . import robots
+from .cases import load_case
 
-__all__ = ["Robot", "robots"]
+__all__ = ["Robot", "cases", "load_case", "robots"]
 __version__ = "0.1.0"

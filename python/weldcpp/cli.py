@@ -7,7 +7,7 @@ import sys
 
 import numpy as np
 
-from . import robots
+from . import cases, robots
 
 
 def _summary(name: str) -> str:
@@ -35,12 +35,38 @@ def cmd_robots(args: argparse.Namespace) -> int:
     return 0
 
 
+def _find_case(name: str):
+    """A bundled case by id (case1 ... case5), or a case file by path."""
+    for path in cases.bundled():
+        if path.name.split("_")[0] == name:
+            return cases.load_case(path)
+    return cases.load_case(name)
+
+
+def cmd_show(args: argparse.Namespace) -> int:
+    from .plot import draw_case  # matplotlib only when drawing
+
+    try:
+        case = _find_case(args.case)
+    except ValueError as e:
+        ids = ", ".join(p.name.split("_")[0] for p in cases.bundled())
+        print(f"weldcpp show: {e}\n(bundled cases: {ids})", file=sys.stderr)
+        return 2
+    out = args.out or f"{case.id}.png"
+    print(draw_case(case, out))
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="weldcpp", description="Welding-robot morphology and base placement.")
     sub = parser.add_subparsers(dest="command", required=True)
     p = sub.add_parser("robots", help="summary of the bundled robots")
     p.add_argument("robots", nargs="*", metavar="ROBOT", help=f"default: all ({', '.join(robots.names())})")
     p.set_defaults(func=cmd_robots)
+    p = sub.add_parser("show", help="draw a case: workpiece, seams, bases (PNG)")
+    p.add_argument("case", metavar="CASE", help="a bundled case id (case1 ... case5) or a case file")
+    p.add_argument("--out", metavar="FILE.png", help="output file (default: CASE_ID.png)")
+    p.set_defaults(func=cmd_show)
     return parser
 
 

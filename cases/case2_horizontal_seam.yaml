@@ -1,0 +1,57 @@
+# Application case 2 — horizontal seam, base on a wall (spec/cases.md, case 2).
+# World frame: z up; metres; angles in the unit their key names. Base placements are
+# (x, y, z, roll, pitch, yaw) with R = Rz(yaw) Ry(pitch) Rx(roll) (spec/robots.md).
+id: case2
+title: Horizontal seam, base on a wall
+
+scene:
+  # Wall W, the robot's mounting surface: x in [-0.02, 0], y in [-2, 2], z in [0, 2] (spec).
+  W:
+    kind: box
+    size_m: [0.02, 4.0, 2.0]
+    pose: {xyz_m: [-0.01, 0.0, 1.0]}
+  # Floor z = 0 (spec). Reconstruction: 3 m deep in front of the wall, as long as the wall,
+  # 0.02 m thick.
+  floor:
+    kind: box
+    size_m: [3.0, 4.0, 0.02]
+    pose: {xyz_m: [1.5, 0.0, -0.01]}
+  # Horizontal plate H, top face z = 0.40: x in [0, 0.40], y in [-1.5, 1.5], z in [0.39, 0.40]
+  # (spec). Its supports are not modelled (the spec has none).
+  H:
+    kind: box
+    size_m: [0.40, 3.0, 0.01]
+    pose: {xyz_m: [0.20, 0.0, 0.395]}
+
+bases:
+  # (0, 0, 0.8, 0, pi/2, 0): on the wall, 0.4 m above the seam, base z along +x (spec).
+  A: {xyz_m: [0.0, 0.0, 0.8], rpy_deg: [0, 90, 0], mounted_on: W}
+
+seams:
+  # The corner between W and the top of H: x = 0, z = 0.40, y from -1.5 to +1.5, travel +y.
+  # Surface 1 = H (normal +z), surface 2 = W (normal +x) (spec).
+  "1":
+    surfaces: [H, W]
+    segments:
+      - {kind: line, start_m: [0, -1.5, 0.40], end_m: [0, 1.5, 0.40], n1: [0, 0, 1], n2: [1, 0, 0]}
+
+# spec/welding.md defaults; ranges from the paper's "Welding Process" section.
+welding:
+  tilt_deg: {default: 45, min: 40, max: 50}
+  drag_deg: {default: 7, min: -10, max: 15}        # positive = push
+  # Reconstruction: 10..20 mm, the usual stick-out for a 1.2 mm wire (the paper gives 15).
+  stick_out_m: {default: 0.015, min: 0.010, max: 0.020}
+  speed_cm_min: {default: 90, min: 15, max: 90}    # 90 cm/min = 15 mm/s, the most critical
+  corner_transition_m: {default: 0.20, min: 0.01, max: 0.20}
+  contour_speed_factor: 1.15
+  max_step_m: 0.002
+  max_rotation_deg: 0.5
+
+criterion:
+  number: 2
+  name: max_weldable_length
+  description: >-
+    d = (y(t_n) - y(t_0)) / (2 L_arm) over the longest contiguous feasible part of the
+    seam (the length between singularity limits).
+
+picture: {elev_deg: 20, azim_deg: -20}

@@ -1,0 +1,75 @@
+# Application case 4 — pipe on plate (spec/cases.md, case 4).
+# World frame: z up; metres; angles in the unit their key names. Base placements are
+# (x, y, z, roll, pitch, yaw) with R = Rz(yaw) Ry(pitch) Rx(roll) (spec/robots.md).
+id: case4
+title: Pipe on plate
+
+scene:
+  # Vertical plate in the plane y = 0: y in [0, 0.02], x in [-0.6, 0.6], z in [-0.6, 0.8]
+  # (spec); base B's mounting surface.
+  plate:
+    kind: box
+    size_m: [1.2, 0.02, 1.4]
+    pose: {xyz_m: [0.0, 0.01, 0.1]}
+  # Tube of outer diameter 0.30 m, wall 0.008 m, along the y axis through (0, y, 0), from
+  # y = -0.8 to y = 0 (spec); base A's mounting surface. The mesh (cases/make_meshes.py)
+  # has its axis along its local z, centred: roll 90 deg turns it onto y.
+  tube:
+    kind: mesh
+    path: meshes/case4_tube.stl
+    scale: 1.0
+    pose: {xyz_m: [0.0, -0.4, 0.0], rpy_deg: [90, 0, 0]}
+  # Floor at z = -0.6 (spec). Reconstruction: 3 m x 3 m, 0.02 m thick, in front of the plate.
+  floor:
+    kind: box
+    size_m: [3.0, 3.0, 0.02]
+    pose: {xyz_m: [0.0, -1.5, -0.61]}
+
+bases:
+  # spec/cases.md (the paper's table of base positions).
+  A: {xyz_m: [0.0, -0.5, 0.15], rpy_deg: [0, 0, 90], mounted_on: tube}    # on top of the tube, facing the plate
+  B: {xyz_m: [0.0, 0.0, 0.5], rpy_deg: [0, 90, -90], mounted_on: plate}   # on the plate above the tube
+
+# The circle of radius 0.15 where the tube meets the plate (y = 0), in four quarters welded
+# uphill in the order 1.1, 1.2, 1.3, 1.4. Seen from A looking at the plate (+y), left is -x.
+# Surface 1 = the tube (radial normal, given at the start and turning with the arc),
+# surface 2 = the plate (normal -y) (spec). Sweeps are right-handed about the axis +y:
+# +90 deg takes the bottom (0, 0, -0.15) to the left (-0.15, 0, 0) and that to the top.
+seams:
+  "1.1":   # bottom to left
+    surfaces: [tube, plate]
+    segments:
+      - {kind: arc, center_m: [0, 0, 0], axis: [0, 1, 0], start_m: [0, 0, -0.15], sweep_deg: 90, n1: [0, 0, -1], n2: [0, -1, 0]}
+  "1.2":   # left to top
+    surfaces: [tube, plate]
+    segments:
+      - {kind: arc, center_m: [0, 0, 0], axis: [0, 1, 0], start_m: [-0.15, 0, 0], sweep_deg: 90, n1: [-1, 0, 0], n2: [0, -1, 0]}
+  "1.3":   # bottom to right (mirror of 1.1 through x = 0)
+    surfaces: [tube, plate]
+    segments:
+      - {kind: arc, center_m: [0, 0, 0], axis: [0, 1, 0], start_m: [0, 0, -0.15], sweep_deg: -90, n1: [0, 0, -1], n2: [0, -1, 0]}
+  "1.4":   # right to top (mirror of 1.2 through x = 0)
+    surfaces: [tube, plate]
+    segments:
+      - {kind: arc, center_m: [0, 0, 0], axis: [0, 1, 0], start_m: [0.15, 0, 0], sweep_deg: -90, n1: [1, 0, 0], n2: [0, -1, 0]}
+
+# spec/welding.md defaults; ranges from the paper's "Welding Process" section.
+welding:
+  tilt_deg: {default: 45, min: 40, max: 50}
+  drag_deg: {default: 7, min: -10, max: 15}        # positive = push
+  # Reconstruction: 10..20 mm, the usual stick-out for a 1.2 mm wire (the paper gives 15).
+  stick_out_m: {default: 0.015, min: 0.010, max: 0.020}
+  speed_cm_min: {default: 90, min: 15, max: 90}    # 90 cm/min = 15 mm/s, the most critical
+  corner_transition_m: {default: 0.20, min: 0.01, max: 0.20}
+  contour_speed_factor: 1.15
+  max_step_m: 0.002
+  max_rotation_deg: 0.5
+
+criterion:
+  number: 4
+  name: feasible_quarters
+  description: >-
+    Number of the four quarter seams feasible from one base, with the camera kept in line
+    and with a free spin.
+
+picture: {elev_deg: 20, azim_deg: -70}

@@ -1,0 +1,102 @@
+"""Pictures of a case (matplotlib 3D): the scene, the seams with travel arrows, the bases
+with their axes (x red, y green, z blue)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+import numpy as np
+
+# A Figure without pyplot draws to files on any machine and leaves the user's backend alone.
+from matplotlib.figure import Figure
+from mpl_toolkits.mplot3d.art3d import Line3DCollection, Poly3DCollection
+
+from .cases import Case, SceneObject
+
+_BOX_FACES = [(0, 1, 3, 2), (4, 5, 7, 6), (0, 1, 5, 4), (2, 3, 7, 6), (0, 2, 6, 4), (1, 3, 7, 5)]
+
+
+def _box_faces(size, pose) -> np.ndarray:
+    corners = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)]) * np.asarray(size) / 2
+    world = corners @ pose[:3, :3].T + pose[:3, 3]
+    return world[np.array(_BOX_FACES)]
+
+
+def _cylinder_faces(radius, length, pose, n=48) -> np.ndarray:
+    a = np.linspace(0, 2 * np.pi, n + 1)
+    ring = np.stack([radius * np.cos(a), radius * np.sin(a), np.zeros_like(a)], axis=1)
+    lo, hi = ring - [0, 0, length / 2], ring + [0, 0, length / 2]
+    quads = np.stack([lo[:-1], lo[1:], hi[1:], hi[:-1]], axis=1)
+    return quads @ pose[:3, :3].T + pose[:3, 3]
+
+
+def _mesh_faces(path: Path, scale, pose) -> np.ndarray:
+    import trimesh  # only pictures of mesh objects need it
+
+    mesh = trimesh.load(path, force="mesh")
+    tri = mesh.vertices[mesh.faces] * scale
+    return tri @ pose[:3, :3].T + pose[:3, 3]
+
+
+def _faces(o: SceneObject) -> np.ndarray:
+    if o.kind == "box":
+        return _box_faces(o.size, o.pose)
+    if o.kind == "cylinder":
+        return _cylinder_faces(o.radius, o.length, o.pose)
+    return _mesh_faces(o.path, o.scale, o.pose)
+
+
+def _clip_to(faces: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
+    """Faces clamped into the view box: a 3 m floor would otherwise swamp a 0.5 m rib."""
+    return np.clip(faces, lo, hi)
+
+
+def draw_case(case: Case, out: str | Path, dpi: int = 120) -> Path:
+    """Draw a case into a PNG file ``out``; returns its path."""
+    seam_pts = {n: case.path(n).poses[:, :3, 3] for n in case.seams}
+    key_pts = np.concatenate(list(seam_pts.values()) + [np.array([b.pose[:3, 3] for b in case.bases.values()])])
+    lo, hi = key_pts.min(axis=0) - 0.3, key_pts.max(axis=0) + 0.3
+    # Equal scales on the three axes, so that angles look like angles.
+    centre, half = (lo + hi) / 2, (hi - lo).max() / 2
+    lo, hi = centre - half, centre + half
+
+    fig = Figure(figsize=(8, 7))
+    ax = fig.add_subplot(projection="3d")
+    colours = matplotlib.colormaps["tab10"]
+    for i, o in enumerate(case.scene_objects.values()):
+        mounting = any(b.mounted_on == o.name for b in case.bases.values())
+        poly = Poly3DCollection(_clip_to(_faces(o), lo, hi), alpha=0.12 if mounting else 0.35,
+                                facecolor=colours(i % 10), edgecolor=(0, 0, 0, 0.15), linewidth=0.3)
+        ax.add_collection3d(poly)
+        ax.text(*np.clip(o.pose[:3, 3], lo, hi), o.name, fontsize=7, color="dimgray")
+
+    for name, pts in seam_pts.items():
+        ax.plot(*pts.T, color="red", linewidth=2.5)
+        # Travel arrows: a few along the seam, pointing the way it is welded.
+        idx = np.linspace(0, len(pts) - 2, 4).astype(int)[1:]
+        d = pts[idx + 1] - pts[idx]
+        d /= np.linalg.norm(d, axis=1, keepdims=True)
+        ax.quiver(*pts[idx].T, *d.T, length=0.06, color="darkred", linewidth=1.5, arrow_length_ratio=0.5)
+        ax.text(*pts[len(pts) // 2], f" {name}", color="darkred", fontsize=9)
+
+    for b in case.bases.values():
+        origin, R = b.pose[:3, 3], b.pose[:3, :3]
+        axes = [[origin, origin + 0.15 * R[:, k]] for k in range(3)]
+        ax.add_collection3d(Line3DCollection(axes, colors=["red", "green", "blue"], linewidths=2))
+        ax.scatter(*origin, color="blue", s=25)
+        ax.text(*(origin + 0.04 * (R[:, 0] + R[:, 2])), b.name, color="blue", fontsize=11, weight="bold")
+
+    ax.set_xlim(lo[0], hi[0])
+    ax.set_ylim(lo[1], hi[1])
+    ax.set_zlim(lo[2], hi[2])
+    ax.set_box_aspect((1, 1, 1))
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_zlabel("z [m]")
+    ax.view_init(elev=case.spec.picture.elev_deg, azim=case.spec.picture.azim_deg)
+    ax.set_title(f"{case.id}: {case.title}\nseams red (arrows: travel), bases blue (axes x, y, z: red, green, blue)",
+                 fontsize=10)
+    out = Path(out)
+    fig.savefig(out, dpi=dpi, bbox_inches="tight")
+    return out

@@ -63,11 +63,16 @@ def draw_case(case: Case, out: str | Path, dpi: int = 120) -> Path:
 
     fig = Figure(figsize=(8, 7))
     ax = fig.add_subplot(projection="3d")
+    # Draw in call order (scene, then seams, then bases): mplot3d's depth sort would bury
+    # the seams, which lie on the faces, under the plates.
+    ax.computed_zorder = False
     colours = matplotlib.colormaps["tab10"]
     for i, o in enumerate(case.scene_objects.values()):
         mounting = any(b.mounted_on == o.name for b in case.bases.values())
+        # Meshes have many facets: their edges would paint them black.
+        edges = (0, 0, 0, 0.15) if o.kind == "box" else "none"
         poly = Poly3DCollection(_clip_to(_faces(o), lo, hi), alpha=0.12 if mounting else 0.35,
-                                facecolor=colours(i % 10), edgecolor=(0, 0, 0, 0.15), linewidth=0.3)
+                                facecolor=colours(i % 10), edgecolor=edges, linewidth=0.3)
         ax.add_collection3d(poly)
         ax.text(*np.clip(o.pose[:3, 3], lo, hi), o.name, fontsize=7, color="dimgray")
 
@@ -78,7 +83,8 @@ def draw_case(case: Case, out: str | Path, dpi: int = 120) -> Path:
         d = pts[idx + 1] - pts[idx]
         d /= np.linalg.norm(d, axis=1, keepdims=True)
         ax.quiver(*pts[idx].T, *d.T, length=0.06, color="darkred", linewidth=1.5, arrow_length_ratio=0.5)
-        ax.text(*pts[len(pts) // 2], f" {name}", color="darkred", fontsize=9)
+        # Label at the seam's start; a chain that starts like another seam gets its label later.
+        ax.text(*pts[min(len(pts) - 1, len(pts) // 8)], f" {name}", color="darkred", fontsize=9)
 
     for b in case.bases.values():
         origin, R = b.pose[:3, 3], b.pose[:3, :3]

@@ -24,8 +24,10 @@ scene:
     size_m: [0.01, 0.5, 0.25]
     pose: {xyz_m: [0.0, -0.25, 0.125]}
   # Pedestal 0.25 x 0.25 x 0.30 under base A (spec), standing on the floor, top at z = 0.3.
+  # A fixture, not welded: the nozzle may not touch it.
   pedestal:
     kind: box
+    workpiece: false
     size_m: [0.25, 0.25, 0.30]
     pose: {xyz_m: [0.0, -1.0, 0.15]}
 

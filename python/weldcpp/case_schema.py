@@ -43,13 +43,20 @@ class PoseSpec(_Strict):
         return tuple(math.radians(a) for a in (self.rpy_deg or (0.0, 0.0, 0.0)))
 
 
-class BoxSpec(_Strict):
+class _ObjectSpec(_Strict):
+    """Common to scene objects: ``workpiece`` false marks a fixture or obstacle, which
+    the nozzle may not touch (spec/robots.md: only the workpiece is exempt)."""
+
+    workpiece: bool = True
+
+
+class BoxSpec(_ObjectSpec):
     kind: Literal["box"]
     size_m: tuple[PositiveFloat, PositiveFloat, PositiveFloat]
     pose: PoseSpec = PoseSpec()
 
 
-class CylinderSpec(_Strict):
+class CylinderSpec(_ObjectSpec):
     """A solid cylinder along its local z, centred on its pose."""
 
     kind: Literal["cylinder"]
@@ -58,7 +65,7 @@ class CylinderSpec(_Strict):
     pose: PoseSpec = PoseSpec()
 
 
-class MeshSpec(_Strict):
+class MeshSpec(_ObjectSpec):
     """A mesh file (any format assimp reads), relative to the case file."""
 
     kind: Literal["mesh"]

@@ -58,7 +58,8 @@ class Base:
 @dataclass(frozen=True)
 class SceneObject:
     """One object of a case's scene: ``kind`` "box" (``size``), "cylinder" (``radius``,
-    ``length``, along local z, centred) or "mesh" (``path``, ``scale``); ``pose`` 4x4 world."""
+    ``length``, along local z, centred) or "mesh" (``path``, ``scale``); ``pose`` 4x4 world;
+    ``workpiece`` false for a fixture the nozzle may not touch."""
 
     name: str
     kind: str
@@ -68,6 +69,7 @@ class SceneObject:
     length: float | None = None
     path: Path | None = None
     scale: float = 1.0
+    workpiece: bool = True
 
 
 def _loc(loc) -> str:
@@ -75,6 +77,8 @@ def _loc(loc) -> str:
     for part in loc:
         if isinstance(part, int):
             out += f"[{part}]"
+        elif part == "[key]":
+            out += " (the name)"
         elif part in ("line", "arc", "box", "cylinder", "mesh"):
             continue  # the tag pydantic adds for a discriminated union: not a key of the file
         else:
@@ -87,16 +91,18 @@ def _format(file: Path, err: ValidationError) -> str:
     for e in err.errors():
         msg = e["msg"].removeprefix("Value error, ")
         where = _loc(e["loc"])
-        if e["type"] == "extra_forbidden":
+        if not e["loc"]:  # a check across fields: its message names them
+            lines.append(f"  {msg}")
+        elif e["type"] == "extra_forbidden":
             lines.append(f"  {where}: unknown key")
         elif e["type"] == "missing":
             lines.append(f"  {where}: missing field")
         else:
             got = repr(e.get("input"))
             lines.append(f"  {where}: {msg} (got {got[:77] + '...' if len(got) > 80 else got})")
-    if any(isinstance(p, (int, float)) and not isinstance(p, bool) and "seams" == e["loc"][0]
-           for e in err.errors() for p in e["loc"][1:2]):
-        lines.append("  (seam names are strings: quote them, e.g. \"1.1\":)")
+    if any(e["loc"][-1:] == ("[key]",) for e in err.errors()):
+        # YAML reads an unquoted 1.1 as a number.
+        lines.append("  (names of seams, bases and objects are strings: quote them, e.g. \"1.1\":)")
     return "\n".join(lines)
 
 
@@ -119,14 +125,14 @@ class Case:
     def _object(self, name: str, o) -> SceneObject:
         pose = _pose(o.pose)
         if isinstance(o, BoxSpec):
-            return SceneObject(name, "box", pose, size=tuple(o.size_m))
+            return SceneObject(name, "box", pose, size=tuple(o.size_m), workpiece=o.workpiece)
         if isinstance(o, CylinderSpec):
-            return SceneObject(name, "cylinder", pose, radius=o.radius_m, length=o.length_m)
+            return SceneObject(name, "cylinder", pose, radius=o.radius_m, length=o.length_m, workpiece=o.workpiece)
         assert isinstance(o, MeshSpec)
         path = (self.file.parent / o.path).resolve()
         if not path.is_file():
             raise CaseError(f"{self.file}: scene.{name}.path: mesh file {o.path!r} does not exist ({path})")
-        return SceneObject(name, "mesh", pose, path=path, scale=o.scale)
+        return SceneObject(name, "mesh", pose, path=path, scale=o.scale, workpiece=o.workpiece)
 
     def __repr__(self) -> str:
         return f"<Case {self.id}: {self.title}; bases {', '.join(self.bases)}; seams {', '.join(self.seams)}>"
@@ -172,12 +178,14 @@ class Case:
             raise RuntimeError("this build of weldcpp has no collision scene (weldcpp.Scene)")
         scene = _core.Scene()
         for o in self.scene_objects.values():
+            # The workpiece flag is passed only when it is not the Scene's default (True).
+            kw = {} if o.workpiece else {"workpiece": False}
             if o.kind == "box":
-                scene.add_box(o.name, np.array(o.size), o.pose)
+                scene.add_box(o.name, np.array(o.size), o.pose, **kw)
             elif o.kind == "cylinder":
-                scene.add_cylinder(o.name, o.radius, o.length, o.pose)
+                scene.add_cylinder(o.name, o.radius, o.length, o.pose, **kw)
             else:
-                scene.add_mesh(o.name, str(o.path), pose=o.pose, scale=o.scale)
+                scene.add_mesh(o.name, str(o.path), pose=o.pose, scale=o.scale, **kw)
         return scene
 
 

@@ -28,6 +28,14 @@ def measure(path, t, n1, e1):
     return tilt, drag, stick, along
 
 
+def check_measured(path, t, n1, e1, tilt_deg, drag_deg, stick_out):
+    tilt, drag, stick, along = measure(path, t, n1, e1)
+    assert np.abs(tilt - math.radians(tilt_deg)).max() < TOL
+    assert np.abs(drag - math.radians(drag_deg)).max() < TOL
+    assert np.abs(stick - stick_out).max() < TOL and np.abs(along - 1).max() < TOL
+    check_frames(path.poses[:, :3, :3])
+
+
 def check_frames(R):
     eye = np.einsum("nji,njk->nik", R, R)
     assert np.abs(eye - np.eye(3)).max() < 1e-12
@@ -51,11 +59,7 @@ def test_line_angles_measured_back(tilt_deg, drag_deg, n2, e1):
     path = sample_path(seam, p)
     n = len(path)
     t, n1, e1 = np.tile([0, 1, 0], (n, 1)), np.tile([0, 0, 1], (n, 1)), np.tile(e1, (n, 1))
-    tilt, drag, stick, along = measure(path, t, n1, e1)
-    assert np.abs(tilt - math.radians(tilt_deg)).max() < TOL
-    assert np.abs(drag - math.radians(drag_deg)).max() < TOL
-    assert np.abs(stick - 0.017).max() < TOL and np.abs(along - 1).max() < TOL
-    check_frames(path.poses[:, :3, :3])
+    check_measured(path, t, n1, e1, tilt_deg, drag_deg, 0.017)
 
 
 def test_bisector_at_45_on_square_plates():
@@ -85,11 +89,7 @@ def test_arc_angles_measured_back(sweep_deg, tilt_deg, drag_deg):
     # positive sweep; the other way for a negative one.
     t = math.copysign(1, sweep_deg) * np.stack([radial[:, 2], np.zeros(len(pts)), -radial[:, 0]], axis=1)
     e1 = np.tile([0, -1, 0], (len(pts), 1))  # in the tube, away from the plate
-    tilt, drag, stick, along = measure(path, t, radial, e1)
-    assert np.abs(tilt - math.radians(tilt_deg)).max() < TOL
-    assert np.abs(drag - math.radians(drag_deg)).max() < TOL
-    assert np.abs(stick - 0.015).max() < TOL and np.abs(along - 1).max() < TOL
-    check_frames(path.poses[:, :3, :3])
+    check_measured(path, t, radial, e1, tilt_deg, drag_deg, 0.015)
 
 
 def test_arc_on_circle_and_normals_rotate():

@@ -83,10 +83,10 @@ class BaseSpec(PoseSpec):
     mounted_on: str
 
 
-class LineSpec(_Strict):
-    kind: Literal["line"]
-    start_m: Vec3
-    end_m: Vec3
+class _SegmentSpec(_Strict):
+    """Common to segments: the two surface normals, and whether it is a contour (the turn
+    around the end of a plate, welded faster). The geometry is checked by building it."""
+
     n1: Vec3
     n2: Vec3
     contour: bool = False
@@ -96,11 +96,17 @@ class LineSpec(_Strict):
         self.build()
         return self
 
+
+class LineSpec(_SegmentSpec):
+    kind: Literal["line"]
+    start_m: Vec3
+    end_m: Vec3
+
     def build(self) -> Line:
         return Line(self.start_m, self.end_m, self.n1, self.n2, self.contour)
 
 
-class ArcSpec(_Strict):
+class ArcSpec(_SegmentSpec):
     """A circular arc; ``n1``, ``n2`` are the normals at its start and turn with it."""
 
     kind: Literal["arc"]
@@ -108,14 +114,6 @@ class ArcSpec(_Strict):
     axis: Vec3
     start_m: Vec3
     sweep_deg: float
-    n1: Vec3
-    n2: Vec3
-    contour: bool = False
-
-    @model_validator(mode="after")
-    def _geometry(self):
-        self.build()
-        return self
 
     def build(self) -> Arc:
         return Arc(self.center_m, self.axis, self.start_m, math.radians(self.sweep_deg), self.n1, self.n2,

@@ -35,6 +35,13 @@ def _unit(v, what: str) -> np.ndarray:
     return v / n
 
 
+def _point(p, what: str) -> np.ndarray:
+    p = np.asarray(p, dtype=float)
+    if p.shape != (3,) or not np.all(np.isfinite(p)):
+        raise SeamError(f"{what}: expected 3 finite numbers, got {p.tolist()}")
+    return p
+
+
 def _check_normals(t: np.ndarray, n1: np.ndarray, n2: np.ndarray) -> None:
     """The two surfaces must be distinct and both contain the travel direction."""
     if np.linalg.norm(np.cross(n1, n2)) < _PERP_TOL:
@@ -60,10 +67,7 @@ class Line:
     contour: bool = False
 
     def __post_init__(self):
-        start, end = (np.asarray(p, dtype=float) for p in (self.start, self.end))
-        for name, p in (("start", start), ("end", end)):
-            if p.shape != (3,) or not np.all(np.isfinite(p)):
-                raise SeamError(f"line {name}: expected 3 finite numbers, got {p.tolist()}")
+        start, end = _point(self.start, "line start"), _point(self.end, "line end")
         t = _unit(end - start, "line from start to end")
         n1, n2 = _unit(self.n1, "n1"), _unit(self.n2, "n2")
         _check_normals(t, n1, n2)
@@ -103,10 +107,7 @@ class Arc:
     contour: bool = False
 
     def __post_init__(self):
-        center, start = (np.asarray(p, dtype=float) for p in (self.center, self.start))
-        for name, p in (("center", center), ("start", start)):
-            if p.shape != (3,) or not np.all(np.isfinite(p)):
-                raise SeamError(f"arc {name}: expected 3 finite numbers, got {p.tolist()}")
+        center, start = _point(self.center, "arc center"), _point(self.start, "arc start")
         axis = _unit(self.axis, "arc axis")
         radial = start - center
         if abs(float(radial @ axis)) > _PERP_TOL:

@@ -2,6 +2,7 @@
 (spot checks written here from the spec's numbers), their meshes load, and every base
 sits on its mounting surface with its z axis out of it."""
 
+import importlib.util
 import math
 
 import numpy as np
@@ -131,6 +132,18 @@ def test_hea300_mesh():
     section = mesh.section(plane_origin=[0, 0, 0.145], plane_normal=[0, 0, 1])
     xs = section.vertices[:, 0]
     assert abs(xs.min() + 0.00425) < F32 and abs(xs.max() - 0.00425) < F32
+
+
+def test_committed_meshes_are_the_scripts():
+    # cases/make_meshes.py is the source of the committed STL files: it makes them again.
+    script = FILES["case4"].parent / "make_meshes.py"
+    spec = importlib.util.spec_from_file_location("make_meshes", script)
+    make = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(make)
+    for name, build in make.MESHES.items():
+        fresh, committed = build(), trimesh.load(script.parent / "meshes" / name, force="mesh")
+        assert len(fresh.faces) == len(committed.faces)
+        assert np.abs(fresh.triangles - committed.triangles).max() < F32
 
 
 def test_bases_sit_on_their_mounting_surface(case):

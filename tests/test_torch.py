@@ -84,6 +84,7 @@ def test_arc_angles_measured_back(sweep_deg, tilt_deg, drag_deg):
     arc = Arc((0, 0, 0), (0, 1, 0), (0, 0, -0.15), math.radians(sweep_deg), (0, 0, -1), (0, -1, 0))
     path = sample_path(Seam("q", (arc,)), WeldParams(tilt_deg=tilt_deg, drag_deg=drag_deg))
     pts = path.poses[:, :3, 3]
+    assert np.abs(np.linalg.norm(pts, axis=1) - 0.15).max() < 1e-12 and np.abs(pts[:, 1]).max() < 1e-12
     radial = pts / 0.15
     # Travel: the radial direction turned by +90 deg about +y (x' = z, z' = -x) for a
     # positive sweep; the other way for a negative one.

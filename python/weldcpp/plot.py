@@ -82,13 +82,13 @@ def draw_case(case: Case, out: str | Path, dpi: int = 120) -> Path:
         idx = np.linspace(0, len(pts) - 2, 4).astype(int)[1:]
         d = pts[idx + 1] - pts[idx]
         d /= np.linalg.norm(d, axis=1, keepdims=True)
-        ax.quiver(*pts[idx].T, *d.T, length=0.06, color="darkred", linewidth=1.5, arrow_length_ratio=0.5)
+        ax.quiver(*pts[idx].T, *d.T, length=0.08 * half, color="black", linewidth=1.5, arrow_length_ratio=0.6)
         # Label at the seam's start; a chain that starts like another seam gets its label later.
         ax.text(*pts[min(len(pts) - 1, len(pts) // 8)], f" {name}", color="darkred", fontsize=9)
 
     for b in case.bases.values():
         origin, R = b.pose[:3, 3], b.pose[:3, :3]
-        axes = [[origin, origin + 0.15 * R[:, k]] for k in range(3)]
+        axes = [[origin, origin + 0.15 * half * R[:, k]] for k in range(3)]
         ax.add_collection3d(Line3DCollection(axes, colors=["red", "green", "blue"], linewidths=2))
         ax.scatter(*origin, color="blue", s=25)
         ax.text(*(origin + 0.04 * (R[:, 0] + R[:, 2])), b.name, color="blue", fontsize=11, weight="bold")

@@ -16,6 +16,7 @@ from .torch import CAMERAS, poses, torch_frames
 # Two rule frames closer than this (radians) meet without a corner.
 _CORNER_TOL = 1e-9
 _SAFE = 1.0 + 1e-9
+_SAME_S = 1e-12  # metres
 
 
 @dataclass(frozen=True)
@@ -130,6 +131,9 @@ def sample_path(seam: Seam, params: WeldParams = WeldParams(), camera: str = "fr
     for w0, w1, key_s, _ in windows:
         breaks |= {w0, w1, *key_s.tolist()}
     breaks = np.array(sorted(breaks))
+    # Break points that rounding makes a hair apart (a window edge on a joint) are one.
+    breaks = breaks[np.concatenate([[True], np.diff(breaks) > _SAME_S])]
+    breaks[-1] = total
     s_list = []
     for u0, u1 in zip(breaks[:-1], breaks[1:]):
         mid = (u0 + u1) / 2

@@ -160,3 +160,15 @@ def test_cli_show_draws_a_png(tmp_path, capsys):
     assert main(["show", "case3", "--out", str(out)]) == 0
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and out.stat().st_size > 20_000
     assert str(out) in capsys.readouterr().out
+
+
+def test_two_angle_units(tmp_path, good):
+    good["bases"]["A"]["rpy_rad"] = [0, 0, 1.5707963267948966]
+    assert "bases.A: give rpy_deg or rpy_rad, not both" in error(tmp_path, good)
+
+
+def test_radians_are_read_as_radians(tmp_path, good):
+    del good["bases"]["A"]["rpy_deg"]
+    good["bases"]["A"]["rpy_rad"] = [0, 0, 1.5707963267948966]
+    case = weldcpp.load_case(write(tmp_path, good))
+    assert abs(case.bases["A"].pose[1, 0] - 1) < 1e-15  # yaw pi/2 turns x onto y

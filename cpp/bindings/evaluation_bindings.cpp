@@ -1,0 +1,165 @@
+// Python binding of the feasibility engine: one call per (robot, scene, base, path).
+#include <pybind11/stl.h>
+
+#include <optional>
+
+#include "arrays.hpp"
+#include "robot_handle.hpp"
+#include "scene_handle.hpp"
+#include "weldcpp/evaluation.hpp"
+
+namespace weldcpp::bindings {
+
+namespace {
+
+std::vector<Pose> poses_of(const Array& a) {
+  if (a.ndim() != 3 || a.shape(1) != 4 || a.shape(2) != 4)
+    throw py::value_error("poses: expected shape (N, 4, 4), got " + shape_of(a));
+  std::vector<Pose> out(size_t(a.shape(0)));
+  for (py::ssize_t i = 0; i < a.shape(0); ++i) {
+    Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>> M(a.data() + 16 * i);
+    if (!M.allFinite()) throw py::value_error("poses: expected finite values, got NaN or inf in pose " + std::to_string(i));
+    out[size_t(i)] = Pose::Identity();
+    out[size_t(i)].linear() = M.topLeftCorner<3, 3>();
+    out[size_t(i)].translation() = M.topRightCorner<3, 1>();
+  }
+  return out;
+}
+
+py::array_t<double> rows_of(const std::vector<Vector6d>& v) {
+  py::array_t<double> out({py::ssize_t(v.size()), py::ssize_t(kDof)});
+  for (size_t i = 0; i < v.size(); ++i)
+    for (int j = 0; j < kDof; ++j) out.mutable_at(py::ssize_t(i), j) = v[i][j];
+  return out;
+}
+
+py::dict to_dict(const PostureTrack& t, const Scene* scene, const Robot& robot) {
+  const py::ssize_t n = py::ssize_t(t.verdicts.size());
+  py::array_t<std::uint8_t> rules(n);
+  py::array_t<std::int8_t> speed_joint(n), torque_joint(n), family(n);
+  py::array_t<double> pair_distance(n);
+  py::list pair_a, pair_b;
+  for (py::ssize_t i = 0; i < n; ++i) {
+    const SampleVerdict& v = t.verdicts[size_t(i)];
+    rules.mutable_at(i) = v.rules;
+    speed_joint.mutable_at(i) = v.speed_joint;
+    torque_joint.mutable_at(i) = v.torque_joint;
+    family.mutable_at(i) = v.family;
+    pair_distance.mutable_at(i) = v.pair.link >= 0 ? v.pair.distance : std::nan("");
+    if (v.pair.link >= 0 && scene) {
+      auto [a, b] = pair_names(*scene, robot, v.pair);
+      pair_a.append(a);
+      pair_b.append(b);
+    } else {
+      pair_a.append(py::none());
+      pair_b.append(py::none());
+    }
+  }
+  py::dict d;
+  d["label"] = posture_name(t.start_label);
+  d["q"] = rows_of(t.q);
+  d["qd"] = rows_of(t.qd);
+  d["tau"] = rows_of(t.tau);
+  d["spin"] = t.spin.empty() ? py::object(py::none()) : py::object(py::array_t<double>(py::ssize_t(t.spin.size()), t.spin.data()));
+  d["rules"] = rules;
+  d["speed_joint"] = speed_joint;
+  d["torque_joint"] = torque_joint;
+  d["family"] = family;
+  d["pair_a"] = pair_a;
+  d["pair_b"] = pair_b;
+  d["pair_distance"] = pair_distance;
+  d["feasible_fraction"] = t.feasible_fraction;
+  d["interval"] = t.interval_begin < 0 ? py::object(py::none()) : py::object(py::make_tuple(t.interval_begin, t.interval_end));
+  d["qd_mean_pct"] = t.qd_mean_pct;
+  d["tau_mean_pct"] = t.tau_mean_pct;
+  d["qd_max_pct"] = t.qd_max_pct;
+  d["qd_max_joint"] = t.qd_max_joint;
+  d["tau_max_pct"] = t.tau_max_pct;
+  d["tau_max_joint"] = t.tau_max_joint;
+  return d;
+}
+
+}  // namespace
+
+void bind_evaluation(py::module_& m) {
+  py::dict rules;
+  rules["reach"] = int(kRuleReach);
+  rules["collision"] = int(kRuleCollision);
+  rules["singularity"] = int(kRuleSingular);
+  rules["speed"] = int(kRuleSpeed);
+  rules["torque"] = int(kRuleTorque);
+  m.attr("RULES") = rules;
+
+  m.def(
+      "evaluate_path",
+      [](RobotHandle& robot, const Array& poses, const Array& times, const Array& base_pose, SceneHandle* scene,
+         const std::optional<std::string>& mount, double margin, double singularity_margin_deg, bool free_spin,
+         double spin_step_deg, bool all_rules, double jump_tol_deg) {
+        const std::vector<Pose> path = poses_of(poses);
+        if (times.ndim() != 1) throw py::value_error("times: expected shape (N,), got " + shape_of(times));
+        const std::vector<double> t(times.data(), times.data() + times.shape(0));
+        const Pose base = to_pose(base_pose, "base_pose");
+        if (!(margin >= 0)) throw py::value_error("margin: expected a distance >= 0 in metres");
+        EvaluationRequest request;
+        request.collision.margin = margin;
+        request.collision.mount = mount.value_or("");
+        request.singularity_margin_deg = singularity_margin_deg;
+        request.spin_step_deg = spin_step_deg;
+        request.all_rules = all_rules;
+        request.jump_tol_rad = jump_tol_deg * M_PI / 180.0;
+        request.check_collisions = scene != nullptr;
+        if (scene && !request.collision.mount.empty() && scene->scene.object_index(request.collision.mount) < 0)
+          throw py::value_error("mount: no scene object named '" + request.collision.mount + "'");
+        const IkSolver& ik = robot.ik();
+        const RobotCollisionModel* model = scene ? &scene->model_for(robot.model) : nullptr;
+        const EvaluationContext ctx{*robot.model, ik, scene ? &scene->scene : nullptr, model};
+        std::vector<PostureTrack> tracks;
+        {
+          py::gil_scoped_release release;
+          tracks = free_spin ? evaluate_path_free_spin(ctx, path, t, base, request)
+                             : evaluate_path(ctx, path, t, base, request);
+        }
+        py::list out;
+        for (const auto& tr : tracks) out.append(to_dict(tr, ctx.scene, *robot.model));
+        return out;
+      },
+      py::arg("robot"), py::arg("poses"), py::arg("times"), py::arg("base_pose"), py::arg("scene") = py::none(),
+      py::kw_only(), py::arg("mount") = py::none(), py::arg("margin") = 0.01, py::arg("singularity_margin_deg") = 6.0,
+      py::arg("free_spin") = false, py::arg("spin_step_deg") = 10.0, py::arg("all_rules") = true,
+      py::arg("jump_tol_deg") = 10.0, R"doc(
+Track every IK posture of the first pose along a sampled path and check each sample
+(spec/welding.md: reach, collision, singularity, joint speed, static torque).
+
+Parameters
+----------
+robot : Robot
+poses : array_like, shape (N, 4, 4)
+    World poses of the robot's tool frame along the path.
+times : array_like, shape (N,)
+    Strictly increasing times in seconds.
+base_pose : array_like, shape (4, 4)
+    The base placement in the world.
+scene : Scene, optional
+    The collision scene; without it collisions are not checked.
+mount : str, optional
+    The scene object the base is mounted on (allowed to touch the base).
+margin, singularity_margin_deg : float
+    spec/robots.md: 0.01 m and 6 degrees.
+free_spin : bool
+    Choose the spin about the wire per sample (camera not kept), every spin_step_deg.
+all_rules : bool
+    Check every rule at every sample (else skip collision where a cheaper rule failed).
+jump_tol_deg : float
+    A tracked joint moving more than this between two samples is a branch change.
+
+Returns
+-------
+list of dict
+    One per starting posture: label, q, qd, tau (N, 6), spin (N,) or None, rules (N,)
+    bit flags (RULES), speed_joint, torque_joint, family (N,), pair_a, pair_b,
+    pair_distance, feasible_fraction, interval (first, last) or None, and the figures
+    qd_mean_pct, tau_mean_pct, qd_max_pct, qd_max_joint, tau_max_pct, tau_max_joint.
+)doc");
+}
+
+}  // namespace weldcpp::bindings

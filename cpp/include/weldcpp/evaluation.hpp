@@ -1,0 +1,97 @@
+#pragma once
+// The feasibility engine (spec/welding.md "Feasibility of one posture along one seam"):
+// every IK posture at the first sample, tracked by continuity along a sampled torch path,
+// with a verdict at every sample: reach (no jump), collision (margin), singularity
+// (margin), joint speed and static torque limits. One call per (robot, scene, base,
+// path); no per-sample call crosses into Python.
+#include <cstdint>
+#include <vector>
+
+#include "weldcpp/collision.hpp"
+#include "weldcpp/ik.hpp"
+
+namespace weldcpp {
+
+// spec/welding.md rules 1-5, as bits of SampleVerdict::rules.
+enum Rule : std::uint8_t {
+  kRuleReach = 1,      // no IK solution, or the tracked solution jumped (branch change)
+  kRuleCollision = 2,  // a pair of bodies within the margin
+  kRuleSingular = 4,   // within the singularity margin
+  kRuleSpeed = 8,      // a joint speed at or above its limit
+  kRuleTorque = 16,    // a static torque at or above its limit
+};
+
+enum SingularFamily : std::int8_t { kShoulder = 0, kElbow = 1, kWrist = 2 };
+
+// Why a sample failed: the rules, and for each the joint, family or pair concerned (the
+// worst joint for speed and torque).
+struct SampleVerdict {
+  std::uint8_t rules = 0;
+  std::int8_t speed_joint = -1, torque_joint = -1, family = -1;
+  CollisionPair pair;  // link -1 when no collision
+  bool feasible() const { return rules == 0; }
+};
+
+struct EvaluationRequest {
+  CheckRequest collision;                // margin 0.01 m, the base's mount (spec/robots.md)
+  double singularity_margin_deg = 6.0;   // spec/robots.md
+  // A tracked solution that moves more than this between two samples has changed branch
+  // (or met a singularity). Sampling keeps real motion far below it: at 2 mm and 15 mm/s
+  // per sample, the 5 rpm limit allows 4 degrees.
+  double jump_tol_rad = 10.0 * M_PI / 180.0;
+  // When false, a sample that already fails a cheaper rule skips the collision query (its
+  // verdict then lists the rules found so far). True gives every rule that fails.
+  bool all_rules = true;
+  bool check_collisions = true;
+  // Free torch spin (camera not kept): candidate spins about tool z at most this far apart,
+  // and the largest spin change between two samples (spec/welding.md, issue 6).
+  double spin_step_deg = 10.0;
+};
+
+// One posture followed along the path.
+struct PostureTrack {
+  PostureLabel start_label = 0;        // its IK label at the first sample
+  std::vector<Vector6d> q;             // tracked joint angles, unwrapped (NaN where lost)
+  std::vector<Vector6d> qd;            // joint speeds, rad/s (central differences)
+  std::vector<Vector6d> tau;           // static holding torques, N·m
+  std::vector<double> spin;            // free spin: the turn about tool z applied to each given pose (rad)
+  std::vector<SampleVerdict> verdicts;
+  // Summary (spec/welding.md "Figures"), over the longest contiguous feasible interval
+  // [interval_begin, interval_end] (sample indices; begin = -1 when no sample is feasible;
+  // then over every tracked sample). Percentages of the limits.
+  double feasible_fraction = 0;
+  int interval_begin = -1, interval_end = -1;
+  double qd_mean_pct = 0, tau_mean_pct = 0, qd_max_pct = 0, tau_max_pct = 0;
+  int qd_max_joint = -1, tau_max_joint = -1;
+  bool feasible() const { return feasible_fraction == 1.0; }
+};
+
+// The environment of an evaluation; scene and model may be null (no collision check).
+struct EvaluationContext {
+  const Robot& robot;
+  const IkSolver& ik;
+  const Scene* scene = nullptr;
+  const RobotCollisionModel* collision_model = nullptr;
+};
+
+// Evaluates every posture along the path: `poses` are world poses of the robot's tool
+// frame, `times` their times (s, increasing), the base placed at `base`. Throws
+// std::invalid_argument for mismatched sizes or non-increasing times.
+std::vector<PostureTrack> evaluate_path(const EvaluationContext& ctx, const std::vector<Pose>& poses,
+                                        const std::vector<double>& times, const Pose& base,
+                                        const EvaluationRequest& request);
+
+// Free spin: the spin about tool z is chosen per sample (candidates every
+// request.spin_step_deg, changing by at most one step between samples) by dynamic
+// programming over (sample, spin, tracked solution): per starting posture, the sequence
+// whose samples are all feasible (rules 1-5, speed included) with the smallest total joint
+// motion; when none is, the one that stays feasible longest from the start.
+std::vector<PostureTrack> evaluate_path_free_spin(const EvaluationContext& ctx, const std::vector<Pose>& poses,
+                                                  const std::vector<double>& times, const Pose& base,
+                                                  const EvaluationRequest& request);
+
+// Fills a track's speeds, per-sample speed verdicts and summary from its q, tau and
+// verdicts (shared by both evaluations).
+void finish_track(const Robot& robot, const std::vector<double>& times, PostureTrack& track);
+
+}  // namespace weldcpp

@@ -1,0 +1,151 @@
+// Feasibility engine, fixed torch spin: every posture at the first sample, tracked by the
+// nearest IK solution (continuity, not labels: three-parallel-axes arms can be cuspidal,
+// spec/robots.md), checked at every sample.
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "evaluation_sample.hpp"
+
+namespace weldcpp {
+
+using namespace evaluation_detail;
+
+namespace evaluation_detail {
+
+std::vector<Pose> in_base_frame(const std::vector<Pose>& poses, const Pose& base) {
+  const Pose inv = base.inverse();
+  std::vector<Pose> out(poses.size());
+  for (size_t i = 0; i < poses.size(); ++i) out[i] = inv * poses[i];
+  return out;
+}
+
+void check_path(const std::vector<Pose>& poses, const std::vector<double>& times) {
+  if (poses.empty()) throw std::invalid_argument("poses: the path has no sample");
+  if (times.size() != poses.size())
+    throw std::invalid_argument("times: expected " + std::to_string(poses.size()) + " values (one per pose), got " +
+                                std::to_string(times.size()));
+  for (size_t i = 1; i < times.size(); ++i)
+    if (!(times[i] > times[i - 1]))
+      throw std::invalid_argument("times: expected strictly increasing values, but times[" + std::to_string(i) +
+                                  "] = " + std::to_string(times[i]) + " <= times[" + std::to_string(i - 1) + "]");
+}
+
+}  // namespace evaluation_detail
+
+void finish_track(const Robot& robot, const std::vector<double>& t, PostureTrack& track) {
+  const size_t n = track.q.size();
+  const Vector6d nan = Vector6d::Constant(std::numeric_limits<double>::quiet_NaN());
+  auto ok = [&](size_t i) { return track.q[i].allFinite(); };
+  track.qd.assign(n, nan);
+  // spec/welding.md: joint speeds are finite differences of joint positions over time;
+  // central where both neighbours are tracked, one-sided otherwise.
+  for (size_t i = 0; i < n; ++i) {
+    if (!ok(i)) continue;
+    const bool prev = i > 0 && ok(i - 1), next = i + 1 < n && ok(i + 1);
+    if (prev && next)
+      track.qd[i] = (track.q[i + 1] - track.q[i - 1]) / (t[i + 1] - t[i - 1]);
+    else if (next)
+      track.qd[i] = (track.q[i + 1] - track.q[i]) / (t[i + 1] - t[i]);
+    else if (prev)
+      track.qd[i] = (track.q[i] - track.q[i - 1]) / (t[i] - t[i - 1]);
+    else
+      track.qd[i] = Vector6d::Zero();  // a single tracked sample does not move
+  }
+  for (size_t i = 0; i < n; ++i) {
+    if (!ok(i)) continue;
+    int worst;
+    const double r = track.qd[i].cwiseAbs().cwiseQuotient(robot.speed_limits()).maxCoeff(&worst);
+    if (r >= 1.0) {
+      track.verdicts[i].rules |= kRuleSpeed;
+      track.verdicts[i].speed_joint = std::int8_t(worst);
+    }
+  }
+  // The longest contiguous feasible interval.
+  int feasible = 0, run_start = -1;
+  track.interval_begin = track.interval_end = -1;
+  for (size_t i = 0; i < n; ++i) {
+    if (track.verdicts[i].feasible()) {
+      ++feasible;
+      if (run_start < 0) run_start = int(i);
+      if (track.interval_begin < 0 || int(i) - run_start > track.interval_end - track.interval_begin) {
+        track.interval_begin = run_start;
+        track.interval_end = int(i);
+      }
+    } else {
+      run_start = -1;
+    }
+  }
+  track.feasible_fraction = double(feasible) / double(n);
+  // Figures over the interval (or every tracked sample when nothing is feasible).
+  size_t b = 0, e = n - 1;
+  if (track.interval_begin >= 0) {
+    b = size_t(track.interval_begin);
+    e = size_t(track.interval_end);
+  }
+  double qd_sum = 0, tau_sum = 0;
+  int count = 0;
+  track.qd_max_pct = track.tau_max_pct = 0;
+  for (size_t i = b; i <= e; ++i) {
+    if (!ok(i)) continue;
+    const Vector6d qd = track.qd[i].cwiseAbs().cwiseQuotient(robot.speed_limits()) * 100.0;
+    const Vector6d tau = track.tau[i].cwiseAbs().cwiseQuotient(robot.torque_limits()) * 100.0;
+    qd_sum += qd.sum();
+    tau_sum += tau.sum();
+    ++count;
+    int j;
+    if (qd.maxCoeff(&j) > track.qd_max_pct || track.qd_max_joint < 0) {
+      track.qd_max_pct = qd[j];
+      track.qd_max_joint = j;
+    }
+    if (tau.maxCoeff(&j) > track.tau_max_pct || track.tau_max_joint < 0) {
+      track.tau_max_pct = tau[j];
+      track.tau_max_joint = j;
+    }
+  }
+  track.qd_mean_pct = count ? qd_sum / (count * kDof) : 0.0;
+  track.tau_mean_pct = count ? tau_sum / (count * kDof) : 0.0;
+}
+
+std::vector<PostureTrack> evaluate_path(const EvaluationContext& ctx, const std::vector<Pose>& poses,
+                                        const std::vector<double>& times, const Pose& base,
+                                        const EvaluationRequest& request) {
+  check_path(poses, times);
+  const size_t n = poses.size();
+  const std::vector<Pose> local = in_base_frame(poses, base);
+  // IK once per sample, shared by every posture.
+  std::vector<IkSolutions> solutions(n);
+  for (size_t i = 0; i < n; ++i) ctx.ik.solve(local[i], solutions[i]);
+
+  const Vector6d nan = Vector6d::Constant(std::numeric_limits<double>::quiet_NaN());
+  SampleChecker checker(ctx, base, request);
+  std::vector<PostureTrack> tracks(size_t(solutions[0].count));
+  for (int p = 0; p < solutions[0].count; ++p) {
+    PostureTrack& tr = tracks[size_t(p)];
+    tr.start_label = solutions[0][p].label;
+    tr.q.assign(n, nan);
+    tr.tau.assign(n, nan);
+    tr.verdicts.assign(n, SampleVerdict{});
+    Vector6d prev = solutions[0][p].q;
+    tr.q[0] = prev;
+    for (size_t i = 1; i < n; ++i) {
+      Vector6d q;
+      double jump;
+      if (nearest_solution(solutions[i], prev, q, jump) < 0) {
+        tr.verdicts[i].rules |= kRuleReach;  // unreachable: tracking resumes from `prev`
+        continue;
+      }
+      if (jump > request.jump_tol_rad) tr.verdicts[i].rules |= kRuleReach;  // branch change
+      tr.q[i] = prev = q;
+    }
+    for (size_t i = 0; i < n; ++i) {
+      if (!tr.q[i].allFinite()) continue;
+      checker.check(tr.q[i], tr.verdicts[i], tr.tau[i]);
+    }
+    finish_track(ctx.robot, times, tr);
+  }
+  return tracks;
+}
+
+}  // namespace weldcpp

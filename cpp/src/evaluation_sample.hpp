@@ -1,0 +1,80 @@
+#pragma once
+// Per-sample checks of the feasibility engine shared by the fixed- and free-spin paths:
+// rules 3 (singularity), 5 (torque) and 2 (collision) at one configuration.
+#include <memory>
+
+#include "weldcpp/dynamics.hpp"
+#include "weldcpp/evaluation.hpp"
+
+namespace weldcpp::evaluation_detail {
+
+// x + 2 pi n closest to `ref`, per joint (spec/robots.md: joints are continuous, tracking
+// unwraps them).
+inline Vector6d unwrap_near(const Vector6d& x, const Vector6d& ref) {
+  Vector6d out;
+  for (int j = 0; j < kDof; ++j) out[j] = x[j] + 2 * M_PI * std::round((ref[j] - x[j]) / (2 * M_PI));
+  return out;
+}
+
+// The IK solution nearest to `ref` (max-norm over joints, unwrapped); -1 if none.
+inline int nearest_solution(const IkSolutions& s, const Vector6d& ref, Vector6d& q, double& distance) {
+  int best = -1;
+  distance = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < s.count; ++k) {
+    const Vector6d u = unwrap_near(s[k].q, ref);
+    const double d = (u - ref).cwiseAbs().maxCoeff();
+    if (d < distance) {
+      distance = d;
+      best = k;
+      q = u;
+    }
+  }
+  return best;
+}
+
+class SampleChecker {
+ public:
+  SampleChecker(const EvaluationContext& ctx, const Pose& base, const EvaluationRequest& request)
+      : ctx_(ctx), base_(base), request_(request), data_(ctx.robot) {
+    if (request.check_collisions && ctx.scene && ctx.collision_model)
+      collision_ = std::make_unique<CollisionData>(ctx.robot, *ctx.collision_model);
+  }
+
+  // Rules 3, 5 and 2 at q; the torque is written to tau.
+  void check(const Vector6d& q, SampleVerdict& v, Vector6d& tau) {
+    const SingularityDistances s = ctx_.ik.singularity(q);
+    const double d[3] = {s.shoulder_deg, s.elbow_deg, s.wrist_deg};
+    for (int f = 0; f < 3; ++f)
+      if (d[f] < request_.singularity_margin_deg && (v.family < 0 || d[f] < d[v.family])) v.family = std::int8_t(f);
+    if (v.family >= 0) v.rules |= kRuleSingular;
+    tau = gravity_torques(ctx_.robot, data_, q, base_);
+    const Vector6d ratio = tau.cwiseAbs().cwiseQuotient(ctx_.robot.torque_limits());
+    int worst;
+    if (ratio.maxCoeff(&worst) >= 1.0) {
+      v.rules |= kRuleTorque;
+      v.torque_joint = std::int8_t(worst);
+    }
+    if (!collision_ || (!request_.all_rules && v.rules)) return;
+    weldcpp::check(*ctx_.scene, ctx_.robot, *ctx_.collision_model, *collision_, q, base_, request_.collision, result_);
+    if (!result_.ok) {
+      v.rules |= kRuleCollision;
+      v.pair = result_.pairs.empty() ? result_.nearest : result_.pairs.front();
+    }
+  }
+
+ private:
+  const EvaluationContext& ctx_;
+  Pose base_;
+  const EvaluationRequest& request_;
+  RobotData data_;
+  std::unique_ptr<CollisionData> collision_;
+  CheckResult result_;
+};
+
+// The tool poses in the base frame.
+std::vector<Pose> in_base_frame(const std::vector<Pose>& poses, const Pose& base);
+
+// Sizes and times: throws std::invalid_argument.
+void check_path(const std::vector<Pose>& poses, const std::vector<double>& times);
+
+}  // namespace weldcpp::evaluation_detail

@@ -1,0 +1,317 @@
+"""Evaluate a seam of a case: every posture tracked along the torch path by the C++ engine
+(weldcpp._core.evaluate_path), then the case's criterion (spec/welding.md), the best
+posture, and the closest welding parameters that work."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from functools import lru_cache
+
+import numpy as np
+
+from . import _core, robots
+from .cases import Case, bundled, load_case
+from .path import Path as TorchPath
+
+# spec/welding.md rules 1-5, in the order a first failure is reported.
+RULES = ("reach", "collision", "singularity", "speed", "torque")
+_BITS = {name: _core.RULES[name] for name in RULES}
+FAMILIES = ("shoulder", "elbow", "wrist")
+# Two postures reach "a similar result" when their criterion values are within 5 % of
+# each other (the paper counts postures with similar results without a number).
+SIMILAR_REL = 0.05
+# spec/welding.md criterion 3: a 20 % margin on the joint speed limits.
+SPEED_MARGIN = 0.8
+
+
+@dataclass(frozen=True)
+class Failure:
+    """Where and why a posture first fails: the rule, what it concerns (a joint, a singular
+    family or a pair of bodies), the sample and its arc length (m)."""
+
+    rule: str
+    what: str
+    sample: int
+    s: float
+
+    def __str__(self) -> str:
+        return f"{self.rule} ({self.what}) at s = {self.s:.3f} m"
+
+
+@dataclass
+class PostureResult:
+    """One posture followed along the seam (see weldcpp._core.evaluate_path)."""
+
+    label: str
+    q: np.ndarray
+    qd: np.ndarray
+    tau: np.ndarray
+    spin: np.ndarray | None
+    rules: np.ndarray
+    feasible_fraction: float
+    interval: tuple[int, int] | None
+    qd_mean_pct: float
+    tau_mean_pct: float
+    qd_max_pct: float
+    qd_max_joint: int
+    tau_max_pct: float
+    tau_max_joint: int
+    first_failure: Failure | None
+    criterion_value: float = 0.0
+    extra: dict = field(default_factory=dict)
+
+    @property
+    def feasible(self) -> bool:
+        """Every sample of the seam is feasible."""
+        return self.feasible_fraction == 1.0
+
+    @property
+    def feasible_mask(self) -> np.ndarray:
+        return self.rules == 0
+
+    def failing(self, rule: str) -> np.ndarray:
+        """(N,) True where ``rule`` fails."""
+        return (self.rules & _BITS[rule]) != 0
+
+
+@dataclass
+class Criterion:
+    """A case's criterion for one (robot, base, seam, camera): the best posture's value and
+    how many postures come within SIMILAR_REL of it."""
+
+    name: str
+    value: float
+    unit: str
+    similar: int
+    details: dict = field(default_factory=dict)
+
+
+@dataclass
+class EvaluationResult:
+    case: str
+    robot: str
+    base: str
+    seam: str
+    camera: str
+    path: TorchPath
+    postures: list[PostureResult]
+    criterion: Criterion
+    best: PostureResult | None
+
+
+def _first_failure(d: dict, s: np.ndarray) -> Failure | None:
+    bad = np.flatnonzero(d["rules"])
+    if len(bad) == 0:
+        return None
+    i = int(bad[0])
+    bits = int(d["rules"][i])
+    rule = next(r for r in RULES if bits & _BITS[r])
+    if rule == "collision":
+        what = f"{d['pair_a'][i]} - {d['pair_b'][i]}"
+    elif rule == "singularity":
+        what = FAMILIES[int(d["family"][i])]
+    elif rule == "speed":
+        what = f"joint {int(d['speed_joint'][i]) + 1}"
+    elif rule == "torque":
+        what = f"joint {int(d['torque_joint'][i]) + 1}"
+    else:
+        what = "unreachable" if not np.isfinite(d["q"][i]).all() else "branch change"
+    return Failure(rule, what, i, float(s[i]))
+
+
+def _posture(d: dict, s: np.ndarray) -> PostureResult:
+    return PostureResult(
+        label=d["label"], q=d["q"], qd=d["qd"], tau=d["tau"], spin=d["spin"], rules=d["rules"],
+        feasible_fraction=d["feasible_fraction"], interval=d["interval"], qd_mean_pct=d["qd_mean_pct"],
+        tau_mean_pct=d["tau_mean_pct"], qd_max_pct=d["qd_max_pct"], qd_max_joint=d["qd_max_joint"],
+        tau_max_pct=d["tau_max_pct"], tau_max_joint=d["tau_max_joint"], first_failure=_first_failure(d, s))
+
+
+# --- criteria (spec/welding.md "Criteria of the application cases") -------------------
+
+def _height(p: PostureResult, path: TorchPath, robot) -> float:
+    if p.interval is None:
+        return 0.0
+    z = path.poses[:, 2, 3]
+    i0, i1 = p.interval
+    p.extra.update(z_start_m=float(z[i0]), z_end_m=float(z[i1]))
+    return float((z[i1] - z[i0]) / robot.l_arm)
+
+
+def _length(p: PostureResult, path: TorchPath, robot) -> float:
+    if p.interval is None:
+        return 0.0
+    y = path.poses[:, 1, 3]
+    i0, i1 = p.interval
+    p.extra.update(y_start_m=float(y[i0]), y_end_m=float(y[i1]))
+    return float((y[i1] - y[i0]) / (2 * robot.l_arm))
+
+
+def _speed(p: PostureResult, path: TorchPath, robot) -> float:
+    """v_max = v * 0.8 / max_i(qd_i / qd_i_max) over the whole seam, for a posture that
+    keeps every other rule on every sample (joint speeds scale with travel speed)."""
+    others = p.rules & ~np.uint8(_BITS["speed"])
+    if others.any():
+        return 0.0
+    ratio = float(np.max(np.abs(p.qd) / robot.speed_limits))
+    v = path.params.speed_cm_min
+    p.extra.update(max_speed_ratio=ratio)
+    return v * SPEED_MARGIN / ratio if ratio > 0 else math.inf
+
+
+def _whole_seam(p: PostureResult, path: TorchPath, robot) -> float:
+    return 1.0 if p.feasible else 0.0
+
+
+_CRITERIA = {  # case file criterion name -> (per-posture value, unit)
+    "max_weldable_height": (_height, "h (L_arm)"),
+    "max_weldable_length": (_length, "d (2 L_arm)"),
+    "max_cartesian_speed": (_speed, "cm/min"),
+    "feasible_quarters": (_whole_seam, "feasible"),
+    "postures_per_seam": (_whole_seam, "feasible"),
+}
+
+
+def _rank_key(p: PostureResult):
+    # spec/welding.md: maximise the criterion, then minimise torques and speeds.
+    return (-p.criterion_value, p.tau_mean_pct, p.qd_mean_pct, p.label)
+
+
+def _criterion(name: str, postures: list[PostureResult], path: TorchPath, robot) -> tuple[Criterion, PostureResult | None]:
+    if name not in _CRITERIA:
+        raise ValueError(f"unknown criterion {name!r}; known: {', '.join(_CRITERIA)}")
+    value_of, unit = _CRITERIA[name]
+    for p in postures:
+        p.criterion_value = value_of(p, path, robot)
+    best = min(postures, key=_rank_key) if postures else None
+    top = best.criterion_value if best else 0.0
+    similar = sum(1 for p in postures if top > 0 and abs(p.criterion_value - top) <= SIMILAR_REL * abs(top))
+    details = {}
+    if name in ("feasible_quarters", "postures_per_seam"):
+        # Per seam: the number of feasible postures (criterion 5); criterion 4 counts the
+        # seam as done when one posture is (weldcpp.study aggregates the quarters).
+        details["feasible_postures"] = sum(p.feasible for p in postures)
+        top = float(details["feasible_postures"]) if name == "postures_per_seam" else float(top)
+    if best is not None:
+        details.update(best.extra)
+    return Criterion(name, float(top), unit, similar, details), best
+
+
+# --- evaluation ------------------------------------------------------------------------
+
+@lru_cache(maxsize=None)
+def _bundled_robot(name: str, tool: str):
+    return robots.load(name, tool=tool)
+
+
+def _case_of(case) -> Case:
+    if isinstance(case, Case):
+        return case
+    ids = {p.stem.split("_")[0]: p for p in bundled()}
+    return load_case(ids[case] if case in ids else case)
+
+
+def _scene_of(case: Case):
+    # One collision scene per case object: meshes are loaded and their BVHs built once.
+    if getattr(case, "_collision_scene", None) is None:
+        case._collision_scene = case.scene()
+    return case._collision_scene
+
+
+def evaluate(case, robot: str = "ur_like", base: str = "A", seam: str = "1", camera: str = "front",
+             *, collisions: bool = True, spin_step_deg: float = 10.0, **overrides) -> EvaluationResult:
+    """Evaluate one seam of a case from one base, every posture.
+
+    Parameters
+    ----------
+    case : Case, or a case id ("case1") or case file path
+    robot : {"ur_like", "puma_like"}
+    base, seam : names from the case file
+    camera : {"front", "behind", "free"}
+        Camera kept in front of or behind the weld pool, or free torch spin (chosen per
+        sample every ``spin_step_deg`` by the engine's dynamic programming).
+    collisions : bool
+        Check collisions against the case's scene (and self-collisions).
+    **overrides : welding parameters by name (tilt_deg, drag_deg, stick_out_m, speed_cm_min)
+    """
+    c = _case_of(case)
+    if base not in c.bases:
+        raise ValueError(f"case {c.id}: no base {base!r}; bases: {', '.join(c.bases)}")
+    path = c.path(seam, camera=camera, **overrides)
+    # The contact tip is the robot's fixed tool frame; the stick-out is a welding parameter,
+    # so the path's contact-tip poses are tracked (spec/robots.md "Torch").
+    r = _bundled_robot(robot, "contact_tip") if robot in robots.names() else None
+    if r is None:
+        raise ValueError(f"unknown robot {robot!r}; bundled robots: {', '.join(robots.names())}")
+    b = c.bases[base]
+    scene = _scene_of(c) if collisions else None
+    raw = _core.evaluate_path(r, path.contact_tips, path.times, b.pose, scene, mount=b.mounted_on if scene else None,
+                              free_spin=camera == "free", spin_step_deg=spin_step_deg)
+    postures = [_posture(d, path.s) for d in raw]
+    criterion, best = _criterion(c.criterion.name, postures, path, r)
+    return EvaluationResult(c.id, robot, base, seam, camera, path, postures, criterion, best)
+
+
+@dataclass(frozen=True)
+class ClosestParameters:
+    """The nearest welding parameters (within the case's ranges) that make a seam feasible
+    for some posture, and how far they are from the defaults."""
+
+    camera: str
+    tilt_deg: float
+    drag_deg: float
+    speed_cm_min: float
+    changed: tuple[str, ...]
+    distance: float
+    result: EvaluationResult
+
+
+def closest_feasible(case, robot: str = "ur_like", base: str = "A", seam: str = "1", camera: str = "front",
+                     *, step_deg: float = 2.5, cameras: tuple[str, ...] | None = None,
+                     collisions: bool = True) -> ClosestParameters | None:
+    """Search the allowed ranges (drag, tilt, speed, camera option; spec/welding.md) for the
+    parameters nearest to the defaults that make the seam feasible, or None.
+
+    Candidates are tried in order of a normalised distance, |d drag| / range + |d tilt| /
+    range + |d speed| / range + 1 for a different camera option. Joint speeds scale
+    linearly with travel speed along a fixed path, so for each geometry the speed is not
+    searched but computed: the fastest speed whose joint speeds stay under the limits.
+    """
+    c = _case_of(case)
+    w = c.welding
+    limits = _bundled_robot(robot, "contact_tip").speed_limits
+    drag0, tilt0, v0 = w.drag_deg.default, w.tilt_deg.default, w.speed_cm_min.default
+
+    def grid(r, x0):
+        n = int(round((r.max - r.min) / step_deg))
+        return sorted({float(np.clip(x0 + k * step_deg, r.min, r.max)) for k in range(-n, n + 1)})
+
+    options = cameras or tuple(dict.fromkeys((camera, "front", "behind", "free")))
+    span = lambda r: max(r.max - r.min, 1e-9)  # noqa: E731
+    candidates = sorted(
+        ((abs(d - drag0) / span(w.drag_deg) + abs(t - tilt0) / span(w.tilt_deg) + (cam != camera), cam, t, d)
+         for cam in options for t in grid(w.tilt_deg, tilt0) for d in grid(w.drag_deg, drag0)),
+        key=lambda x: (x[0], options.index(x[1]), x[2], x[3]))
+    for dist, cam, tilt, drag in candidates:
+        res = evaluate(c, robot, base, seam, cam, collisions=collisions, tilt_deg=tilt, drag_deg=drag)
+        for p in sorted(res.postures, key=_rank_key):
+            if (p.rules & ~np.uint8(_BITS["speed"])).any():
+                continue
+            ratio = float(np.max(np.abs(p.qd) / limits))
+            # The fastest speed strictly under the limits, not above the default.
+            speed = v0 if ratio < 1 else v0 / ratio * (1 - 1e-9)
+            if speed < w.speed_cm_min.min:
+                continue
+            changed = tuple(k for k, a, b in (("camera", cam, camera), ("tilt_deg", tilt, tilt0),
+                                              ("drag_deg", drag, drag0), ("speed_cm_min", speed, v0)) if a != b)
+            total = dist + abs(speed - v0) / span(w.speed_cm_min)
+            if speed != v0:
+                res = evaluate(c, robot, base, seam, cam, collisions=collisions, tilt_deg=tilt, drag_deg=drag,
+                               speed_cm_min=speed)
+            return ClosestParameters(cam, tilt, drag, speed, changed, total, res)
+    return None
+
+
+__all__ = ["ClosestParameters", "Criterion", "EvaluationResult", "Failure", "PostureResult", "RULES",
+           "closest_feasible", "evaluate"]

@@ -24,6 +24,8 @@ option(WELDCPP_BUILD_TESTS "Build the GoogleTest suite (ctest)" ${_weldcpp_defau
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(orocos_kdl REQUIRED)
 find_package(urdfdom REQUIRED)   # no version file: ask for none (design.md)
+find_package(fcl 0.7 REQUIRED)   # target fcl (design.md)
+find_package(assimp REQUIRED)    # target assimp::assimp
 
 add_subdirectory(cpp)
 

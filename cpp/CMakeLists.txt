@@ -5,6 +5,12 @@ add_library(weldcpp_core
   src/robot.cpp
   src/kinematics.cpp
   src/dynamics.cpp
+  src/collision_mesh.cpp
+  src/collision_shape.cpp
+  src/collision_scene.cpp
+  src/collision_robot.cpp
+  src/collision_allowed.cpp
+  src/collision_check.cpp
 )
 add_library(weldcpp::core ALIAS weldcpp_core)
 set_target_properties(weldcpp_core PROPERTIES EXPORT_NAME core OUTPUT_NAME weldcpp_core)
@@ -15,7 +21,7 @@ target_include_directories(weldcpp_core PUBLIC
 target_include_directories(weldcpp_core SYSTEM PUBLIC ${orocos_kdl_INCLUDE_DIRS})
 target_link_libraries(weldcpp_core
   PUBLIC Eigen3::Eigen ${orocos_kdl_LIBRARIES}
-  PRIVATE urdfdom::urdfdom_model ${console_bridge_LIBRARIES})
+  PRIVATE urdfdom::urdfdom_model ${console_bridge_LIBRARIES} fcl assimp::assimp)
 target_include_directories(weldcpp_core SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
 target_compile_options(weldcpp_core PRIVATE -Wall -Wextra)
 

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
@@ -66,14 +67,73 @@ const char* type_name(int type) {
   }
 }
 
+Pose to_pose(const urdf::Pose& p) {
+  Pose out = Pose::Identity();
+  out.linear() = Eigen::Quaterniond(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z).toRotationMatrix();
+  out.translation() = Eigen::Vector3d(p.position.x, p.position.y, p.position.z);
+  return out;
+}
+
+// A link's <collision> elements as descriptions (the collision module builds the FCL
+// shapes). Relative mesh paths and file:// URIs are resolved against `base_dir`, the URDF's
+// folder; package:// URIs need a ROS workspace and are refused here with the link named.
+std::vector<CollisionElement> collisions_of(const urdf::Link& link, const std::string& base_dir,
+                                            const std::function<void(const std::string&)>& fail) {
+  std::vector<CollisionElement> out;
+  for (const auto& c : link.collision_array) {
+    if (!c || !c->geometry) continue;
+    CollisionElement e;
+    e.origin = to_pose(c->origin);
+    switch (c->geometry->type) {
+      case urdf::Geometry::BOX: {
+        const auto& b = static_cast<const urdf::Box&>(*c->geometry);
+        e.type = CollisionElement::Type::Box;
+        e.size = Eigen::Vector3d(b.dim.x, b.dim.y, b.dim.z);
+        break;
+      }
+      case urdf::Geometry::CYLINDER: {
+        const auto& y = static_cast<const urdf::Cylinder&>(*c->geometry);
+        e.type = CollisionElement::Type::Cylinder;
+        e.size = Eigen::Vector3d(y.radius, y.length, 0.0);
+        break;
+      }
+      case urdf::Geometry::SPHERE: {
+        const auto& s = static_cast<const urdf::Sphere&>(*c->geometry);
+        e.type = CollisionElement::Type::Sphere;
+        e.size = Eigen::Vector3d(s.radius, 0.0, 0.0);
+        break;
+      }
+      case urdf::Geometry::MESH: {
+        const auto& m = static_cast<const urdf::Mesh&>(*c->geometry);
+        e.type = CollisionElement::Type::Mesh;
+        std::string file = m.filename;
+        if (file.rfind("file://", 0) == 0) file = file.substr(7);
+        if (file.rfind("package://", 0) == 0)
+          fail("link '" + link.name + "': mesh '" + m.filename + "' is a package:// URI; use a path relative to the URDF");
+        if (!file.empty() && file[0] != '/' && !base_dir.empty()) file = base_dir + "/" + file;
+        e.mesh_path = file;
+        e.scale = Eigen::Vector3d(m.scale.x, m.scale.y, m.scale.z);
+        break;
+      }
+      default:
+        fail("link '" + link.name + "': unsupported collision geometry");
+    }
+    if (!e.size.allFinite() || (e.type != CollisionElement::Type::Mesh && (e.size.array() < 0.0).any()))
+      fail("link '" + link.name + "': collision geometry with a negative or non-finite size");
+    out.push_back(std::move(e));
+  }
+  return out;
+}
+
 }  // namespace
 
 struct UrdfConverter {
-  static Robot convert(const urdf::ModelInterface& model, const std::string& tool, const std::string& source);
+  static Robot convert(const urdf::ModelInterface& model, const std::string& tool, const std::string& source,
+                       const std::string& base_dir);
 };
 
 Robot UrdfConverter::convert(const urdf::ModelInterface& model, const std::string& tool,
-                             const std::string& source) {
+                             const std::string& source, const std::string& base_dir) {
   auto fail = [&](const std::string& what) { throw std::invalid_argument(source + ": " + what); };
 
   urdf::LinkConstSharedPtr root = model.getRoot();
@@ -145,7 +205,7 @@ Robot UrdfConverter::convert(const urdf::ModelInterface& model, const std::strin
       offset = to_kdl(l->parent_joint->parent_to_joint_origin_transform) * offset;
       l = l->getParent();
     }
-    r.links_.push_back(LinkFrame{link->name, joint, offset});
+    r.links_.push_back(LinkFrame{link->name, joint, offset, collisions_of(*link, base_dir, fail)});
     // A link fixed to a body moves with it: lump its inertia into that body. Inertia of
     // links fixed to the base is carried by the mount and does not load any joint.
     if (link->inertial && joint > 0) {
@@ -185,7 +245,8 @@ Robot UrdfConverter::convert(const urdf::ModelInterface& model, const std::strin
   return r;
 }
 
-Robot Robot::from_urdf_string(const std::string& xml, const std::string& tool, const std::string& source) {
+namespace {
+Robot parse(const std::string& xml, const std::string& tool, const std::string& source, const std::string& base_dir) {
   urdf::ModelInterfaceSharedPtr model;
   std::string messages;
   {
@@ -204,7 +265,12 @@ Robot Robot::from_urdf_string(const std::string& xml, const std::string& tool, c
   }
   if (!model)
     throw std::invalid_argument(source + ": not a valid URDF" + (messages.empty() ? "" : " (" + messages + ")"));
-  return UrdfConverter::convert(*model, tool, source);
+  return UrdfConverter::convert(*model, tool, source, base_dir);
+}
+}  // namespace
+
+Robot Robot::from_urdf_string(const std::string& xml, const std::string& tool, const std::string& source) {
+  return parse(xml, tool, source, "");
 }
 
 Robot Robot::from_urdf_file(const std::string& path, const std::string& tool) {
@@ -212,7 +278,9 @@ Robot Robot::from_urdf_file(const std::string& path, const std::string& tool) {
   if (!in) throw std::invalid_argument(path + ": cannot open URDF file (missing or unreadable)");
   std::stringstream ss;
   ss << in.rdbuf();
-  return from_urdf_string(ss.str(), tool, path);
+  // Mesh files in <collision> are relative to the URDF's folder.
+  const auto slash = path.find_last_of('/');
+  return parse(ss.str(), tool, path, slash == std::string::npos ? "." : path.substr(0, slash));
 }
 
 }  // namespace weldcpp

@@ -12,6 +12,20 @@
 
 namespace weldcpp {
 
+// One URDF <collision> element of a link (spec/robots.md "Collision geometry"): a box
+// (size = edge lengths), a cylinder along its local z (size = radius, length, -), a sphere
+// (size = radius, -, -) or a mesh file (mesh_path, resolved against the URDF's folder, with
+// the URDF's per-axis scale), placed at `origin` in the link frame. Only the description is
+// kept here; the collision module turns it into FCL geometry.
+struct CollisionElement {
+  enum class Type { Box, Cylinder, Sphere, Mesh };
+  Type type = Type::Box;
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();
+  std::string mesh_path;
+  Eigen::Vector3d scale = Eigen::Vector3d::Ones();
+  Pose origin = Pose::Identity();
+};
+
 // Where a link sits in the kinematic chain: its frame is the frame of the child link of
 // movable joint `joint` (0 = the base frame, 1..6 = after joint 1..6), times `offset`,
 // the product of the fixed joints between them. Links off the base-to-tool path (a camera
@@ -20,6 +34,7 @@ struct LinkFrame {
   std::string name;
   int joint = 0;
   KDL::Frame offset;
+  std::vector<CollisionElement> collisions;
 };
 
 class Robot {

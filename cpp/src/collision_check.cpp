@@ -1,0 +1,154 @@
+// The margin check: broad phase on world boxes, then FCL distance queries cut at the
+// margin (design.md: FCL 0.7 has no security_margin).
+#include <fcl/narrowphase/distance.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "weldcpp/collision.hpp"
+
+namespace weldcpp {
+namespace {
+
+// Lower bound of the distance between two bodies: the gap between their boxes.
+double box_gap(const Eigen::AlignedBox3d& a, const Eigen::AlignedBox3d& b) {
+  const Eigen::Vector3d gap = (a.min() - b.max()).cwiseMax(b.min() - a.max()).cwiseMax(0.0);
+  return gap.norm();
+}
+
+// FCL distance between two placed shapes, searched only below `bound`: FCL's traversal
+// prunes every bounding-volume pair farther than the result's current min_distance, so
+// presetting it to the bound cuts the query at the margin. Returns `bound` when nothing is
+// closer. On contact FCL returns an implementation-defined negative value (design.md):
+// primitives are asked again for the signed distance (libccd's EPA: the penetration depth),
+// meshes report 0 (FCL's mesh penetration depth is unreliable).
+double distance_below(const CollisionShape& a, const Pose& pa, const CollisionShape& b, const Pose& pb,
+                      double bound) {
+  // design.md: keep GST_LIBCCD (GST_INDEP with signed distance aborts in Debian's FCL).
+  fcl::DistanceRequestd request(false, false, 0.0, 0.0, 1e-6, fcl::GST_LIBCCD);
+  fcl::DistanceResultd result;
+  result.min_distance = bound;
+  fcl::distance(&a.geometry(), pa, &b.geometry(), pb, request, result);
+  const double d = result.min_distance;
+  if (d > 0.0) return d;
+  if (a.is_mesh() || b.is_mesh()) return 0.0;
+  request.enable_signed_distance = true;
+  fcl::DistanceResultd signed_result;
+  fcl::distance(&a.geometry(), pa, &b.geometry(), pb, request, signed_result);
+  return std::min(signed_result.min_distance, 0.0);
+}
+
+// A body that does not cross a closed mesh's surface is wholly inside or wholly outside
+// it: one of its points decides (design.md: FCL's BVH meshes are hollow).
+bool inside(const CollisionShape& a, const Pose& pa, const Eigen::AlignedBox3d& box_a, const CollisionShape& b,
+            const Pose& pb, const Eigen::AlignedBox3d& box_b) {
+  return b.closed() && box_b.contains(box_a) && b.contains(pb.inverse() * (pa * a.interior_point()));
+}
+
+struct PairQuery {
+  const CheckRequest& request;
+  CheckResult& result;
+  bool done = false;
+
+  // Checks one pair; sets `done` when the query may stop (first offending pair found).
+  void run(const CollisionShape& a, const Pose& pa, const Eigen::AlignedBox3d& box_a, const CollisionShape& b,
+           const Pose& pb, const Eigen::AlignedBox3d& box_b, CollisionPair pair) {
+    const double margin = request.margin;
+    // Pairs farther than the bound cannot offend nor beat the current minimum.
+    const double bound = request.exact_min_distance ? std::max(margin, result.min_distance) : margin;
+    // (A body inside a closed mesh has its box inside the mesh's box: a zero gap.)
+    if (box_gap(box_a, box_b) >= bound) return;
+    double d = distance_below(a, pa, b, pb, bound);
+    if (d > 0.0 && (inside(a, pa, box_a, b, pb, box_b) || inside(b, pb, box_b, a, pa, box_a))) {
+      // Wholly inside: the signed distance is minus the distance to the surface.
+      d = -distance_below(a, pa, b, pb, std::numeric_limits<double>::max());
+    }
+    if (d >= bound) return;
+    pair.distance = d;
+    if (d < result.min_distance) {
+      result.min_distance = d;
+      result.nearest = pair;
+    }
+    if (d < margin) {
+      result.ok = false;
+      // One entry per pair of links (or link and object), at its smallest distance: a
+      // link may have several shapes.
+      for (auto& p : result.pairs)
+        if (p.link == pair.link && p.other_link == pair.other_link && p.object == pair.object) {
+          p.distance = std::min(p.distance, d);
+          return;
+        }
+      if (request.report == Report::All || result.pairs.empty()) result.pairs.push_back(pair);
+      if (request.report == Report::First && !request.exact_min_distance) done = true;
+    }
+  }
+};
+
+}  // namespace
+
+void CheckResult::clear() {
+  ok = true;
+  pairs.clear();
+  min_distance = std::numeric_limits<double>::infinity();
+  nearest = CollisionPair{};
+}
+
+CollisionData::CollisionData(const Robot& robot, const RobotCollisionModel& model)
+    : robot_data(robot),
+      link_poses(robot.links().size()),
+      shape_poses(model.shapes().size()),
+      shape_aabbs(model.shapes().size()) {}
+
+void check(const Scene& scene, const Robot& robot, const RobotCollisionModel& model, CollisionData& data,
+           const Vector6d& q, const Pose& base, const CheckRequest& request, CheckResult& result) {
+  if (!(request.margin >= 0.0) || !std::isfinite(request.margin))
+    throw std::invalid_argument("margin: expected a non-negative distance in metres, got " +
+                                std::to_string(request.margin));
+  if (model.link_count() != robot.links().size() || data.link_poses.size() != robot.links().size())
+    throw std::invalid_argument("check: the collision model or workspace was built for another robot");
+  const auto& objects = scene.objects();
+  int mount = -1;
+  if (!request.mount.empty()) {
+    mount = scene.object_index(request.mount);
+    if (mount < 0) {
+      std::string names;
+      for (const auto& o : objects) names += (names.empty() ? "" : ", ") + o.name;
+      throw std::invalid_argument("mount: the scene has no object named '" + request.mount +
+                                  "'; its objects are: " + (names.empty() ? "(none)" : names));
+    }
+  }
+  result.clear();
+
+  link_poses(robot, data.robot_data, q, base, data.link_poses.data());
+  const auto& shapes = model.shapes();
+  for (size_t s = 0; s < shapes.size(); ++s) {
+    data.shape_poses[s] = data.link_poses[shapes[s].link] * shapes[s].origin;
+    data.shape_aabbs[s] = shapes[s].shape.world_aabb(data.shape_poses[s]);
+  }
+
+  PairQuery query{request, result};
+  // Robot against the scene, then robot against itself.
+  for (size_t s = 0; s < shapes.size() && !query.done; ++s)
+    for (size_t o = 0; o < objects.size() && !query.done; ++o) {
+      if (allowed_scene_collision(shapes[s], objects[o], int(o) == mount)) continue;
+      query.run(shapes[s].shape, data.shape_poses[s], data.shape_aabbs[s], objects[o].shape, objects[o].pose,
+                objects[o].aabb, CollisionPair{shapes[s].link, -1, int(o)});
+    }
+  for (const auto& [a, b] : model.self_pairs()) {
+    if (query.done) break;
+    query.run(shapes[a].shape, data.shape_poses[a], data.shape_aabbs[a], shapes[b].shape, data.shape_poses[b],
+              data.shape_aabbs[b], CollisionPair{shapes[a].link, shapes[b].link, -1});
+  }
+}
+
+std::pair<std::string, std::string> pair_names(const Scene& scene, const Robot& robot, const CollisionPair& pair) {
+  const auto& links = robot.links();
+  if (pair.link < 0 || size_t(pair.link) >= links.size()) return {"", ""};
+  const std::string& a = links[pair.link].name;
+  if (pair.other_link >= 0 && size_t(pair.other_link) < links.size()) return {a, links[pair.other_link].name};
+  if (pair.object >= 0 && size_t(pair.object) < scene.objects().size()) return {a, scene.objects()[pair.object].name};
+  return {a, ""};
+}
+
+}  // namespace weldcpp

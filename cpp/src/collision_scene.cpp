@@ -1,0 +1,53 @@
+// Scene: the named, placed environment objects (spec/cases.md: floor, walls, plates, tubes).
+#include <stdexcept>
+
+#include "weldcpp/collision.hpp"
+
+namespace weldcpp {
+
+int Scene::object_index(const std::string& name) const {
+  for (size_t i = 0; i < objects_.size(); ++i)
+    if (objects_[i].name == name) return static_cast<int>(i);
+  return -1;
+}
+
+int Scene::add(const std::string& name, CollisionShape shape, const Pose& pose, bool workpiece) {
+  if (name.empty()) throw std::invalid_argument("name: a scene object needs a non-empty name");
+  if (object_index(name) >= 0) throw std::invalid_argument("name: the scene already has an object named '" + name + "'");
+  if (!pose.matrix().allFinite()) throw std::invalid_argument("pose of '" + name + "': expected finite values");
+  SceneObject o{name, std::move(shape), pose, workpiece, {}};
+  // The world box once (the scene is static); for a mesh, around every vertex (tight).
+  if (const TriangleMesh* m = o.shape.triangle_mesh()) {
+    for (const auto& v : m->vertices) o.aabb.extend(pose * v);
+  } else {
+    o.aabb = o.shape.world_aabb(pose);
+  }
+  objects_.push_back(std::move(o));
+  return static_cast<int>(objects_.size()) - 1;
+}
+
+int Scene::add_mesh(const std::string& name, const std::string& path, const Pose& pose,
+                    const Eigen::Vector3d& scale, bool workpiece) {
+  // Loading and building the hierarchy is the expensive part: share it between objects
+  // made from the same file and scale (a scene reused for many bases never reloads).
+  for (const auto& c : mesh_cache_)
+    if (c.path == path && c.scale == scale) return add(name, c.shape, pose, workpiece);
+  CollisionShape shape = CollisionShape::mesh(std::make_shared<const TriangleMesh>(load_mesh(path, scale)));
+  const int index = add(name, shape, pose, workpiece);
+  mesh_cache_.push_back({path, scale, shape});
+  return index;
+}
+
+int Scene::add_box(const std::string& name, const Eigen::Vector3d& size, const Pose& pose, bool workpiece) {
+  return add(name, CollisionShape::box(size), pose, workpiece);
+}
+
+int Scene::add_cylinder(const std::string& name, double radius, double length, const Pose& pose, bool workpiece) {
+  return add(name, CollisionShape::cylinder(radius, length), pose, workpiece);
+}
+
+int Scene::add_sphere(const std::string& name, double radius, const Pose& pose, bool workpiece) {
+  return add(name, CollisionShape::sphere(radius), pose, workpiece);
+}
+
+}  // namespace weldcpp

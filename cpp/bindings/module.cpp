@@ -5,9 +5,11 @@ namespace py = pybind11;
 
 namespace weldcpp::bindings {
 void bind_robot(py::module_& m);
+void bind_collision(py::module_& m);
 }
 
 PYBIND11_MODULE(_core, m) {
-  m.doc() = "weldcpp C++ core: robot kinematics and statics on KDL (see the weldcpp package).";
+  m.doc() = "weldcpp C++ core: robot kinematics and statics on KDL, collisions on FCL (see the weldcpp package).";
   weldcpp::bindings::bind_robot(m);
+  weldcpp::bindings::bind_collision(m);
 }

@@ -1,5 +1,6 @@
 // The margin check: broad phase on world boxes, then FCL distance queries cut at the
 // margin (design.md: FCL 0.7 has no security_margin).
+#include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/distance.h>
 
 #include <algorithm>
@@ -11,6 +12,11 @@
 namespace weldcpp {
 namespace {
 
+// libccd's GJK stops when the distance changes by less than this between iterations. At
+// FCL's default 1e-6 the distance between two cylinders is off by up to 1.3e-4 m; at 1e-9
+// by less than 1e-7 m (measured against coal at 1e-12 on random cylinder pairs).
+constexpr double kGjkTolerance = 1e-9;
+
 // Lower bound of the distance between two bodies: the gap between their boxes.
 double box_gap(const Eigen::AlignedBox3d& a, const Eigen::AlignedBox3d& b) {
   const Eigen::Vector3d gap = (a.min() - b.max()).cwiseMax(b.min() - a.max()).cwiseMax(0.0);
@@ -20,23 +26,27 @@ double box_gap(const Eigen::AlignedBox3d& a, const Eigen::AlignedBox3d& b) {
 // FCL distance between two placed shapes, searched only below `bound`: FCL's traversal
 // prunes every bounding-volume pair farther than the result's current min_distance, so
 // presetting it to the bound cuts the query at the margin. Returns `bound` when nothing is
-// closer. On contact FCL returns an implementation-defined negative value (design.md):
-// primitives are asked again for the signed distance (libccd's EPA: the penetration depth),
-// meshes report 0 (FCL's mesh penetration depth is unreliable).
+// closer. On contact FCL's distance is an implementation-defined negative value
+// (design.md), and its signed distance is garbage for shapes that just touch (a cylinder
+// standing on a box gives minus the box's half diagonal): primitives are asked for their
+// penetration depth by a collision query instead (no contact found: touching, 0); meshes
+// report 0 (FCL's mesh penetration depth is unreliable).
 double distance_below(const CollisionShape& a, const Pose& pa, const CollisionShape& b, const Pose& pb,
                       double bound) {
   // design.md: keep GST_LIBCCD (GST_INDEP with signed distance aborts in Debian's FCL).
-  fcl::DistanceRequestd request(false, false, 0.0, 0.0, 1e-6, fcl::GST_LIBCCD);
+  fcl::DistanceRequestd request(false, false, 0.0, 0.0, kGjkTolerance, fcl::GST_LIBCCD);
   fcl::DistanceResultd result;
   result.min_distance = bound;
   fcl::distance(&a.geometry(), pa, &b.geometry(), pb, request, result);
   const double d = result.min_distance;
   if (d > 0.0) return d;
   if (a.is_mesh() || b.is_mesh()) return 0.0;
-  request.enable_signed_distance = true;
-  fcl::DistanceResultd signed_result;
-  fcl::distance(&a.geometry(), pa, &b.geometry(), pb, request, signed_result);
-  return std::min(signed_result.min_distance, 0.0);
+  fcl::CollisionRequestd contact_request(1, true, 1, false, true, fcl::GST_LIBCCD);
+  fcl::CollisionResultd contact;
+  fcl::collide(&a.geometry(), pa, &b.geometry(), pb, contact_request, contact);
+  double depth = 0.0;
+  for (size_t i = 0; i < contact.numContacts(); ++i) depth = std::max(depth, contact.getContact(i).penetration_depth);
+  return -depth;
 }
 
 // A body that does not cross a closed mesh's surface is wholly inside or wholly outside

@@ -4,8 +4,8 @@ The C++ core (weldcpp._core) does the per-sample work; this package adds the bun
 robots, welding rules, case files, studies and the command line.
 """
 
-from ._core import Robot
+from ._core import CheckResult, CollisionPair, Robot, Scene, load_mesh
 from . import robots
 
-__all__ = ["Robot", "robots"]
+__all__ = ["CheckResult", "CollisionPair", "Robot", "Scene", "load_mesh", "robots"]
 __version__ = "0.1.0"

@@ -26,13 +26,21 @@ double box_gap(const Eigen::AlignedBox3d& a, const Eigen::AlignedBox3d& b) {
 // FCL distance between two placed shapes, searched only below `bound`: FCL's traversal
 // prunes every bounding-volume pair farther than the result's current min_distance, so
 // presetting it to the bound cuts the query at the margin. Returns `bound` when nothing is
-// closer. On contact FCL's distance is an implementation-defined negative value
-// (design.md), and its signed distance is garbage for shapes that just touch (a cylinder
-// standing on a box gives minus the box's half diagonal): primitives are asked for their
-// penetration depth by a collision query instead (no contact found: touching, 0); meshes
-// report 0 (FCL's mesh penetration depth is unreliable).
+// closer. Contact needs care in FCL 0.7 (design.md):
+// - a mesh's distance on contact is undefined (sphere-triangle leaves it uninitialised, a
+//   denormal or anything): meshes whose boxes overlap are asked for contact first and
+//   report 0 when touching (FCL's mesh penetration depth is unreliable);
+// - primitives in contact get a negative distance, and FCL's signed distance is garbage for
+//   shapes that just touch (a cylinder standing on a box gives minus the box's half
+//   diagonal): their penetration depth comes from a collision query (none found: 0).
 double distance_below(const CollisionShape& a, const Pose& pa, const CollisionShape& b, const Pose& pb,
-                      double bound) {
+                      double bound, bool boxes_overlap) {
+  const bool mesh = a.is_mesh() || b.is_mesh();
+  if (mesh && boxes_overlap) {
+    fcl::CollisionRequestd request(1, false, 1, false, true, fcl::GST_LIBCCD);
+    fcl::CollisionResultd contact;
+    if (fcl::collide(&a.geometry(), pa, &b.geometry(), pb, request, contact) > 0) return 0.0;
+  }
   // design.md: keep GST_LIBCCD (GST_INDEP with signed distance aborts in Debian's FCL).
   fcl::DistanceRequestd request(false, false, 0.0, 0.0, kGjkTolerance, fcl::GST_LIBCCD);
   fcl::DistanceResultd result;
@@ -40,7 +48,7 @@ double distance_below(const CollisionShape& a, const Pose& pa, const CollisionSh
   fcl::distance(&a.geometry(), pa, &b.geometry(), pb, request, result);
   const double d = result.min_distance;
   if (d > 0.0) return d;
-  if (a.is_mesh() || b.is_mesh()) return 0.0;
+  if (mesh) return 0.0;
   fcl::CollisionRequestd contact_request(1, true, 1, false, true, fcl::GST_LIBCCD);
   fcl::CollisionResultd contact;
   fcl::collide(&a.geometry(), pa, &b.geometry(), pb, contact_request, contact);
@@ -68,11 +76,12 @@ struct PairQuery {
     // Pairs farther than the bound cannot offend nor beat the current minimum.
     const double bound = request.exact_min_distance ? std::max(margin, result.min_distance) : margin;
     // (A body inside a closed mesh has its box inside the mesh's box: a zero gap.)
-    if (box_gap(box_a, box_b) >= bound) return;
-    double d = distance_below(a, pa, b, pb, bound);
+    const double gap = box_gap(box_a, box_b);
+    if (gap >= bound) return;
+    double d = distance_below(a, pa, b, pb, bound, gap == 0.0);
     if (d > 0.0 && (inside(a, pa, box_a, b, pb, box_b) || inside(b, pb, box_b, a, pa, box_a))) {
       // Wholly inside: the signed distance is minus the distance to the surface.
-      d = -distance_below(a, pa, b, pb, std::numeric_limits<double>::max());
+      d = -distance_below(a, pa, b, pb, std::numeric_limits<double>::max(), false);
     }
     if (d >= bound) return;
     pair.distance = d;

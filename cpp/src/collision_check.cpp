@@ -32,7 +32,7 @@ double box_gap(const Eigen::AlignedBox3d& a, const Eigen::AlignedBox3d& b) {
 //   report 0 when touching (FCL's mesh penetration depth is unreliable);
 // - primitives in contact get a negative distance, and FCL's signed distance is garbage for
 //   shapes that just touch (a cylinder standing on a box gives minus the box's half
-//   diagonal): their penetration depth comes from a collision query (none found: 0).
+//   diagonal) or aborts: their penetration depth comes from a collision query (none: 0).
 double distance_below(const CollisionShape& a, const Pose& pa, const CollisionShape& b, const Pose& pb,
                       double bound, bool boxes_overlap) {
   const bool mesh = a.is_mesh() || b.is_mesh();
@@ -52,9 +52,13 @@ double distance_below(const CollisionShape& a, const Pose& pa, const CollisionSh
   fcl::CollisionRequestd contact_request(1, true, 1, false, true, fcl::GST_LIBCCD);
   fcl::CollisionResultd contact;
   fcl::collide(&a.geometry(), pa, &b.geometry(), pb, contact_request, contact);
-  double depth = 0.0;
-  for (size_t i = 0; i < contact.numContacts(); ++i) depth = std::max(depth, contact.getContact(i).penetration_depth);
-  return -depth;
+  if (contact.numContacts() == 0) return 0.0;  // touching
+  // libccd's MPR depth: a translation that separates the shapes, exact for shallow contact,
+  // an upper bound for deep crossings (a cylinder across a thin slab). Signed distance
+  // (libccd's EPA) would be exact but fails an assertion in Debian's FCL on folded-arm
+  // postures (ComputeVisiblePatch), which aborts the process: not used.
+  const double depth = contact.getContact(0).penetration_depth;
+  return depth > 0.0 ? -depth : 0.0;
 }
 
 // A body that does not cross a closed mesh's surface is wholly inside or wholly outside

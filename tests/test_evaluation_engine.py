@@ -35,12 +35,15 @@ def test_straight_seam_ends_at_the_elbow_margin_or_reach():
     a2, d4, shoulder = 0.42, 0.38, np.array([0, 0, 0.11])
     r6 = math.sqrt(a2**2 + d4**2 + 2 * a2 * d4 * math.cos(math.radians(6)))
     R = pose((0, 0, 0), (math.pi, 0.3, 0.2))[:3, :3]  # wire roughly down
-    tip_offset = flange_to_weld_tip("puma_like")[:3, 3]  # flange = wrist centre (d6 = 0)
-    wc0 = np.array([0.25, 0.2, 0.3])
-    step, n = 0.002, 340
-    poses = line_poses(wc0 + R @ tip_offset, np.array([1.0, 0, 0]), R, n, step)
+    tip_to_flange = np.linalg.inv(flange_to_weld_tip("puma_like"))  # flange = wrist centre (d6 = 0)
+    # The wrist centre rises from beside the shoulder: the arm stretches upwards, where the
+    # holding torques stay far from their limits.
+    wc0 = np.array([0.3, 0.1, 0.3])
+    step, n = 0.002, 320
+    p0 = wc0 - R @ tip_to_flange[:3, 3]
+    poses = line_poses(p0, np.array([0, 0, 1.0]), R, n, step)
     times = np.arange(n) * step / 0.003  # slow (3 mm/s): joint speeds stay under the limits
-    wc = poses[:, :3, 3] - poses[:, :3, :3] @ tip_offset
+    wc = (poses @ tip_to_flange)[:, :3, 3]
     r = np.linalg.norm(wc - shoulder, axis=1)
     assert r[0] < r6 < a2 + d4 < r[-1]
     expected_end = int(np.flatnonzero(r < r6)[-1])

@@ -5,8 +5,10 @@ robots, welding rules, case files, studies and the command line.
 """
 
 from . import cases, robots
-from ._core import IkResult, Robot, posture_name
+from ._core import CheckResult, CollisionPair, IkResult, Robot, Scene, load_mesh, posture_name
 from .cases import load_case
+from .evaluation import closest_feasible, evaluate
 
-__all__ = ["IkResult", "Robot", "cases", "load_case", "posture_name", "robots"]
+__all__ = ["CheckResult", "CollisionPair", "IkResult", "Robot", "Scene", "cases", "closest_feasible", "evaluate",
+           "load_case", "load_mesh", "posture_name", "robots"]
 __version__ = "0.1.0"

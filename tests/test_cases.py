@@ -213,8 +213,6 @@ def test_overrides():
 
 
 def test_scene_loads_in_the_core(case):
-    if not hasattr(weldcpp, "Scene"):
-        pytest.skip("weldcpp.Scene (issue 4) is not on this branch yet")
     # Every object, the meshes read by assimp, in the order of the case file.
     scene = case.scene()
     assert list(scene.object_names) == list(case.scene_objects)

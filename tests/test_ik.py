@@ -141,7 +141,7 @@ def test_batch_matches_single(test_robot):
 
 
 def test_ur5e_matches_ur_analytic_ik():
-    ur_analytic_ik = pytest.importorskip("ur_analytic_ik")
+    import ur_analytic_ik
     robot = weldcpp.Robot.from_urdf_string(urdf_from_dh("ur5e", TEST_DH["ur5e"]), tool="flange")
     rng = np.random.default_rng(7)
     for q in rng.uniform(-np.pi, np.pi, (300, 6)):

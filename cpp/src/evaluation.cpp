@@ -32,6 +32,20 @@ void check_path(const std::vector<Pose>& poses, const std::vector<double>& times
                                   "] = " + std::to_string(times[i]) + " <= times[" + std::to_string(i - 1) + "]");
 }
 
+size_t seed_sample(const std::vector<IkSolutions>& solutions, const std::vector<Pose>& local) {
+  if (solutions[0].count > 0) return 0;
+  size_t best = 0;
+  double nearest = std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i < solutions.size(); ++i) {
+    const double d = local[i].translation().norm();
+    if (solutions[i].count > 0 && d < nearest) {
+      nearest = d;
+      best = i;
+    }
+  }
+  return best;
+}
+
 }  // namespace evaluation_detail
 
 void finish_track(const Robot& robot, const std::vector<double>& t, PostureTrack& track) {
@@ -119,25 +133,29 @@ std::vector<PostureTrack> evaluate_path(const EvaluationContext& ctx, const std:
   for (size_t i = 0; i < n; ++i) ctx.ik.solve(local[i], solutions[i]);
 
   const Vector6d nan = Vector6d::Constant(std::numeric_limits<double>::quiet_NaN());
+  const size_t seed = seed_sample(solutions, local);
   SampleChecker checker(ctx, base, request);
-  std::vector<PostureTrack> tracks(size_t(solutions[0].count));
-  for (int p = 0; p < solutions[0].count; ++p) {
+  std::vector<PostureTrack> tracks(size_t(solutions[seed].count));
+  for (int p = 0; p < solutions[seed].count; ++p) {
     PostureTrack& tr = tracks[size_t(p)];
-    tr.start_label = solutions[0][p].label;
+    tr.start_label = solutions[seed][p].label;
     tr.q.assign(n, nan);
     tr.tau.assign(n, nan);
     tr.verdicts.assign(n, SampleVerdict{});
-    Vector6d prev = solutions[0][p].q;
-    tr.q[0] = prev;
-    for (size_t i = 1; i < n; ++i) {
-      Vector6d q;
-      double jump;
-      if (nearest_solution(solutions[i], prev, q, jump) < 0) {
-        tr.verdicts[i].rules |= kRuleReach;  // unreachable: tracking resumes from `prev`
-        continue;
+    tr.q[seed] = solutions[seed][p].q;
+    // Followed from the seed to the end, then from the seed back to the start.
+    for (const int dir : {+1, -1}) {
+      Vector6d prev = tr.q[seed];
+      for (long i = long(seed) + dir; i >= 0 && i < long(n); i += dir) {
+        Vector6d q;
+        double jump;
+        if (nearest_solution(solutions[size_t(i)], prev, q, jump) < 0) {
+          tr.verdicts[size_t(i)].rules |= kRuleReach;  // unreachable: tracking resumes from `prev`
+          continue;
+        }
+        if (jump > request.jump_tol_rad) tr.verdicts[size_t(i)].rules |= kRuleReach;  // branch change
+        tr.q[size_t(i)] = prev = q;
       }
-      if (jump > request.jump_tol_rad) tr.verdicts[i].rules |= kRuleReach;  // branch change
-      tr.q[i] = prev = q;
     }
     for (size_t i = 0; i < n; ++i) {
       if (!tr.q[i].allFinite()) continue;

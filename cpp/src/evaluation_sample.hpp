@@ -74,6 +74,11 @@ class SampleChecker {
 // The tool poses in the base frame.
 std::vector<Pose> in_base_frame(const std::vector<Pose>& poses, const Pose& base);
 
+// The sample whose IK solutions are the postures: the first one, or, for a path that
+// starts out of reach (a seam longer than the arm, spec/cases.md cases 1 and 2), the
+// reachable sample nearest the base, from which postures are followed both ways.
+size_t seed_sample(const std::vector<IkSolutions>& solutions, const std::vector<Pose>& local);
+
 // Sizes and times: throws std::invalid_argument.
 void check_path(const std::vector<Pose>& poses, const std::vector<double>& times);
 

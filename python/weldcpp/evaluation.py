@@ -27,8 +27,8 @@ SPEED_MARGIN = 0.8
 
 @dataclass(frozen=True)
 class Failure:
-    """Where and why a posture first fails: the rule, what it concerns (a joint, a singular
-    family or a pair of bodies), the sample and its arc length (m)."""
+    """Where and why a posture fails: the rule, what it concerns (a joint, a singular family
+    or a pair of bodies), the sample and its arc length (m). See _first_failure."""
 
     rule: str
     what: str
@@ -101,10 +101,17 @@ class EvaluationResult:
 
 
 def _first_failure(d: dict, s: np.ndarray) -> Failure | None:
+    """The failure that limits the posture: the one that ends its longest feasible
+    interval (or, when the interval reaches the end of the seam, the one just before it
+    starts); without any feasible sample, the first sample's."""
     bad = np.flatnonzero(d["rules"])
     if len(bad) == 0:
         return None
-    i = int(bad[0])
+    if d["interval"] is None:
+        i = int(bad[0])
+    else:
+        i0, i1 = d["interval"]
+        i = i1 + 1 if i1 + 1 < len(s) else i0 - 1
     bits = int(d["rules"][i])
     rule = next(r for r in RULES if bits & _BITS[r])
     if rule == "collision":

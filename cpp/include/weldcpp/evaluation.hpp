@@ -50,7 +50,7 @@ struct EvaluationRequest {
 
 // One posture followed along the path.
 struct PostureTrack {
-  PostureLabel start_label = 0;        // its IK label at the first sample
+  PostureLabel start_label = 0;        // its IK label at the seed sample (see evaluate_path)
   std::vector<Vector6d> q;             // tracked joint angles, unwrapped (NaN where lost)
   std::vector<Vector6d> qd;            // joint speeds, rad/s (central differences)
   std::vector<Vector6d> tau;           // static holding torques, N·m
@@ -75,8 +75,10 @@ struct EvaluationContext {
 };
 
 // Evaluates every posture along the path: `poses` are world poses of the robot's tool
-// frame, `times` their times (s, increasing), the base placed at `base`. Throws
-// std::invalid_argument for mismatched sizes or non-increasing times.
+// frame, `times` their times (s, increasing), the base placed at `base`. The postures are
+// the IK solutions at the first sample; when it is out of reach, at the reachable sample
+// nearest the base, followed from there both ways. Throws std::invalid_argument for
+// mismatched sizes or non-increasing times.
 std::vector<PostureTrack> evaluate_path(const EvaluationContext& ctx, const std::vector<Pose>& poses,
                                         const std::vector<double>& times, const Pose& base,
                                         const EvaluationRequest& request);

@@ -4,7 +4,6 @@ and closest_feasible re-checked by a fresh evaluation."""
 
 import numpy as np
 import pytest
-
 import weldcpp
 
 RULES = weldcpp._core.RULES

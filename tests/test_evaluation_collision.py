@@ -6,7 +6,6 @@ import math
 
 import coal
 import numpy as np
-
 import weldcpp
 from collision_oracle import MARGIN, OracleObject, OracleRobot, Placed, pair_distances, pose, transform
 

@@ -9,15 +9,14 @@ import math
 
 import numpy as np
 import pytest
-
 import weldcpp
 from oracles import flange_to_weld_tip, frames, pose
 
 RULES = weldcpp._core.RULES
 
 
-def evaluate(robot, poses, times, base=np.eye(4), **kw):
-    return weldcpp._core.evaluate_path(robot, poses, times, base, None, **kw)
+def evaluate(robot, poses, times, base=None, **kw):
+    return weldcpp._core.evaluate_path(robot, poses, times, np.eye(4) if base is None else base, None, **kw)
 
 
 def line_poses(p0, direction, R, n, step):

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from functools import lru_cache
+from functools import cache
 
 import numpy as np
 
@@ -207,7 +207,7 @@ def _criterion(name: str, postures: list[PostureResult], path: TorchPath, robot)
 
 # --- evaluation ------------------------------------------------------------------------
 
-@lru_cache(maxsize=None)
+@cache
 def _bundled_robot(name: str, tool: str):
     return robots.load(name, tool=tool)
 
@@ -216,7 +216,7 @@ def _case_of(case) -> Case:
     if isinstance(case, Case):
         return case
     ids = {p.stem.split("_")[0]: p for p in bundled()}
-    return load_case(ids[case] if case in ids else case)
+    return load_case(ids.get(case, case))
 
 
 def _scene_of(case: Case):
@@ -291,11 +291,11 @@ def closest_feasible(case, robot: str = "ur_like", base: str = "A", seam: str = 
     drag0, tilt0, v0 = w.drag_deg.default, w.tilt_deg.default, w.speed_cm_min.default
 
     def grid(r, x0):
-        n = int(round((r.max - r.min) / step_deg))
+        n = round((r.max - r.min) / step_deg)
         return sorted({float(np.clip(x0 + k * step_deg, r.min, r.max)) for k in range(-n, n + 1)})
 
     options = cameras or tuple(dict.fromkeys((camera, "front", "behind", "free")))
-    span = lambda r: max(r.max - r.min, 1e-9)  # noqa: E731
+    span = lambda r: max(r.max - r.min, 1e-9)
     candidates = sorted(
         ((abs(d - drag0) / span(w.drag_deg) + abs(t - tilt0) / span(w.tilt_deg) + (cam != camera), cam, t, d)
          for cam in options for t in grid(w.tilt_deg, tilt0) for d in grid(w.drag_deg, drag0)),
@@ -320,5 +320,13 @@ def closest_feasible(case, robot: str = "ur_like", base: str = "A", seam: str = 
     return None
 
 
-__all__ = ["ClosestParameters", "Criterion", "EvaluationResult", "Failure", "PostureResult", "RULES",
-           "closest_feasible", "evaluate"]
+__all__ = [
+    "RULES",
+    "ClosestParameters",
+    "Criterion",
+    "EvaluationResult",
+    "Failure",
+    "PostureResult",
+    "closest_feasible",
+    "evaluate",
+]

@@ -147,7 +147,7 @@ std::vector<PostureTrack> evaluate_path(const EvaluationContext& ctx, const std:
     for (const int dir : {+1, -1}) {
       Vector6d prev = tr.q[seed];
       for (long i = long(seed) + dir; i >= 0 && i < long(n); i += dir) {
-        Vector6d q;
+        Vector6d q = Vector6d::Zero();
         double jump;
         if (nearest_solution(solutions[size_t(i)], prev, q, jump) < 0) {
           tr.verdicts[size_t(i)].rules |= kRuleReach;  // unreachable: tracking resumes from `prev`

@@ -103,7 +103,7 @@ std::vector<PostureTrack> evaluate_path_free_spin(const EvaluationContext& ctx, 
           for (int dk = -1; dk <= 1; ++dk) {
             if (dp.spins < 3 && dk != 0) continue;
             const int k2 = (k + dk + dp.spins) % dp.spins;
-            Vector6d q2;
+            Vector6d q2 = Vector6d::Zero();
             double jump;
             const int j2 = nearest_solution(dp.solutions[size_t(i + 1) * dp.spins + k2], dp.q[from], q2, jump);
             if (j2 < 0 || jump > request.jump_tol_rad) continue;
@@ -138,7 +138,7 @@ std::vector<PostureTrack> evaluate_path_free_spin(const EvaluationContext& ctx, 
     tr.spin.assign(size_t(dp.n), std::numeric_limits<double>::quiet_NaN());
     tr.verdicts.assign(size_t(dp.n), SampleVerdict{});
     int k_last = 0;
-    Vector6d prev;
+    Vector6d prev = Vector6d::Zero();
     if (best >= 0) {
       int s = best;
       for (int i = reached; i >= 0; --i) {
@@ -167,7 +167,7 @@ std::vector<PostureTrack> evaluate_path_free_spin(const EvaluationContext& ctx, 
     // Past the last feasible sample: keep the spin and follow by continuity, as for a fixed
     // spin, so the report says where and why the posture fails.
     for (int i = reached + 1; i < dp.n; ++i) {
-      Vector6d q;
+      Vector6d q = Vector6d::Zero();
       double jump;
       tr.spin[size_t(i)] = spin_of(i, k_last);
       if (nearest_solution(dp.solutions[size_t(i) * dp.spins + k_last], prev, q, jump) < 0) {

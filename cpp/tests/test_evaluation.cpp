@@ -1,0 +1,64 @@
+// The feasibility engine from C++ alone (a controller's use): a joint-space line mapped to
+// tool poses is tracked back exactly, torques are the statics', and a box in the way is
+// found.
+#include <gtest/gtest.h>
+
+#include "weldcpp/dynamics.hpp"
+#include "weldcpp/evaluation.hpp"
+
+using namespace weldcpp;
+
+namespace {
+const std::string kUrdf = std::string(WELDCPP_URDF_DIR) + "/ur_like.urdf";
+}
+
+TEST(Evaluation, TracksAJointLineAndItsTorques) {
+  const Robot robot = Robot::from_urdf_file(kUrdf);
+  const IkSolver ik(robot);
+  RobotData data(robot);
+  const Vector6d q0 = (Vector6d() << 0.1, -1.2, 1.3, -0.5, 1.0, 0.2).finished();
+  const Vector6d q1 = (Vector6d() << 0.5, -0.9, 1.1, -0.3, 1.3, 0.6).finished();
+  std::vector<Pose> poses;
+  std::vector<double> times;
+  std::vector<Vector6d> line;
+  for (int i = 0; i <= 100; ++i) {
+    line.push_back(q0 + (q1 - q0) * (i / 100.0));
+    poses.push_back(fk(robot, data, line.back()));
+    times.push_back(i * 0.5);
+  }
+  const EvaluationContext ctx{robot, ik, nullptr, nullptr};
+  const auto tracks = evaluate_path(ctx, poses, times, Pose::Identity(), EvaluationRequest{});
+  ASSERT_GE(tracks.size(), 1u);
+  const PostureTrack* mine = nullptr;
+  for (const auto& t : tracks)
+    if ((t.q[0] - q0).cwiseAbs().maxCoeff() < 1e-9) mine = &t;
+  ASSERT_NE(mine, nullptr);
+  for (size_t i = 0; i < line.size(); ++i) {
+    EXPECT_LT((mine->q[i] - line[i]).cwiseAbs().maxCoeff(), 1e-9);
+    EXPECT_LT((mine->tau[i] - gravity_torques(robot, data, line[i], Pose::Identity())).norm(), 1e-12);
+  }
+  // The line moves every joint at a constant rate: the central differences give it back.
+  EXPECT_LT((mine->qd[50] - (q1 - q0) / 50.0).cwiseAbs().maxCoeff(), 1e-9);
+}
+
+TEST(Evaluation, FindsABoxInTheWay) {
+  const Robot robot = Robot::from_urdf_file(kUrdf);
+  const IkSolver ik(robot);
+  RobotData data(robot);
+  const RobotCollisionModel model(robot);
+  Scene scene;
+  const Vector6d q = (Vector6d() << 0.1, -1.2, 1.3, -0.5, 1.0, 0.2).finished();
+  const Pose tool = fk(robot, data, q);
+  Pose box = Pose::Identity();
+  box.translation() = tool.translation();  // a box around the tool point
+  scene.add_box("box", Eigen::Vector3d(0.05, 0.05, 0.05), box, /*workpiece=*/false);
+  const std::vector<Pose> poses{tool, tool};
+  const std::vector<double> times{0.0, 1.0};
+  const EvaluationContext ctx{robot, ik, &scene, &model};
+  const auto tracks = evaluate_path(ctx, poses, times, Pose::Identity(), EvaluationRequest{});
+  ASSERT_FALSE(tracks.empty());
+  for (const auto& t : tracks) {
+    EXPECT_TRUE(t.verdicts[0].rules & kRuleCollision);
+    EXPECT_GE(t.verdicts[0].pair.object, 0);
+  }
+}

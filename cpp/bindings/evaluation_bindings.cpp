@@ -94,7 +94,7 @@ void bind_evaluation(py::module_& m) {
       "evaluate_path",
       [](RobotHandle& robot, const Array& poses, const Array& times, const Array& base_pose, SceneHandle* scene,
          const std::optional<std::string>& mount, double margin, double singularity_margin_deg, bool free_spin,
-         double spin_step_deg, bool all_rules, double jump_tol_deg) {
+         double spin_step_deg, bool all_rules, double jump_tol_deg, unsigned threads) {
         const std::vector<Pose> path = poses_of(poses);
         if (times.ndim() != 1) throw py::value_error("times: expected shape (N,), got " + shape_of(times));
         const std::vector<double> t(times.data(), times.data() + times.shape(0));
@@ -108,6 +108,7 @@ void bind_evaluation(py::module_& m) {
         request.all_rules = all_rules;
         request.jump_tol_rad = jump_tol_deg * M_PI / 180.0;
         request.check_collisions = scene != nullptr;
+        request.threads = threads;
         if (scene && !request.collision.mount.empty() && scene->scene.object_index(request.collision.mount) < 0)
           throw py::value_error("mount: no scene object named '" + request.collision.mount + "'");
         const IkSolver& ik = robot.ik();
@@ -116,6 +117,8 @@ void bind_evaluation(py::module_& m) {
         std::vector<PostureTrack> tracks;
         {
           py::gil_scoped_release release;
+          std::unique_lock<std::mutex> lock;
+          if (scene) lock = std::unique_lock<std::mutex>(scene->queries);
           tracks = free_spin ? evaluate_path_free_spin(ctx, path, t, base, request)
                              : evaluate_path(ctx, path, t, base, request);
         }
@@ -126,7 +129,7 @@ void bind_evaluation(py::module_& m) {
       py::arg("robot"), py::arg("poses"), py::arg("times"), py::arg("base_pose"), py::arg("scene") = py::none(),
       py::kw_only(), py::arg("mount") = py::none(), py::arg("margin") = 0.01, py::arg("singularity_margin_deg") = 6.0,
       py::arg("free_spin") = false, py::arg("spin_step_deg") = 10.0, py::arg("all_rules") = true,
-      py::arg("jump_tol_deg") = 10.0, R"doc(
+      py::arg("jump_tol_deg") = 10.0, py::arg("threads") = 1, R"doc(
 Track every IK posture of the first pose along a sampled path and check each sample
 (spec/welding.md: reach, collision, singularity, joint speed, static torque).
 
@@ -151,6 +154,9 @@ all_rules : bool
     Check every rule at every sample (else skip collision where a cheaper rule failed).
 jump_tol_deg : float
     A tracked joint moving more than this between two samples is a branch change.
+threads : int
+    Threads for the postures (0: one per core). Keep 1 with a scene: FCL 0.7 gives wrong
+    verdicts when two threads query the same geometry (see EvaluationRequest::threads).
 
 Returns
 -------

@@ -2,7 +2,7 @@
 #include <pybind11/stl.h>
 
 #include "arrays.hpp"
-#include "parallel.hpp"
+#include "weldcpp/parallel.hpp"
 #include "robot_handle.hpp"
 
 namespace weldcpp::bindings {

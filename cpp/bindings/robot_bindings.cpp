@@ -4,7 +4,7 @@
 #include <optional>
 
 #include "arrays.hpp"
-#include "parallel.hpp"
+#include "weldcpp/parallel.hpp"
 #include "robot_handle.hpp"
 #include "weldcpp/dynamics.hpp"
 

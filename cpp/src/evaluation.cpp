@@ -7,6 +7,7 @@
 #include <string>
 
 #include "evaluation_sample.hpp"
+#include "weldcpp/parallel.hpp"
 
 namespace weldcpp {
 
@@ -122,6 +123,42 @@ void finish_track(const Robot& robot, const std::vector<double>& t, PostureTrack
   track.tau_mean_pct = count ? tau_sum / (count * kDof) : 0.0;
 }
 
+namespace {
+
+// One posture (solution p at the seed sample) followed along the path and checked.
+void track_posture(const EvaluationContext& ctx, const std::vector<IkSolutions>& solutions, size_t seed, int p,
+                   const std::vector<double>& times, const EvaluationRequest& request, SampleChecker& checker,
+                   PostureTrack& tr) {
+  const size_t n = solutions.size();
+  const Vector6d nan = Vector6d::Constant(std::numeric_limits<double>::quiet_NaN());
+  tr.start_label = solutions[seed][p].label;
+  tr.q.assign(n, nan);
+  tr.tau.assign(n, nan);
+  tr.verdicts.assign(n, SampleVerdict{});
+  tr.q[seed] = solutions[seed][p].q;
+  // Followed from the seed to the end, then from the seed back to the start.
+  for (const int dir : {+1, -1}) {
+    Vector6d prev = tr.q[seed];
+    for (long i = long(seed) + dir; i >= 0 && i < long(n); i += dir) {
+      Vector6d q = Vector6d::Zero();
+      double jump;
+      if (nearest_solution(solutions[size_t(i)], prev, q, jump) < 0) {
+        tr.verdicts[size_t(i)].rules |= kRuleReach;  // unreachable: tracking resumes from `prev`
+        continue;
+      }
+      if (jump > request.jump_tol_rad) tr.verdicts[size_t(i)].rules |= kRuleReach;  // branch change
+      tr.q[size_t(i)] = prev = q;
+    }
+  }
+  for (size_t i = 0; i < n; ++i) {
+    if (!tr.q[i].allFinite()) continue;
+    checker.check(tr.q[i], tr.verdicts[i], tr.tau[i]);
+  }
+  finish_track(ctx.robot, times, tr);
+}
+
+}  // namespace
+
 std::vector<PostureTrack> evaluate_path(const EvaluationContext& ctx, const std::vector<Pose>& poses,
                                         const std::vector<double>& times, const Pose& base,
                                         const EvaluationRequest& request) {
@@ -132,37 +169,17 @@ std::vector<PostureTrack> evaluate_path(const EvaluationContext& ctx, const std:
   std::vector<IkSolutions> solutions(n);
   for (size_t i = 0; i < n; ++i) ctx.ik.solve(local[i], solutions[i]);
 
-  const Vector6d nan = Vector6d::Constant(std::numeric_limits<double>::quiet_NaN());
   const size_t seed = seed_sample(solutions, local);
-  SampleChecker checker(ctx, base, request);
   std::vector<PostureTrack> tracks(size_t(solutions[seed].count));
-  for (int p = 0; p < solutions[seed].count; ++p) {
-    PostureTrack& tr = tracks[size_t(p)];
-    tr.start_label = solutions[seed][p].label;
-    tr.q.assign(n, nan);
-    tr.tau.assign(n, nan);
-    tr.verdicts.assign(n, SampleVerdict{});
-    tr.q[seed] = solutions[seed][p].q;
-    // Followed from the seed to the end, then from the seed back to the start.
-    for (const int dir : {+1, -1}) {
-      Vector6d prev = tr.q[seed];
-      for (long i = long(seed) + dir; i >= 0 && i < long(n); i += dir) {
-        Vector6d q = Vector6d::Zero();
-        double jump;
-        if (nearest_solution(solutions[size_t(i)], prev, q, jump) < 0) {
-          tr.verdicts[size_t(i)].rules |= kRuleReach;  // unreachable: tracking resumes from `prev`
-          continue;
-        }
-        if (jump > request.jump_tol_rad) tr.verdicts[size_t(i)].rules |= kRuleReach;  // branch change
-        tr.q[size_t(i)] = prev = q;
-      }
-    }
-    for (size_t i = 0; i < n; ++i) {
-      if (!tr.q[i].allFinite()) continue;
-      checker.check(tr.q[i], tr.verdicts[i], tr.tau[i]);
-    }
-    finish_track(ctx.robot, times, tr);
-  }
+  // Postures are independent: split over the cores, each thread with its own workspace.
+  parallel_for(
+      std::ptrdiff_t(tracks.size()),
+      [&](std::ptrdiff_t begin, std::ptrdiff_t end) {
+        SampleChecker checker(ctx, base, request);
+        for (std::ptrdiff_t p = begin; p < end; ++p) track_posture(ctx, solutions, seed, int(p), times, request, checker,
+                                                                    tracks[size_t(p)]);
+      },
+      1, request.threads);
   return tracks;
 }
 

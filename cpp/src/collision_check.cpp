@@ -1,5 +1,8 @@
 // The margin check: broad phase on world boxes, then FCL distance queries cut at the
 // margin (design.md: FCL 0.7 has no security_margin).
+#include <fcl/geometry/shape/box.h>
+#include <fcl/geometry/shape/cylinder.h>
+#include <fcl/geometry/shape/sphere.h>
 #include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/distance.h>
 
@@ -17,6 +20,10 @@ namespace {
 // by less than 1e-7 m (measured against coal at 1e-12 on random cylinder pairs).
 constexpr double kGjkTolerance = 1e-9;
 
+// The margin check grows primitives by the margin plus this slack, so that a pair exactly
+// at the margin is never missed by the intersection test's own tolerance.
+constexpr double kInflateSlack = 1e-6;
+
 // Lower bound of the distance between two bodies: the gap between their boxes.
 double box_gap(const Eigen::AlignedBox3d& a, const Eigen::AlignedBox3d& b) {
   const Eigen::Vector3d gap = (a.min() - b.max()).cwiseMax(b.min() - a.max()).cwiseMax(0.0);
@@ -27,16 +34,18 @@ double box_gap(const Eigen::AlignedBox3d& a, const Eigen::AlignedBox3d& b) {
 // prunes every bounding-volume pair farther than the result's current min_distance, so
 // presetting it to the bound cuts the query at the margin. Returns `bound` when nothing is
 // closer. Contact needs care in FCL 0.7 (design.md):
-// - a mesh's distance on contact is undefined (sphere-triangle leaves it uninitialised, a
-//   denormal or anything): meshes whose boxes overlap are asked for contact first and
-//   report 0 when touching (FCL's mesh penetration depth is unreliable);
+// - a mesh's distance on contact is undefined against a sphere (sphere-triangle leaves it
+//   uninitialised: a denormal or anything) and against a mesh: such pairs, when their
+//   boxes overlap, are asked for contact first; meshes report 0 when touching (FCL's mesh
+//   penetration depth is unreliable). Boxes and cylinders get libccd's -1 on contact;
 // - primitives in contact get a negative distance, and FCL's signed distance is garbage for
 //   shapes that just touch (a cylinder standing on a box gives minus the box's half
 //   diagonal) or aborts: their penetration depth comes from a collision query (none: 0).
 double distance_below(const CollisionShape& a, const Pose& pa, const CollisionShape& b, const Pose& pb,
                       double bound, bool boxes_overlap) {
   const bool mesh = a.is_mesh() || b.is_mesh();
-  if (mesh && boxes_overlap) {
+  const bool sphere = a.geometry().getNodeType() == fcl::GEOM_SPHERE || b.geometry().getNodeType() == fcl::GEOM_SPHERE;
+  if (mesh && (sphere || (a.is_mesh() && b.is_mesh())) && boxes_overlap) {
     fcl::CollisionRequestd request(1, false, 1, false, true, fcl::GST_LIBCCD);
     fcl::CollisionResultd contact;
     if (fcl::collide(&a.geometry(), pa, &b.geometry(), pb, request, contact) > 0) return 0.0;
@@ -61,6 +70,37 @@ double distance_below(const CollisionShape& a, const Pose& pa, const CollisionSh
   return depth > 0.0 ? -depth : 0.0;
 }
 
+// Does the pair touch once a primitive of it is grown by `m`? A sphere of radius r + m, a
+// box with half-extents + m, a cylinder with radius + m and half-length + m each contain
+// every point within m of the original, so "no contact" proves a distance >= m: the cheap
+// intersection test (BV overlap, libccd's GJK intersection) settles most pairs without a
+// distance query. Returns true when it cannot tell (two meshes).
+bool inflated_contact(const CollisionShape& a, const Pose& pa, const CollisionShape& b, const Pose& pb, double m) {
+  const bool grow_a = !a.is_mesh();
+  if (!grow_a && b.is_mesh()) return true;
+  const CollisionShape& prim = grow_a ? a : b;
+  const CollisionShape& other = grow_a ? b : a;
+  const Pose& pose_prim = grow_a ? pa : pb;
+  const Pose& pose_other = grow_a ? pb : pa;
+  fcl::CollisionRequestd request(1, false, 1, false, true, fcl::GST_LIBCCD);
+  fcl::CollisionResultd result;
+  auto touches = [&](fcl::CollisionGeometryd&& grown) {
+    grown.computeLocalAABB();
+    return fcl::collide(&grown, pose_prim, &other.geometry(), pose_other, request, result) > 0;
+  };
+  const auto& g = prim.geometry();
+  switch (g.getNodeType()) {
+    case fcl::GEOM_SPHERE: return touches(fcl::Sphered(static_cast<const fcl::Sphered&>(g).radius + m));
+    case fcl::GEOM_BOX:
+      return touches(fcl::Boxd(static_cast<const fcl::Boxd&>(g).side + Eigen::Vector3d::Constant(2.0 * m)));
+    case fcl::GEOM_CYLINDER: {
+      const auto& c = static_cast<const fcl::Cylinderd&>(g);
+      return touches(fcl::Cylinderd(c.radius + m, c.lz + 2.0 * m));
+    }
+    default: return true;
+  }
+}
+
 // A body that does not cross a closed mesh's surface is wholly inside or wholly outside
 // it: one of its points decides (design.md: FCL's BVH meshes are hollow).
 bool inside(const CollisionShape& a, const Pose& pa, const Eigen::AlignedBox3d& box_a, const CollisionShape& b,
@@ -82,8 +122,12 @@ struct PairQuery {
     // (A body inside a closed mesh has its box inside the mesh's box: a zero gap.)
     const double gap = box_gap(box_a, box_b);
     if (gap >= bound) return;
+    const bool wholly_inside = inside(a, pa, box_a, b, pb, box_b) || inside(b, pb, box_b, a, pa, box_a);
+    // The verdict alone: grown shapes that do not touch are farther apart than the margin.
+    if (!request.exact_min_distance && !wholly_inside && !inflated_contact(a, pa, b, pb, margin + kInflateSlack))
+      return;
     double d = distance_below(a, pa, b, pb, bound, gap == 0.0);
-    if (d > 0.0 && (inside(a, pa, box_a, b, pb, box_b) || inside(b, pb, box_b, a, pa, box_a))) {
+    if (d > 0.0 && wholly_inside) {
       // Wholly inside: the signed distance is minus the distance to the surface.
       d = -distance_below(a, pa, b, pb, std::numeric_limits<double>::max(), false);
     }

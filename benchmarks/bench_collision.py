@@ -32,7 +32,6 @@ import fcl
 import numpy as np
 import pinocchio as pin
 import trimesh
-
 import weldcpp
 
 MARGIN = 0.01
@@ -74,14 +73,6 @@ def pipe_mesh(triangles: int, style: str = "grid") -> trimesh.Trimesh:
     mesh = trimesh.Trimesh(np.vstack(verts), np.array(faces), process=False)
     assert len(mesh.faces) == triangles and mesh.is_watertight
     return mesh
-
-
-def pinocchio_q(model, q):
-    x = pin.neutral(model)
-    for j, qi in enumerate(q, start=1):
-        i = model.joints[j].idx_q
-        x[i : i + 2] = np.cos(qi), np.sin(qi)
-    return x
 
 
 def pipe_distance(scene, robot, q):
@@ -139,7 +130,8 @@ class Pinocchio:
 
     def run(self, Q):
         out = np.empty(len(Q), bool)
-        qs = [pinocchio_q(self.model, q) for q in Q]
+        # Continuous joints are (cos, sin) pairs in Pinocchio: integrate the angles from neutral.
+        qs = [pin.integrate(self.model, pin.neutral(self.model), q) for q in Q]
         t0 = time.perf_counter()
         for k, x in enumerate(qs):
             out[k] = not pin.computeCollisions(self.model, self.data, self.geom, self.gdata, x, True)
@@ -178,8 +170,9 @@ class PythonFcl:
         self.pipe = fcl.CollisionObject(m, fcl.Transform(PIPE_POSE[:3, :3], PIPE_POSE[:3, 3]))
         n = len(self.shapes)
         self.pairs = [(i, None) for i in range(n) if self.shapes[i][0] != "nozzle"]
-        self.pairs += [(i, j) for i, j in itertools.combinations(range(n), 2)
-                       if abs(self.shapes[i][1] - self.shapes[j][1]) >= 2]
+        self.pairs += [
+            (i, j) for i, j in itertools.combinations(range(n), 2) if abs(self.shapes[i][1] - self.shapes[j][1]) >= 2
+        ]
         self.request = fcl.DistanceRequest()
 
     def run(self, Q):
@@ -201,6 +194,11 @@ class PythonFcl:
         return time.perf_counter() - t0, out
 
 
+def best(repeat, run, *args):
+    """(time, verdicts) of the fastest of `repeat` runs."""
+    return min((run(*args) for _ in range(repeat)), key=lambda r: r[0])
+
+
 def weldcpp_run(scene, robot, Q):
     t0 = time.perf_counter()
     ok = scene.check_batch(robot, Q)
@@ -215,8 +213,10 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     rng = np.random.default_rng(7)
     tmp = Path(tempfile.mkdtemp())
-    print(f"{'robot':10} {'mesh':6} {'tris':>6} {'states':6} {'weldcpp us':>11} {'pin+coal us':>12} {'ratio':>6} "
-          f"{'py-fcl us':>10} {'ratio':>6}  agree(pin, fcl)")
+    print(
+        f"{'robot':10} {'mesh':6} {'tris':>6} {'states':6} {'weldcpp us':>11} {'pin+coal us':>12} {'ratio':>6} "
+        f"{'py-fcl us':>10} {'ratio':>6}  agree(pin, fcl)"
+    )
     for name in weldcpp.robots.names():
         robot = weldcpp.robots.load(name)
         urdf = weldcpp.robots.urdf_path(name)
@@ -230,15 +230,18 @@ def main(argv=None) -> int:
             peer = Pinocchio(urdf, mesh)
             pyfcl = PythonFcl(urdf, robot, mesh)
             for label, Q in (("near", near), ("far", far)):
-                best = lambda f: min((f() for _ in range(args.repeat)), key=lambda r: r[0])  # noqa: E731
-                tw, ok_w = best(lambda: weldcpp_run(scene, robot, Q))
-                tp, ok_p = best(lambda: peer.run(Q))
-                tf, ok_f = best(lambda: pyfcl.run(Q))
+                tw, ok_w = best(args.repeat, weldcpp_run, scene, robot, Q)
+                tp, ok_p = best(args.repeat, peer.run, Q)
+                tf, ok_f = best(args.repeat, pyfcl.run, Q)
                 us = [1e6 * t / len(Q) for t in (tw, tp, tf)]
-                print(f"{name:10} {style:6} {len(mesh.faces):6d} {label:6} {us[0]:11.1f} {us[1]:12.1f} {us[1] / us[0]:6.1f} "
-                      f"{us[2]:10.1f} {us[2] / us[0]:6.1f}  {np.mean(ok_w == ok_p):.3f}, {np.mean(ok_w == ok_f):.3f}")
-    print(f"(pairs per state: weldcpp/pin {peer.pairs}; states per set {args.states}; best of {args.repeat}; "
-          f"{os.cpu_count()} cores; ratio = peer time / weldcpp time)")
+                print(
+                    f"{name:10} {style:6} {len(mesh.faces):6d} {label:6} {us[0]:11.1f} {us[1]:12.1f} {us[1] / us[0]:6.1f} "
+                    f"{us[2]:10.1f} {us[2] / us[0]:6.1f}  {np.mean(ok_w == ok_p):.3f}, {np.mean(ok_w == ok_f):.3f}"
+                )
+    print(
+        f"(pairs per state: weldcpp/pin {peer.pairs}; states per set {args.states}; best of {args.repeat}; "
+        f"{os.cpu_count()} cores; ratio = peer time / weldcpp time)"
+    )
     return 0
 
 

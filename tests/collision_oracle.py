@@ -68,7 +68,7 @@ class OracleRobot:
     shapes: list = field(default_factory=list)
 
     @classmethod
-    def load(cls, path, joint_names) -> "OracleRobot":
+    def load(cls, path, joint_names) -> OracleRobot:
         urdf = yourdfpy.URDF.load(str(path), load_meshes=False, load_collision_meshes=False)
         parent = {j.child: j for j in urdf.robot.joints}
 

@@ -8,7 +8,6 @@ import math
 import coal
 import numpy as np
 import pytest
-
 import weldcpp
 from collision_oracle import MARGIN, OracleRobot, Placed, distance, in_contact, pose, transform
 

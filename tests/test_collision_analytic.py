@@ -6,7 +6,6 @@ import math
 import numpy as np
 import pytest
 import trimesh
-
 import weldcpp
 from collision_oracle import pose
 from collision_probe import probe

@@ -7,7 +7,6 @@ import threading
 import numpy as np
 import pytest
 import trimesh
-
 import weldcpp
 from collision_oracle import pose
 

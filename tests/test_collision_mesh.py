@@ -9,7 +9,6 @@ import time
 import numpy as np
 import pytest
 import trimesh
-
 import weldcpp
 from collision_oracle import pose
 from collision_probe import probe
@@ -199,8 +198,13 @@ def test_missing_file_raises(tmp_path):
         ("zero.stl", b""),
         ("points.obj", b"v 0 0 0\nv 1 0 0\nv 0 1 0\n"),
         ("lines.obj", b"v 0 0 0\nv 1 0 0\nv 0 1 0\nl 1 2\nl 2 3\n"),
-        ("nofaces.ply", b"ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
-         b"property float z\nelement face 0\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n"),
+        (
+            "nofaces.ply",
+            (
+                b"ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                b"property float z\nelement face 0\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n"
+            ),
+        ),
     ],
 )
 def test_empty_mesh_raises(tmp_path, name, content):

@@ -8,7 +8,6 @@ import coal
 import numpy as np
 import pytest
 import trimesh
-
 import weldcpp
 from collision_oracle import MARGIN, OracleObject, OracleRobot, Placed, mesh_geometry, pair_distances, pose, transform
 

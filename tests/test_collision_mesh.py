@@ -246,3 +246,17 @@ def test_million_triangle_mesh(tmp_path):
     expected = np.min(np.linalg.norm(V - [0.5, 1.0, 0.05], axis=1)) - 0.01  # an upper bound (vertices)
     assert 0.0 < res.min_distance <= expected + 1e-9
     print(f"1,000,000-triangle STL: loaded and BVH built in {elapsed:.2f} s")
+
+
+@pytest.mark.parametrize("gap", [0.004, 0.05, -0.01])
+def test_robot_mesh_against_scene_mesh(tmp_path, gap):
+    # Two axis-aligned cubes, both meshes (robot body from the URDF, scene object from a
+    # file): the distance is the gap between facing faces; overlapping cubes are in contact.
+    cube = tmp_path / "cube.obj"
+    cube.write_text(trimesh.creation.box(extents=(0.1, 0.1, 0.1)).export(file_type="obj"))
+    robot = probe(f'<mesh filename="{cube}"/>')
+    s = weldcpp.Scene()
+    s.add_mesh("block", write(tmp_path, "stl"))  # spans [0, EXTENTS]
+    res = s.check(robot, np.zeros(6), pose((EXTENTS[0] + 0.05 + gap, 0.15, 0.1)), exact=True)
+    assert res.min_distance == pytest.approx(max(gap, 0.0), abs=1e-6)
+    assert res.ok == (gap >= 0.01)

@@ -74,7 +74,11 @@ double distance_below(const CollisionShape& a, const Pose& pa, const CollisionSh
 // box with half-extents + m, a cylinder with radius + m and half-length + m each contain
 // every point within m of the original, so "no contact" proves a distance >= m: the cheap
 // intersection test (BV overlap, libccd's GJK intersection) settles most pairs without a
-// distance query. Returns true when it cannot tell (two meshes).
+// distance query. Returns true when it cannot tell (two meshes). Measured with
+// benchmarks/bench_collision.py (PUMA-like arm, 10,000-triangle pipe, collision-free states
+// 1-2 cm from it): 743 us per state with distance queries cut at the margin alone, 297 us
+// with this test first; 7.0 -> 2.2 us far from the pipe. FCL's GJKSolver_indep for this
+// test was twice as slow as libccd.
 bool inflated_contact(const CollisionShape& a, const Pose& pa, const CollisionShape& b, const Pose& pb, double m) {
   const bool grow_a = !a.is_mesh();
   if (!grow_a && b.is_mesh()) return true;

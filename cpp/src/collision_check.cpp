@@ -1,5 +1,7 @@
-// The margin check: broad phase on world boxes, then FCL distance queries cut at the
-// margin (design.md: FCL 0.7 has no security_margin).
+// The margin check (design.md: FCL 0.7 has no security_margin): world boxes drop pairs
+// farther apart than the margin; a primitive grown by the margin that does not touch the
+// other body clears the pair (FCL intersection test); what is left gets FCL's distance
+// query cut at the margin, which also gives the distance reported.
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/cylinder.h>
 #include <fcl/geometry/shape/sphere.h>

@@ -172,10 +172,12 @@ def corrupt_files(tmp_path):
     out["bad_xml"].write_text("<?xml version='1.0'?><COLLADA><asset><unit meter='1'/>")
     out["bad_glb"] = tmp_path / "garbage.glb"
     out["bad_glb"].write_bytes(b"glTF" + bytes(range(256)) * 4)
+    out["bad_index"] = tmp_path / "bad_index.obj"
+    out["bad_index"].write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n")
     return out
 
 
-@pytest.mark.parametrize("kind", ["unsupported", "truncated", "bad_xml", "bad_glb"])
+@pytest.mark.parametrize("kind", ["unsupported", "truncated", "bad_xml", "bad_glb", "bad_index"])
 def test_unsupported_or_corrupt_file_raises(tmp_path, kind):
     path = corrupt_files(tmp_path)[kind]
     s = weldcpp.Scene()
@@ -184,6 +186,13 @@ def test_unsupported_or_corrupt_file_raises(tmp_path, kind):
     assert len(s) == 0
     with pytest.raises(ValueError, match="cannot read|no triangles"):
         weldcpp.load_mesh(path)
+
+
+def test_non_finite_vertex_raises(tmp_path):
+    path = tmp_path / "nan.obj"
+    path.write_text("v nan 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
+    with pytest.raises(ValueError, match=r"nan\.obj: the mesh has a non-finite vertex"):
+        weldcpp.Scene().add_mesh("part", path)
 
 
 def test_missing_file_raises(tmp_path):

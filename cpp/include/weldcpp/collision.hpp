@@ -147,9 +147,10 @@ struct CollisionPair {
   int link = -1;        // index into Robot::links()
   int other_link = -1;  // self collision: the other link, else -1
   int object = -1;      // scene collision: index into Scene::objects(), else -1
-  // Signed distance in metres: > 0 apart, <= 0 touching or penetrating (penetration depth
-  // for primitives; 0 for a mesh surface crossed, whose depth FCL does not give reliably;
-  // minus the distance to the surface for a body wholly inside a closed mesh).
+  // Signed distance in metres: > 0 apart, <= 0 touching or penetrating (minus libccd's MPR
+  // penetration depth for primitives: exact when shallow, an upper bound when deep; 0 for a
+  // mesh surface crossed, whose depth FCL does not give reliably; minus the distance to the
+  // surface for a body wholly inside a closed mesh).
   double distance = std::numeric_limits<double>::infinity();
 };
 

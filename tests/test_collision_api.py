@@ -78,8 +78,9 @@ def test_first_reports_one_pair(scene, robot):
     assert scene.check(robot, q, np.eye(4), margin=0.01).pairs[0].a == "base_link"
 
 
-def test_batch_releases_the_gil(scene, robot, rng):
-    # Two threads run batches at once; both finish with the single-thread answer.
+def test_batch_from_two_threads(scene, robot, rng):
+    # check_batch releases the GIL (py::gil_scoped_release around its loop), so two threads
+    # run batches at once on one scene: both finish with the single-thread answer.
     Q = rng.uniform(-math.pi, math.pi, (300, 6))
     expected = scene.check_batch(robot, Q, BASES[0])
     out = [None, None]

@@ -197,12 +197,13 @@ def main() -> None:
     robot = weldcpp.robots.load("ur_like", tool="contact_tip")
     scene = case.scene()
 
-    def ours():
+    def ours(threads=0):
         return weldcpp._core.evaluate_path(robot, path.contact_tips, path.times, base.pose, scene,
-                                           mount=base.mounted_on)
+                                           mount=base.mounted_on, threads=threads)
 
     ours()  # warm-up: the scene's collision model for this robot is built on first use
-    t_ours, tracks = best_of(ours, 20)
+    t_ours, tracks = best_of(ours, 20)  # postures over both cores (the default)
+    t_ours_1, _ = best_of(lambda: ours(threads=1), 20)
     ours_rules = np.array([t["rules"] for t in tracks])
     t_ours_free, _ = best_of(lambda: weldcpp._core.evaluate_path(robot, path.contact_tips, path.times, base.pose), 20)
     P = len(tracks)
@@ -249,8 +250,9 @@ def main() -> None:
     t_glue_coll = stages["collision (Pinocchio + coal)"]
     rows = [
         ("complete check, per (sample, posture)", per_pair(t_ours), per_pair(t_glue)),
+        ("complete check on one thread, per (sample, posture)", per_pair(t_ours_1), per_pair(t_glue)),
         (f"complete check, per sample ({P} postures)", t_ours / n * 1e6, t_glue / n * 1e6),
-        ("without collision (weldcpp: scene=None), per (sample, posture)", per_pair(t_ours_free),
+        ("without collision (weldcpp: scene=None, both cores), per (sample, posture)", per_pair(t_ours_free),
          per_pair(t_glue - t_glue_coll)),
         ("collision alone (weldcpp: the difference), per (sample, posture)", per_pair(t_ours - t_ours_free),
          per_pair(t_glue_coll)),
@@ -258,7 +260,8 @@ def main() -> None:
     print(table(rows, "weldcpp", "Python glue"))
     ratio, us = t_glue / t_ours, t_ours / n * 1e6
     met = lambda ok: "met" if ok else "NOT met"
-    print(f"\nGoal (issue 6): >= 5x faster than the glue: {ratio:.1f}x, {met(ratio >= 5)}; "
+    print(f"\nGoal (issue 6): >= 5x faster than the glue: {ratio:.1f}x on both cores "
+          f"({t_glue / t_ours_1:.1f}x on one), {met(ratio >= 5)}; "
           f"< 40 µs per sample for all postures: {us:.1f} µs, {met(us < 40)}")
     print("\nGlue, by stage (best of 10 each) | µs per (sample, posture)\n|---|---|")
     for what, t in stages.items():

@@ -74,3 +74,14 @@ def test_limits_and_l_arm(robot, robot_name):
 def test_unknown_bundled_robot():
     with pytest.raises(ValueError, match="unknown robot 'kuka'.*puma_like, ur_like"):
         weldcpp.robots.load("kuka")
+
+
+def test_batches_split_over_threads_equal_single_calls(robot, rng):
+    # Batches of more than 2,048 rows run on several threads, each with its own copy of the
+    # KDL chain (KDL::Joint caches its last pose in mutable members: a shared chain races).
+    Q = rng.uniform(-np.pi, np.pi, (20_000, 6))
+    T, tau, J = robot.fk(Q), robot.gravity_torques(Q), robot.jacobian(Q)
+    for i in range(0, len(Q), 13):
+        np.testing.assert_array_equal(T[i], robot.fk(Q[i]))
+        np.testing.assert_array_equal(tau[i], robot.gravity_torques(Q[i]))
+        np.testing.assert_array_equal(J[i], robot.jacobian(Q[i]))

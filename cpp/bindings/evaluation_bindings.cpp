@@ -117,8 +117,6 @@ void bind_evaluation(py::module_& m) {
         std::vector<PostureTrack> tracks;
         {
           py::gil_scoped_release release;
-          std::unique_lock<std::mutex> lock;
-          if (scene) lock = std::unique_lock<std::mutex>(scene->queries);
           tracks = free_spin ? evaluate_path_free_spin(ctx, path, t, base, request)
                              : evaluate_path(ctx, path, t, base, request);
         }
@@ -129,7 +127,7 @@ void bind_evaluation(py::module_& m) {
       py::arg("robot"), py::arg("poses"), py::arg("times"), py::arg("base_pose"), py::arg("scene") = py::none(),
       py::kw_only(), py::arg("mount") = py::none(), py::arg("margin") = 0.01, py::arg("singularity_margin_deg") = 6.0,
       py::arg("free_spin") = false, py::arg("spin_step_deg") = 10.0, py::arg("all_rules") = true,
-      py::arg("jump_tol_deg") = 10.0, py::arg("threads") = 1, R"doc(
+      py::arg("jump_tol_deg") = 10.0, py::arg("threads") = 0, R"doc(
 Track every IK posture of the first pose along a sampled path and check each sample
 (spec/welding.md: reach, collision, singularity, joint speed, static torque).
 
@@ -155,8 +153,7 @@ all_rules : bool
 jump_tol_deg : float
     A tracked joint moving more than this between two samples is a branch change.
 threads : int
-    Threads for the postures (0: one per core). Keep 1 with a scene: FCL 0.7 gives wrong
-    verdicts when two threads query the same geometry (see EvaluationRequest::threads).
+    Threads for the postures (0: one per core; 1 inside parallel processes).
 
 Returns
 -------

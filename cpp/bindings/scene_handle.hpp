@@ -1,6 +1,5 @@
 #pragma once
 #include <memory>
-#include <mutex>
 #include <utility>
 #include <vector>
 
@@ -13,10 +12,6 @@ namespace weldcpp::bindings {
 // check with that robot and kept (robot meshes are loaded once).
 struct SceneHandle {
   Scene scene;
-  // FCL 0.7 gives wrong verdicts when two threads query the same geometry objects at once
-  // (weldcpp/evaluation.hpp, EvaluationRequest::threads): calls that release the GIL hold
-  // this, so Python threads sharing a Scene take turns.
-  std::mutex queries;
   std::vector<std::pair<std::shared_ptr<Robot>, std::shared_ptr<const RobotCollisionModel>>> models;
 
   const RobotCollisionModel& model_for(const std::shared_ptr<Robot>& robot) {

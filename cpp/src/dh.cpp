@@ -23,12 +23,12 @@ Eigen::Vector3d any_perpendicular(const Eigen::Vector3d& z) {
   return (t - t.dot(z) * z).normalized();
 }
 
-// Joint axes at q = 0 in the base frame, walked along the KDL chain.
-std::array<Line, kDof> joint_axes(const Robot& robot) {
+// Joint axes at q = 0 in the base frame, walked along the KDL chain (a workspace's copy:
+// Segment::pose writes KDL::Joint's cache).
+std::array<Line, kDof> joint_axes(const KDL::Chain& chain) {
   std::array<Line, kDof> axes;
   KDL::Frame f = KDL::Frame::Identity();
   int j = 0;
-  const KDL::Chain& chain = robot.chain();
   for (unsigned s = 0; s < chain.getNrOfSegments(); ++s) {
     const KDL::Segment& seg = chain.getSegment(s);
     if (seg.getJoint().getType() != KDL::Joint::Fixed) {
@@ -46,8 +46,8 @@ std::array<Line, kDof> joint_axes(const Robot& robot) {
 }  // namespace
 
 DhModel extract_dh(const Robot& robot) {
-  const auto axes = joint_axes(robot);
   RobotData data(robot);
+  const auto axes = joint_axes(data.chain);
   std::vector<Pose> links(robot.links().size());
   link_poses(robot, data, Vector6d::Zero(), Pose::Identity(), links.data());
   const Pose tool = links[robot.link_index(robot.tool_link())];

@@ -4,13 +4,13 @@
 
 namespace weldcpp {
 
-Vector6d gravity_torques(const Robot& robot, RobotData& d, const Vector6d& q,
+Vector6d gravity_torques(const Robot& /*robot: d holds its chain*/, RobotData& d, const Vector6d& q,
                          const Eigen::Vector3d& gravity_in_base) {
   check_finite(q);
   if (!gravity_in_base.allFinite()) throw std::invalid_argument("gravity: expected a finite vector");
   if (!d.dyn || d.dyn_gravity != gravity_in_base) {
     d.dyn = std::make_unique<KDL::ChainDynParam>(
-        robot.arm_chain(), KDL::Vector(gravity_in_base.x(), gravity_in_base.y(), gravity_in_base.z()));
+        d.arm_chain, KDL::Vector(gravity_in_base.x(), gravity_in_base.y(), gravity_in_base.z()));
     d.dyn_gravity = gravity_in_base;
   }
   d.q.data = q;

@@ -9,8 +9,10 @@ namespace weldcpp {
 
 RobotData::RobotData(const Robot& r)
     : robot(r),
-      fk_solver(r.chain()),
-      jac_solver(r.chain()),
+      chain(r.chain()),
+      arm_chain(r.arm_chain()),
+      fk_solver(chain),
+      jac_solver(chain),
       q(r.chain().getNrOfJoints()),
       tau(r.chain().getNrOfJoints()),
       jac(r.chain().getNrOfJoints()),
@@ -51,7 +53,7 @@ void link_poses(const Robot& robot, RobotData& d, const Vector6d& q, const Pose&
   // joint; every link is one of those frames times its fixed offset.
   KDL::Frame f = KDL::Frame::Identity();
   d.joint_frames[0] = f;
-  const KDL::Chain& chain = robot.chain();
+  const KDL::Chain& chain = d.chain;  // the workspace's copy (see RobotData)
   int j = 0;
   for (unsigned s = 0; s < chain.getNrOfSegments(); ++s) {
     const KDL::Segment& seg = chain.getSegment(s);

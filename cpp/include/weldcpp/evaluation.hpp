@@ -46,11 +46,9 @@ struct EvaluationRequest {
   // Free torch spin (camera not kept): candidate spins about tool z at most this far apart,
   // and the largest spin change between two samples (spec/welding.md, issue 6).
   double spin_step_deg = 10.0;
-  // Threads for the postures of one fixed-spin evaluation (0: one per core). Default 1:
-  // FCL 0.7 queries on the same geometry objects from two threads give wrong verdicts here
-  // (measured: 16 of 20,000 configurations differ; separate geometry copies agree), so
-  // more than one thread needs a scene and collision model per thread.
-  unsigned threads = 1;
+  // Threads for the postures of one fixed-spin evaluation (0: one per core). A study that
+  // runs evaluations in parallel processes sets 1.
+  unsigned threads = 0;
 };
 
 // One posture followed along the path.

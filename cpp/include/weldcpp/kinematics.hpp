@@ -16,7 +16,9 @@
 namespace weldcpp {
 
 // Per-thread workspace (Pinocchio's Data): the KDL solvers and their buffers. It keeps a
-// reference to the Robot, which must outlive it.
+// reference to the Robot, which must outlive it, and its own copies of the robot's KDL
+// chains: KDL::Joint caches its last pose in mutable members (joint.hpp: joint_pose,
+// q_previous), so two threads sharing one chain corrupt each other's FK.
 class RobotData {
  public:
   explicit RobotData(const Robot& robot);
@@ -24,6 +26,8 @@ class RobotData {
   RobotData& operator=(const RobotData&) = delete;
 
   const Robot& robot;
+  const KDL::Chain chain;      // copy of robot.chain()
+  const KDL::Chain arm_chain;  // copy of robot.arm_chain()
   KDL::ChainFkSolverPos_recursive fk_solver;
   KDL::ChainJntToJacSolver jac_solver;
   KDL::JntArray q;

@@ -1,0 +1,414 @@
+"""
+weldcpp C++ core: robot kinematics and statics on KDL, collisions on FCL (see the weldcpp package).
+"""
+from __future__ import annotations
+import collections.abc
+import numpy
+import numpy.typing
+import typing
+__all__: list[str] = ['CheckResult', 'CollisionPair', 'IkResult', 'RULES', 'Robot', 'Scene', 'evaluate_path', 'load_mesh', 'posture_name']
+class Robot:
+    """
+    A 6R welding robot loaded from a URDF file: forward kinematics, Jacobian and static
+    torques computed with KDL. Joint angles in radians, lengths in metres.
+    """
+    @staticmethod
+    def from_urdf(path: typing.Any, tool: str = 'weld_tip') -> Robot:
+        """
+        Load a robot from a URDF file.
+        
+        Parameters
+        ----------
+        path : str or os.PathLike
+            The URDF file. The chain from its root link to ``tool`` must have six revolute
+            (or continuous) joints with ``<limit velocity= effort=>``.
+        tool : str
+            The link whose frame is the tool frame (default ``weld_tip``, the wire tip).
+        
+        Raises
+        ------
+        ValueError
+            If the file is missing or malformed, the tool is unknown, or the chain is not 6R.
+        """
+    @staticmethod
+    def from_urdf_string(xml: str, tool: str = 'weld_tip') -> Robot:
+        """
+        Load a robot from URDF text (see from_urdf).
+        """
+    def __repr__(self) -> str:
+        ...
+    def dh(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        Standard-DH parameters read from the URDF's joint axes.
+        
+        Returns
+        -------
+        ndarray, shape (6, 4)
+            Rows i = 1..6 of (d, a, alpha, offset), with theta_i = q_i + offset.
+        """
+    def fk(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], base_pose: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None = None) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        Pose of the tool frame.
+        
+        Parameters
+        ----------
+        q : array_like, shape (6,) or (N, 6)
+        base_pose : array_like, shape (4, 4), optional
+            The base placement in the world; without it the pose is in the base frame.
+        
+        Returns
+        -------
+        ndarray, shape (4, 4) or (N, 4, 4)
+        """
+    def gravity_torques(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], base_pose: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None = None) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        Static holding torques in N·m: the torque each motor applies to hold the arm still under
+        gravity (0, 0, -9.81) m/s^2 in the world (spec/robots.md).
+        
+        Parameters
+        ----------
+        q : array_like, shape (6,) or (N, 6)
+        base_pose : array_like, shape (4, 4), optional
+            The base placement in the world (floor, wall or ceiling); default: the identity.
+        
+        Returns
+        -------
+        ndarray, shape (6,) or (N, 6)
+        """
+    def ik(self, pose: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> IkResult:
+        """
+        Every closed-form IK solution of a tool pose.
+        
+        Parameters
+        ----------
+        pose : array_like, shape (4, 4)
+            The pose of the tool frame in the base frame.
+        
+        Returns
+        -------
+        IkResult
+            ``.q`` (k, 6), ``.labels`` (k,), ``.singular`` (k,); k = 0 when unreachable.
+        """
+    def ik_batch(self, poses: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.bool]]:
+        """
+        IK of many tool poses, with the GIL released.
+        
+        Parameters
+        ----------
+        poses : array_like, shape (N, 4, 4)
+        
+        Returns
+        -------
+        q : ndarray, shape (N, 8, 6)
+            Slot k holds the solution with posture label k (see posture_name), NaN where absent.
+        valid : ndarray of bool, shape (N, 8)
+        """
+    def is_singular(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], margin_deg: typing.SupportsFloat | typing.SupportsIndex = 6.0) -> typing.Any:
+        """
+        True where a configuration is within margin_deg of a singular family (spec: 6 degrees).
+        """
+    def jacobian(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        Geometric Jacobian at the tool frame's origin, in the base frame.
+        
+        Returns
+        -------
+        ndarray, shape (6, 6) or (N, 6, 6)
+            Rows 0-2: linear velocity; rows 3-5: angular velocity.
+        """
+    def link_poses(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], base_pose: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None = None) -> dict:
+        """
+        Pose of every link (including the fixed torch, nozzle, camera and tool frames).
+        
+        Returns
+        -------
+        dict[str, ndarray]
+            Link name -> (4, 4) pose, or (N, 4, 4) for q of shape (N, 6), in the base frame or,
+            with ``base_pose``, in the world.
+        """
+    def singularity(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Any:
+        """
+        Distance to each singular family in degrees: {'shoulder', 'elbow', 'wrist'} (floats for
+        q of shape (6,), arrays for (N, 6)). The shoulder family's equivalent angle is the angle
+        between axis 1 and the wrist point seen from the shoulder, in the arm's plane
+        (cpp/include/weldcpp/ik.hpp documents each family).
+        """
+    @property
+    def base_link(self) -> str:
+        ...
+    @property
+    def ik_family(self) -> str:
+        """
+        The closed-form IK family detected from the URDF's joint axes.
+        """
+    @property
+    def joint_names(self) -> list[str]:
+        ...
+    @property
+    def l_arm(self) -> float:
+        """
+        The arm length L_arm in metres that normalises the criteria (spec/robots.md).
+        """
+    @l_arm.setter
+    def l_arm(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def link_names(self) -> list[str]:
+        """
+        Names of every link, in the order of link_poses.
+        """
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def speed_limits(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        Joint speed limits in rad/s, (6,).
+        """
+    @property
+    def tool(self) -> str:
+        ...
+    @property
+    def torque_limits(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        Joint torque limits in N·m, (6,).
+        """
+class IkResult:
+    """
+    All IK solutions of one pose.
+    """
+    def __len__(self) -> int:
+        ...
+    def __repr__(self) -> str:
+        ...
+    @property
+    def labels(self) -> list[str]:
+        """
+        (k,) posture names such as 'S+E-W+'
+        """
+    @property
+    def q(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        (k, 6) joint angles in (-pi, pi]
+        """
+    @property
+    def singular(self) -> numpy.typing.NDArray[numpy.bool]:
+        """
+        (k,) True where branches coincide (degenerate pose)
+        """
+class CollisionPair:
+    """
+    Two bodies closer than the margin: names and signed distance (m).
+    """
+    def __iter__(self) -> collections.abc.Iterator:
+        ...
+    def __repr__(self) -> str:
+        ...
+    @property
+    def a(self) -> str:
+        """
+        The robot link.
+        """
+    @property
+    def b(self) -> str:
+        """
+        The other robot link (self collision) or the scene object.
+        """
+    @property
+    def distance(self) -> float:
+        """
+        Signed distance in metres: <= 0 touching or penetrating (0 for a crossed mesh surface).
+        """
+    @property
+    def self_collision(self) -> bool:
+        ...
+class CheckResult:
+    """
+    Result of Scene.check.
+    """
+    def __bool__(self) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    @property
+    def min_distance(self) -> float:
+        """
+        Smallest distance found: exact with exact=True, else the smallest offending distance or inf.
+        """
+    @property
+    def nearest(self) -> CollisionPair | None:
+        """
+        The pair of min_distance, or None.
+        """
+    @property
+    def ok(self) -> bool:
+        """
+        True when nothing is within the margin.
+        """
+    @property
+    def pairs(self) -> list[CollisionPair]:
+        """
+        Offending pairs (the first one, or all with report='all').
+        """
+class Scene:
+    """
+    The robot's environment: named CAD meshes and primitives, each placed in the world
+    (metres, z up). Build it once; check any number of joint configurations and base
+    placements against it (meshes are loaded and their hierarchies built once).
+    
+    Collisions are checked with a margin (default 0.01 m, spec/robots.md) between every body
+    of the robot (links, torch, camera) and the scene, and between the robot's own bodies,
+    except the allowed pairs: adjacent links (links joined by fixed joints are one body), the
+    base against the object named by ``mount``, and the nozzle against ``workpiece`` objects.
+    """
+    def __contains__(self, arg0: str) -> bool:
+        ...
+    def __init__(self) -> None:
+        ...
+    def __len__(self) -> int:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def add_box(self, name: str, size: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], pose: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], *, workpiece: bool = True) -> None:
+        """
+        Add a box of edge lengths ``size`` (3,), centred at ``pose`` (4, 4) (a slab makes a floor or plate).
+        """
+    def add_cylinder(self, name: str, radius: typing.SupportsFloat | typing.SupportsIndex, length: typing.SupportsFloat | typing.SupportsIndex, pose: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], *, workpiece: bool = True) -> None:
+        """
+        Add a solid cylinder along the local z axis of ``pose``, centred on it.
+        """
+    def add_mesh(self, name: str, path: typing.Any, pose: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None = None, scale: typing.Any = 1.0, *, workpiece: bool = True) -> None:
+        """
+        Add a mesh file (STL ASCII/binary, OBJ, PLY, glTF/GLB, Collada, ...) loaded with assimp.
+        
+        Parameters
+        ----------
+        name : str
+            Unique name of the object (reported in collision pairs).
+        path : str or os.PathLike
+        pose : array_like, shape (4, 4), optional
+            Placement of the file's frame in the world; default the identity.
+        scale : float or array_like, shape (3,)
+            Multiplies the coordinates (e.g. 0.001 for an STL in millimetres). Collada files
+            already carry their unit (``<unit meter=>``) and up axis, which are applied first.
+        workpiece : bool
+            A part being welded, which the nozzle may touch (default True). Set False for
+            fixtures and obstacles.
+        
+        Raises
+        ------
+        ValueError
+            Missing, unreadable, unsupported or corrupt file, no triangles, duplicate name.
+        """
+    def add_sphere(self, name: str, radius: typing.SupportsFloat | typing.SupportsIndex, pose: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], *, workpiece: bool = True) -> None:
+        """
+        Add a sphere centred at ``pose``.
+        """
+    def check(self, robot: Robot, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], base_pose: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None = None, margin: typing.SupportsFloat | typing.SupportsIndex = 0.01, *, mount: str | None = None, report: str = 'first', exact: bool = False) -> CheckResult:
+        """
+        Is any body of the robot within ``margin`` of the scene or of another of its bodies?
+        
+        Parameters
+        ----------
+        robot : Robot
+        q : array_like, shape (6,)
+            Joint angles in radians.
+        base_pose : array_like, shape (4, 4), optional
+            The base placement in the world; default the identity.
+        margin : float
+            Metres (spec/robots.md: 0.01). A pair closer than this is a collision.
+        mount : str, optional
+            The scene object the base is mounted on: the base may touch it.
+        report : {'first', 'all'}
+            Stop at the first offending pair, or list all of them.
+        exact : bool
+            Also compute the exact minimum distance over every checked pair (``min_distance``
+            and ``nearest``), at a higher cost.
+        
+        Returns
+        -------
+        CheckResult
+            ``ok``, ``pairs`` (CollisionPair: ``a``, ``b``, ``distance``), ``min_distance``,
+            ``nearest``.
+        """
+    def check_batch(self, robot: Robot, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], base_pose: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None = None, margin: typing.SupportsFloat | typing.SupportsIndex = 0.01, *, mount: str | None = None) -> numpy.typing.NDArray[numpy.bool]:
+        """
+        Scene.check for many configurations, with the GIL released.
+        
+        Parameters
+        ----------
+        robot : Robot
+        q : array_like, shape (N, 6)
+        base_pose : array_like, shape (4, 4) or (N, 4, 4), optional
+            One base placement for every row, or one per row.
+        margin : float
+        mount : str, optional
+        
+        Returns
+        -------
+        ndarray of bool, shape (N,)
+            True where nothing is within the margin.
+        """
+    @property
+    def object_names(self) -> list[str]:
+        """
+        Names of the objects, in the order they were added.
+        """
+def evaluate_path(robot: Robot, poses: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], times: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], base_pose: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], scene: Scene = None, *, mount: str | None = None, margin: typing.SupportsFloat | typing.SupportsIndex = 0.01, singularity_margin_deg: typing.SupportsFloat | typing.SupportsIndex = 6.0, free_spin: bool = False, spin_step_deg: typing.SupportsFloat | typing.SupportsIndex = 10.0, all_rules: bool = True, jump_tol_deg: typing.SupportsFloat | typing.SupportsIndex = 10.0, threads: typing.SupportsInt | typing.SupportsIndex = 0) -> list:
+    """
+    Track every IK posture of the first pose along a sampled path and check each sample
+    (spec/welding.md: reach, collision, singularity, joint speed, static torque).
+    
+    Parameters
+    ----------
+    robot : Robot
+    poses : array_like, shape (N, 4, 4)
+        World poses of the robot's tool frame along the path.
+    times : array_like, shape (N,)
+        Strictly increasing times in seconds.
+    base_pose : array_like, shape (4, 4)
+        The base placement in the world.
+    scene : Scene, optional
+        The collision scene; without it collisions are not checked.
+    mount : str, optional
+        The scene object the base is mounted on (allowed to touch the base).
+    margin, singularity_margin_deg : float
+        spec/robots.md: 0.01 m and 6 degrees.
+    free_spin : bool
+        Choose the spin about the wire per sample (camera not kept), every spin_step_deg.
+    all_rules : bool
+        Check every rule at every sample (else skip collision where a cheaper rule failed).
+    jump_tol_deg : float
+        A tracked joint moving more than this between two samples is a branch change.
+    threads : int
+        Threads for the postures (0: one per core; 1 inside parallel processes).
+    
+    Returns
+    -------
+    list of dict
+        One per starting posture: label, q, qd, tau (N, 6), spin (N,) or None, rules (N,)
+        bit flags (RULES), speed_joint, torque_joint, family (N,), pair_a, pair_b,
+        pair_distance, feasible_fraction, interval (first, last) or None, and the figures
+        qd_mean_pct, tau_mean_pct, qd_max_pct, qd_max_joint, tau_max_pct, tau_max_joint.
+    """
+def load_mesh(path: typing.Any, scale: typing.Any = 1.0) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.int32], bool]:
+    """
+    Load a CAD mesh file the way Scene.add_mesh does (assimp).
+    
+    Returns
+    -------
+    vertices : ndarray, shape (V, 3), metres
+    triangles : ndarray of int, shape (T, 3)
+    closed : bool
+        Every edge is shared by two triangles (the mesh bounds a volume).
+    
+    Raises
+    ------
+    ValueError
+        Missing, unreadable, unsupported or corrupt file, or no triangles.
+    """
+def posture_name(label: typing.SupportsInt | typing.SupportsIndex) -> str:
+    """
+    Name of a posture label 0..7 (bit 0 shoulder, bit 1 elbow, bit 2 wrist): e.g. 'S+E-W+'.
+    """
+RULES: dict = {'reach': 1, 'collision': 2, 'singularity': 4, 'speed': 8, 'torque': 16}

@@ -62,6 +62,96 @@ def cmd_show(args: argparse.Namespace) -> int:
     return 0
 
 
+def _split(values):
+    """Names given as separate words or comma-separated (--robots ur_like,puma_like)."""
+    return [x for v in values or () for x in v.split(",") if x] or None
+
+
+def cmd_study(args: argparse.Namespace) -> int:
+    import time
+
+    from tqdm import tqdm
+
+    from . import report, study
+
+    t0 = time.perf_counter()
+    try:
+        specs = study.plan(args.cases or None, _split(args.robots), _split(args.bases), _split(args.seams),
+                           _split(args.cameras), args.spin_step_deg)
+    except ValueError as e:  # StudyError, or a case file that does not validate
+        print(f"weldcpp study: {e}", file=sys.stderr)
+        return 2
+    if args.jobs < 1:
+        print(f"weldcpp study: --jobs must be at least 1, got {args.jobs}", file=sys.stderr)
+        return 2
+    with tqdm(total=len(specs), desc="evaluating", unit="run", file=sys.stderr, disable=args.quiet) as bar:
+        result = study.run_study(args.cases or None, _split(args.robots), _split(args.bases), _split(args.seams),
+                                 _split(args.cameras), jobs=args.jobs, spin_step_deg=args.spin_step_deg,
+                                 progress=bar.update)
+    n_plots = len(report.plot_tasks(result, args.out)) if not args.no_plots else 0
+    with tqdm(total=n_plots, desc="plotting", unit="plot", file=sys.stderr, disable=args.quiet or not n_plots) as bar:
+        written = report.write_report(result, args.out, jobs=args.jobs, plots=not args.no_plots,
+                                      progress=bar.update)
+    print(report.relative_text(result))
+    print(f"{len(specs)} runs, {len(result.records)} posture records; {len(written)} files in {args.out}/ "
+          f"(study.json, study.md, tables/, plots/)")
+    print(f"total time {time.perf_counter() - t0:.1f} s (--jobs {args.jobs})")
+    return 0
+
+
+_REASONS = {"reach": "the pose is out of reach or the tracked solution jumped",
+            "collision": "bodies closer than the 0.01 m margin",
+            "singularity": "within 6 deg of a singularity",
+            "speed": "a joint speed over its limit",
+            "torque": "a static torque over its limit"}
+
+
+def cmd_check(args: argparse.Namespace) -> int:
+    import json
+
+    from . import study
+    from .evaluation import evaluate
+
+    try:
+        path = study.resolve_case(args.case)
+        case = study._load(str(path))
+        if args.robot not in robots.names():
+            raise study.StudyError(f"unknown robot {args.robot!r}; bundled robots: {', '.join(robots.names())}")
+        if args.base not in case.bases:
+            raise study.StudyError(f"case {case.id}: unknown base {args.base!r}; bases: {', '.join(case.bases)}")
+        if args.seam is not None and args.seam not in case.seams:
+            raise study.StudyError(f"case {case.id}: unknown seam {args.seam!r}; seams: {', '.join(case.seams)}")
+        if args.camera not in study.CAMERAS:
+            raise study.StudyError(f"unknown camera {args.camera!r}; cameras: {', '.join(study.CAMERAS)}")
+    except ValueError as e:
+        print(f"weldcpp check: {e}", file=sys.stderr)
+        return 2
+    out = []
+    for seam in [args.seam] if args.seam else case.seams:
+        spec = study.RunSpec(str(path), case.id, args.robot, args.base, seam, args.camera)
+        res = evaluate(case, args.robot, args.base, seam, args.camera)
+        out.append((res, study.run_record(spec, res), [study.posture_record(spec, res, p) for p in res.postures]))
+    if args.json:
+        print(json.dumps([{"run": run, "postures": recs} for _, run, recs in out], indent=1, sort_keys=True))
+        return 0
+    for res, run, recs in out:
+        print(f"{case.id} {args.robot} base {args.base} seam {run['seam']} camera {args.camera}: "
+              f"{run['criterion']} = {run['value']:.4g} {run['unit']} (best posture {run['best_posture']}, "
+              f"{run['similar']} similar; {run['feasible_postures']} of {run['postures']} postures feasible)")
+        if not recs:
+            print("  no posture: the first pose has no IK solution")
+        for r in recs:
+            verdict = "FEASIBLE  " if r["feasible"] else "infeasible"
+            part = (f"{100 * r['feasible_fraction']:5.1f} % of samples, longest s = {r['interval_s_m'][0]:.3f}-"
+                    f"{r['interval_s_m'][1]:.3f} m" if r["interval_s_m"] else "  0.0 % of samples")
+            line = f"  {r['posture']}  {verdict}  {part}"
+            f = r["first_failure"]
+            if f:
+                line += f"; first failure: {f['rule']} ({f['what']}) at s = {f['s_m']:.3f} m: {_REASONS[f['rule']]}"
+            print(line)
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="weldcpp", description="Welding-robot morphology and base placement.")
     sub = parser.add_subparsers(dest="command", required=True)
@@ -72,6 +162,29 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("case", metavar="CASE", help="a bundled case id (case1 ... case5) or a case file")
     p.add_argument("--out", metavar="FILE.png", help="output file (default: CASE_ID.png)")
     p.set_defaults(func=cmd_show)
+
+    p = sub.add_parser("study", help="the study: every case, robot, base, seam and camera; tables and plots")
+    p.add_argument("cases", nargs="*", metavar="CASE", help="bundled case ids or case files (default: all five)")
+    p.add_argument("--robots", nargs="+", metavar="ROBOT", help=f"default: {' '.join(robots.names())}")
+    p.add_argument("--bases", nargs="+", metavar="BASE", help="only these bases (default: every base)")
+    p.add_argument("--seams", nargs="+", metavar="SEAM", help="only these seams (default: every seam)")
+    p.add_argument("--cameras", nargs="+", metavar="CAMERA", help="default: front behind free")
+    p.add_argument("--out", default="results", metavar="DIR", help="output directory (default: results)")
+    p.add_argument("--jobs", type=int, default=1, metavar="N", help="worker processes (default: 1)")
+    p.add_argument("--spin-step-deg", type=float, default=10.0, metavar="DEG",
+                   help="free spin resolution (default: 10)")
+    p.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(func=cmd_study)
+
+    p = sub.add_parser("check", help="one case, robot and base: the verdict per posture and the first failure")
+    p.add_argument("case", metavar="CASE", help="a bundled case id (case1 ... case5) or a case file")
+    p.add_argument("--robot", required=True, metavar="ROBOT", help=", ".join(robots.names()))
+    p.add_argument("--base", required=True, metavar="BASE")
+    p.add_argument("--seam", metavar="SEAM", help="default: every seam of the case")
+    p.add_argument("--camera", default="front", metavar="CAMERA", help="front (default), behind or free")
+    p.add_argument("--json", action="store_true", help="the runs and posture records as JSON")
+    p.set_defaults(func=cmd_check)
     return parser
 
 

@@ -52,8 +52,12 @@ def _clip_to(faces: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
     return np.clip(faces, lo, hi)
 
 
-def draw_case(case: Case, out: str | Path, dpi: int = 120) -> Path:
-    """Draw a case into a PNG file ``out``; returns its path."""
+def draw_case(case: Case, out: str | Path, dpi: int = 120, base_colours: dict | None = None,
+              base_notes: dict | None = None, title: str | None = None) -> Path:
+    """Draw a case into a PNG file ``out``; returns its path. ``base_colours`` and
+    ``base_notes`` (base name -> matplotlib colour, text) colour and annotate the bases, e.g.
+    by a study's result; ``title`` replaces the default second title line."""
+    base_colours, base_notes = base_colours or {}, base_notes or {}
     seam_pts = {n: case.path(n).poses[:, :3, 3] for n in case.seams}
     key_pts = np.concatenate(list(seam_pts.values()) + [np.array([b.pose[:3, 3] for b in case.bases.values()])])
     lo, hi = key_pts.min(axis=0) - 0.3, key_pts.max(axis=0) + 0.3
@@ -90,8 +94,10 @@ def draw_case(case: Case, out: str | Path, dpi: int = 120) -> Path:
         origin, R = b.pose[:3, 3], b.pose[:3, :3]
         axes = [[origin, origin + 0.15 * half * R[:, k]] for k in range(3)]
         ax.add_collection3d(Line3DCollection(axes, colors=["red", "green", "blue"], linewidths=2))
-        ax.scatter(*origin, color="blue", s=25)
-        ax.text(*(origin + 0.04 * (R[:, 0] + R[:, 2])), b.name, color="blue", fontsize=11, weight="bold")
+        colour = base_colours.get(b.name, "blue")
+        ax.scatter(*origin, color=colour, s=25 if b.name not in base_colours else 120, edgecolors="black")
+        label = f"{b.name} {base_notes[b.name]}" if b.name in base_notes else b.name
+        ax.text(*(origin + 0.04 * (R[:, 0] + R[:, 2])), label, color=colour, fontsize=11, weight="bold")
 
     ax.set_xlim(lo[0], hi[0])
     ax.set_ylim(lo[1], hi[1])
@@ -101,8 +107,8 @@ def draw_case(case: Case, out: str | Path, dpi: int = 120) -> Path:
     ax.set_ylabel("y [m]")
     ax.set_zlabel("z [m]")
     ax.view_init(elev=case.spec.picture.elev_deg, azim=case.spec.picture.azim_deg)
-    ax.set_title(f"{case.id}: {case.title}\nseams red (arrows: travel), bases blue (axes x, y, z: red, green, blue)",
-                 fontsize=10)
+    second = title or "seams red (arrows: travel), bases blue (axes x, y, z: red, green, blue)"
+    ax.set_title(f"{case.id}: {case.title}\n{second}", fontsize=10)
     out = Path(out)
     fig.savefig(out, dpi=dpi, bbox_inches="tight")
     return out

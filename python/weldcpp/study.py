@@ -285,6 +285,7 @@ class Study:
     bases: list[dict]
     summary: list[dict]
     profiles: dict = field(default_factory=dict)  # run key -> profile of its best posture
+    case_paths: dict = field(default_factory=dict)  # case id -> case file (not in study.json)
 
     def to_json(self) -> dict:
         return {"settings": self.settings, "records": self.records, "runs": self.runs, "bases": self.bases,
@@ -347,7 +348,7 @@ def run_study(cases=None, robots=None, bases=None, seams=None, cameras=None, *, 
                 "bases": sorted(set(bases)) if bases else "all", "seams": sorted(set(seams)) if seams else "all",
                 "spin_step_deg": spin_step_deg, "collisions": True,
                 "case_files": {cid: os.path.basename(f) for cid, f in sorted(files.items())}}
-    return Study(settings, records, runs, bases_out, summary, profiles)
+    return Study(settings, records, runs, bases_out, summary, profiles, dict(sorted(files.items())))
 
 
 __all__ = ["CAMERAS", "KEPT", "RunSpec", "Study", "StudyError", "aggregate", "chains", "criterion_seams", "plan",

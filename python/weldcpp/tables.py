@@ -1,0 +1,154 @@
+"""The study's tables, built from the study.json content (records, runs, bases, summary)
+and rendered as Markdown (study.md) and CSV: one Table object per table, so that both
+renderings hold the same values."""
+
+from __future__ import annotations
+
+import csv
+import io
+from dataclasses import dataclass, field
+
+CAMERA_ORDER = ("front", "behind", "free")
+
+
+@dataclass
+class Table:
+    """``name`` is the CSV file stem; ``rows`` hold raw values (the CSV writes them as they
+    are in study.json; the Markdown formats them)."""
+
+    name: str
+    title: str
+    columns: list[str]
+    rows: list[list]
+    notes: list[str] = field(default_factory=list)
+
+    def csv(self) -> str:
+        buf = io.StringIO()
+        w = csv.writer(buf, lineterminator="\n")
+        w.writerow(self.columns)
+        for r in self.rows:
+            w.writerow(["" if v is None else v for v in r])
+        return buf.getvalue()
+
+    def markdown(self) -> str:
+        lines = [f"**{self.title}**", "", "| " + " | ".join(self.columns) + " |",
+                 "|" + "|".join("---" for _ in self.columns) + "|"]
+        for r in self.rows:
+            lines.append("| " + " | ".join(_fmt(c, v) for c, v in zip(self.columns, r)) + " |")
+        lines += [""] + [f"{n}" for n in self.notes]
+        return "\n".join(lines).rstrip() + "\n"
+
+
+def _fmt(column: str, v) -> str:
+    if v is None or v == "":
+        return "–"
+    if isinstance(v, bool):
+        return "yes" if v else "no"
+    if isinstance(v, float):
+        return f"{v:+.1f}" if column.startswith("relative") else (f"{v:.1f}" if column.endswith("_pct") else f"{v:.3f}")
+    if isinstance(v, list):
+        return ", ".join(map(str, v)) or "none"
+    return str(v).replace("|", "/")
+
+
+def _failure(f) -> str | None:
+    return None if f is None else f"{f['rule']} ({f['what']}) at s = {f['s_m']:.3f} m"
+
+
+RUN_COLUMNS = ["seam", "camera", "best_posture", "criterion_value", "similar", "feasible_postures", "postures",
+               "qd_mean_pct", "qd_max_pct", "qd_max_joint", "tau_mean_pct", "tau_max_pct", "tau_max_joint",
+               "first_failure"]
+
+
+def base_tables(data: dict, case: str) -> list[Table]:
+    """Per robot and base of a case: one row per (seam, camera) with the best posture's
+    figures (spec/welding.md "Figures") and the count of similar postures."""
+    best = {(r["robot"], r["base"], r["seam"], r["camera"]): r for r in data["records"]
+            if r["case"] == case and r["best"]}
+    runs = [r for r in data["runs"] if r["case"] == case]
+    tables = []
+    for robot in sorted({r["robot"] for r in runs}):
+        for base in sorted({r["base"] for r in runs if r["robot"] == robot}):
+            rows = []
+            mine = [r for r in runs if r["robot"] == robot and r["base"] == base]
+            for run in sorted(mine, key=lambda r: (r["seam"], CAMERA_ORDER.index(r["camera"]))):
+                b = best.get((robot, base, run["seam"], run["camera"]), {})
+                rows.append([run["seam"], run["camera"], run["best_posture"], run["value"], run["similar"],
+                             run["feasible_postures"], run["postures"], b.get("qd_mean_pct"), b.get("qd_max_pct"),
+                             b.get("qd_max_joint"), b.get("tau_mean_pct"), b.get("tau_max_pct"),
+                             b.get("tau_max_joint"), _failure(b.get("first_failure"))])
+            unit = mine[0]["unit"] if mine else ""
+            tables.append(Table(f"{case}_{robot}_{base}", f"{case}, {robot}, base {base} (criterion in {unit})",
+                                list(RUN_COLUMNS), rows))
+    return tables
+
+
+def quarter_table(data: dict, case: str) -> Table:
+    """Criterion 4: quarters feasible from one base, camera kept (front or behind) and free."""
+    rows = [[e["robot"], e["base"], e["kept"]["value"], e["kept"]["seams_done"], e["free"]["value"],
+             e["free"]["seams_done"]] for e in data["bases"] if e["case"] == case]
+    return Table(f"{case}_quarters", f"{case}: quarters feasible from one base",
+                 ["robot", "base", "quarters_camera_kept", "kept_done", "quarters_free", "free_done"], rows)
+
+
+def postures_table(data: dict, case: str) -> Table:
+    """Criterion 5: feasible postures per seam per base (camera kept / free), whether the
+    base does every seam, and the fewest bases that together do."""
+    entries = [e for e in data["bases"] if e["case"] == case]
+    seams = entries[0]["seams"] if entries else []
+    rows = []
+    for e in entries:
+        for mode in ("kept", "free"):
+            counts = e[mode]["postures_per_seam"]
+            rows.append([e["robot"], e["base"], mode] + [counts[s] for s in seams]
+                        + [set(seams) <= set(e[mode]["seams_done"])])
+    notes = []
+    for s in (x for x in data["summary"] if x["case"] == case):
+        for mode in ("kept", "free"):
+            few = s[f"fewest_bases_{mode}"]
+            notes.append(f"- {s['robot']}, camera {mode}: "
+                         + (f"fewest bases that do seams {', '.join(seams)}: {', '.join(few)}" if few
+                            else f"no combination of bases does seams {', '.join(seams)}"))
+    return Table(f"{case}_postures", f"{case}: feasible postures per seam per base",
+                 ["robot", "base", "camera"] + [f"seam_{s}" for s in seams] + ["does_all"], rows, notes)
+
+
+def summary_table(data: dict) -> Table:
+    rows = [[s["case"], s["robot"], s["criterion"], s["unit"], s["best_base"], s["best_posture"], s["best_camera"],
+             s["criterion_value"], s["similar"], s["criterion_value_free"]] for s in data["summary"]]
+    return Table("summary", "Best base and posture per case and robot (camera kept)",
+                 ["case", "robot", "criterion", "unit", "best_base", "best_posture", "best_camera",
+                  "criterion_value", "similar", "criterion_value_free"], rows)
+
+
+def relative_table(data: dict) -> Table:
+    """spec/welding.md: per case, the UR-like arm relative to the PUMA-like arm, criterion
+    ratio minus one in percent (camera kept; and free)."""
+    by = {(s["case"], s["robot"]): s for s in data["summary"]}
+    rows = []
+    for case in sorted({s["case"] for s in data["summary"]}):
+        p, u = by.get((case, "puma_like")), by.get((case, "ur_like"))
+        if p is None or u is None:
+            continue
+        rows.append([case, p["criterion"], p["unit"], p["criterion_value"], u["criterion_value"], u["relative_pct"],
+                     p["criterion_value_free"], u["criterion_value_free"], u["relative_pct_free"]])
+    return Table("relative", "Relative performance: UR-like vs PUMA-like (criterion ratio - 1, %)",
+                 ["case", "criterion", "unit", "puma_like", "ur_like", "relative_pct", "puma_like_free",
+                  "ur_like_free", "relative_pct_free"], rows,
+                 [("- relative_pct: camera kept (front or behind); *_free: any spin. "
+                  "– where the PUMA-like value is 0 (no ratio).")])
+
+
+def all_tables(data: dict) -> dict[str, list[Table]]:
+    """Tables per case id, then "summary" (the summary and relative-performance tables)."""
+    out = {}
+    for case in sorted({r["case"] for r in data["runs"]}):
+        crit = next(r["criterion"] for r in data["runs"] if r["case"] == case)
+        tables = base_tables(data, case)
+        if crit == "feasible_quarters":
+            tables.append(quarter_table(data, case))
+        if crit == "postures_per_seam":
+            tables.append(postures_table(data, case))
+        out[case] = tables
+    out["summary"] = [summary_table(data), relative_table(data)]
+    return out

@@ -133,3 +133,35 @@ def test_bad_names_raise_one_line():
         with pytest.raises(study.StudyError) as e:
             study.plan(**kw)
         assert "\n" not in str(e.value) and "unknown" in str(e.value)
+
+
+def test_closest_parameters_only_where_the_best_base_fails_a_seam(small, monkeypatch):
+    import copy
+    from types import SimpleNamespace
+
+    from weldcpp import tables
+
+    s = copy.deepcopy(small)
+    # Criterion 1 measures the longest feasible part: no search. Criterion 4: the quarters
+    # that the best base does not weld with a kept camera, recounted from the records.
+    expected = set()
+    for summ in s.summary:
+        if summ["case"] != "case4":
+            continue
+        done = {r["seam"] for r in s.records if r["case"] == "case4" and r["robot"] == summ["robot"]
+                and r["base"] == summ["best_base"] and r["feasible"] and r["camera"] in KEPT}
+        expected |= {("case4", summ["robot"], summ["best_base"], q) for q in ("1.1", "1.2", "1.3", "1.4")
+                     if q not in done}
+    assert {t[1:] for t in study.closest_targets(s)} == expected
+
+    def fake(case, robot, base, seam, camera):
+        if seam != "1.1":
+            return None
+        return SimpleNamespace(camera="behind", tilt_deg=42.5, drag_deg=7.0, speed_cm_min=90.0, changed=("camera",
+                               "tilt_deg"), distance=1.25, result=SimpleNamespace(criterion=SimpleNamespace(value=1.0)))
+    monkeypatch.setattr(study, "closest_feasible", fake)
+    found = study.add_closest(s)
+    assert len(found) == len(expected)
+    rows = tables.closest_table(s.to_json()).rows
+    assert sorted((r[2], r[3], r[4]) for r in rows) == sorted((b, q, q == "1.1") for _, _, b, q in expected)
+    assert all(r[6] == 42.5 and r[9] == ["camera", "tilt_deg"] for r in rows if r[4])

@@ -88,6 +88,10 @@ def cmd_study(args: argparse.Namespace) -> int:
         result = study.run_study(args.cases or None, _split(args.robots), _split(args.bases), _split(args.seams),
                                  _split(args.cameras), jobs=args.jobs, spin_step_deg=args.spin_step_deg,
                                  progress=bar.update)
+    if args.closest:
+        with tqdm(total=len(study.closest_targets(result)), desc="closest parameters", unit="seam", file=sys.stderr,
+                  disable=args.quiet) as bar:
+            study.add_closest(result, jobs=args.jobs, progress=bar.update)
     n_plots = len(report.plot_tasks(result, args.out)) if not args.no_plots else 0
     with tqdm(total=n_plots, desc="plotting", unit="plot", file=sys.stderr, disable=args.quiet or not n_plots) as bar:
         written = report.write_report(result, args.out, jobs=args.jobs, plots=not args.no_plots,
@@ -173,6 +177,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--jobs", type=int, default=1, metavar="N", help="worker processes (default: 1)")
     p.add_argument("--spin-step-deg", type=float, default=10.0, metavar="DEG",
                    help="free spin resolution (default: 10)")
+    p.add_argument("--closest", action="store_true",
+                   help="search the closest achievable welding parameters where the best base fails a seam (slow)")
     p.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=cmd_study)

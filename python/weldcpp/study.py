@@ -30,7 +30,7 @@ import numpy as np
 
 from . import robots as _robots
 from .cases import Case, bundled, load_case
-from .evaluation import evaluate
+from .evaluation import closest_feasible, evaluate
 
 CAMERAS = ("front", "behind", "free")
 KEPT = ("front", "behind")
@@ -346,10 +346,64 @@ def run_study(cases=None, robots=None, bases=None, seams=None, cameras=None, *, 
     settings = {"cases": sorted(files), "robots": robots_used,
                 "cameras": sorted({s.camera for s in specs}, key=CAMERAS.index),
                 "bases": sorted(set(bases)) if bases else "all", "seams": sorted(set(seams)) if seams else "all",
-                "spin_step_deg": spin_step_deg, "collisions": True,
+                "spin_step_deg": spin_step_deg, "collisions": True, "closest": False,
                 "case_files": {cid: os.path.basename(f) for cid, f in sorted(files.items())}}
     return Study(settings, records, runs, bases_out, summary, profiles, dict(sorted(files.items())))
 
 
-__all__ = ["CAMERAS", "KEPT", "RunSpec", "Study", "StudyError", "aggregate", "chains", "criterion_seams", "plan",
-           "relative_pct", "run_one", "run_study"]
+# --- closest achievable parameters (optional: 1-20 s per seam) ---------------------------
+
+def closest_targets(study: Study) -> list[tuple]:
+    """(case file, case, robot, base, seam) where spec/welding.md asks for the closest
+    achievable values: criteria 3-5 need a whole feasible seam (1 and 2 measure the longest
+    feasible part), so each criterion seam that no posture of the best base welds with the
+    camera kept. Only the best base, to keep the study cheap."""
+    out = []
+    for s in study.summary:
+        if s["criterion"] in ("max_weldable_height", "max_weldable_length") or s["best_base"] is None:
+            continue
+        e = next(e for e in study.bases if (e["case"], e["robot"], e["base"]) == (s["case"], s["robot"], s["best_base"]))
+        if s["criterion"] == "max_cartesian_speed":
+            missing = [e["kept"]["seam"]] if e["kept"]["value"] == 0 and e["kept"]["seam"] else []
+        else:
+            missing = [x for x in e["seams"] if x not in e["kept"]["seams_done"]]
+        out += [(study.case_paths[s["case"]], s["case"], s["robot"], s["best_base"], x) for x in missing]
+    return out
+
+
+def closest_one(target: tuple) -> dict:
+    case_file, case, robot, base, seam = target
+    r = closest_feasible(_load(case_file), robot, base, seam, "front")
+    out = {"case": case, "robot": robot, "base": base, "seam": seam, "found": r is not None}
+    if r is not None:
+        out.update(camera=r.camera, tilt_deg=_round(r.tilt_deg), drag_deg=_round(r.drag_deg),
+                   speed_cm_min=_round(r.speed_cm_min), changed=list(r.changed), distance=_round(r.distance),
+                   criterion_value=_round(r.result.criterion.value))
+    return out
+
+
+def add_closest(study: Study, jobs: int = 1, progress=None) -> list[dict]:
+    """Search the closest achievable parameters (weldcpp.closest_feasible, from the camera in
+    front) for :func:`closest_targets`; stores them in each summary's ``closest``."""
+    targets = closest_targets(study)
+    if jobs > 1 and len(targets) > 1:
+        with ProcessPoolExecutor(max_workers=jobs) as pool:
+            found = []
+            for x in pool.map(closest_one, targets):
+                found.append(x)
+                if progress:
+                    progress(1)
+    else:
+        found = []
+        for t in targets:
+            found.append(closest_one(t))
+            if progress:
+                progress(1)
+    for s in study.summary:
+        s["closest"] = [x for x in found if (x["case"], x["robot"]) == (s["case"], s["robot"])]
+    study.settings["closest"] = True
+    return found
+
+
+__all__ = ["CAMERAS", "KEPT", "RunSpec", "Study", "StudyError", "add_closest", "aggregate", "chains", "closest_targets",
+           "criterion_seams", "plan", "relative_pct", "run_one", "run_study"]

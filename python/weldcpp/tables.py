@@ -139,6 +139,16 @@ def relative_table(data: dict) -> Table:
                   "– where the PUMA-like value is 0 (no ratio).")])
 
 
+def closest_table(data: dict) -> Table:
+    """spec/welding.md: where the defaults make a seam infeasible, the closest achievable
+    welding parameters within the allowed ranges (weldcpp study --closest)."""
+    cols = ["case", "robot", "base", "seam", "found", "camera", "tilt_deg", "drag_deg", "speed_cm_min", "changed",
+            "criterion_value"]
+    rows = [[x.get(c) for c in cols] for s in data["summary"] for x in s.get("closest", [])]
+    return Table("closest", "Closest achievable parameters at the best base (seams infeasible with the defaults)",
+                 cols, rows, [] if rows else ["- every criterion seam of the best bases is feasible with the defaults"])
+
+
 def all_tables(data: dict) -> dict[str, list[Table]]:
     """Tables per case id, then "summary" (the summary and relative-performance tables)."""
     out = {}
@@ -151,4 +161,6 @@ def all_tables(data: dict) -> dict[str, list[Table]]:
             tables.append(postures_table(data, case))
         out[case] = tables
     out["summary"] = [summary_table(data), relative_table(data)]
+    if data["settings"].get("closest"):
+        out["summary"].insert(1, closest_table(data))
     return out

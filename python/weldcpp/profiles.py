@@ -32,7 +32,7 @@ def draw_profiles(profile: dict, title: str, out: str | Path, speed_margin_pct: 
         ax.set_ylim(0, max(110, min(float(top) * 1.05, 400)))  # a wild spike would flatten the rest
         ax.set_ylabel(f"{what} [% of limit]")
         ax.grid(alpha=0.3)
-    axes[0].legend(fontsize=7, ncol=5, loc="upper left")
+    axes[0].legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))  # outside: keeps the curves clear
     axes[1].set_xlabel("arc length s [m]")
     sub = profile.get("failure")
     fig.suptitle(title + (f"\nfirst failure: {sub}" if sub else "\nfeasible along the whole seam"), fontsize=10)

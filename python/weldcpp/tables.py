@@ -85,7 +85,7 @@ def base_tables(data: dict, case: str) -> list[Table]:
 
 def quarter_table(data: dict, case: str) -> Table:
     """Criterion 4: quarters feasible from one base, camera kept (front or behind) and free."""
-    rows = [[e["robot"], e["base"], e["kept"]["value"], e["kept"]["seams_done"], e["free"]["value"],
+    rows = [[e["robot"], e["base"], int(e["kept"]["value"]), e["kept"]["seams_done"], int(e["free"]["value"]),
              e["free"]["seams_done"]] for e in data["bases"] if e["case"] == case]
     return Table(f"{case}_quarters", f"{case}: quarters feasible from one base",
                  ["robot", "base", "quarters_camera_kept", "kept_done", "quarters_free", "free_done"], rows)

@@ -65,7 +65,10 @@ def test_files_are_written_and_hold_the_fields(runs):
         f = r["first_failure"]
         assert (f is None) == r["feasible"]
         if f is not None:
-            assert set(f) == {"rule", "what", "s_m"} and f["rule"] in weldcpp.evaluation.RULES
+            assert set(f) == {"rule", "what", "joint", "pair", "s_m"} and f["rule"] in weldcpp.evaluation.RULES
+            assert (f["joint"] is not None) == (f["rule"] in ("speed", "torque"))
+            assert f["joint"] is None or 1 <= f["joint"] <= 6
+            assert f["pair"] is None or (f["rule"] == "collision" and len(f["pair"]) == 2)
         for j in ("qd_max_joint", "tau_max_joint"):
             assert r[j] is None or 1 <= r[j] <= 6
     assert {(s["case"], s["robot"]) for s in data["summary"]} == {(c, r) for c in CASES

@@ -115,7 +115,8 @@ def markdown(study: Study, tables: dict[str, list[Table]], plots: list[str]) -> 
             continue
         title = _load(study.case_paths[case]).title
         crit = next(r["criterion"] for r in data["runs"] if r["case"] == case)
-        lines += [f"## {case}: {title}", "", f"Criterion: `{crit}`.", ""]
+        seams = next((e["seams"] for e in data["bases"] if e["case"] == case), [])
+        lines += [f"## {case}: {title}", "", f"Criterion: `{crit}`, judged on seams {', '.join(seams)}.", ""]
         for t in tabs:
             lines += [t.markdown(), ""]
         pics = [p for p in plots if Path(p).name.startswith(case + "_")]

@@ -9,7 +9,6 @@ import time
 import numpy as np
 import pytest
 import trimesh
-
 import weldcpp
 from collision_oracle import pose
 from collision_probe import probe
@@ -173,10 +172,12 @@ def corrupt_files(tmp_path):
     out["bad_xml"].write_text("<?xml version='1.0'?><COLLADA><asset><unit meter='1'/>")
     out["bad_glb"] = tmp_path / "garbage.glb"
     out["bad_glb"].write_bytes(b"glTF" + bytes(range(256)) * 4)
+    out["bad_index"] = tmp_path / "bad_index.obj"
+    out["bad_index"].write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n")
     return out
 
 
-@pytest.mark.parametrize("kind", ["unsupported", "truncated", "bad_xml", "bad_glb"])
+@pytest.mark.parametrize("kind", ["unsupported", "truncated", "bad_xml", "bad_glb", "bad_index"])
 def test_unsupported_or_corrupt_file_raises(tmp_path, kind):
     path = corrupt_files(tmp_path)[kind]
     s = weldcpp.Scene()
@@ -185,6 +186,13 @@ def test_unsupported_or_corrupt_file_raises(tmp_path, kind):
     assert len(s) == 0
     with pytest.raises(ValueError, match="cannot read|no triangles"):
         weldcpp.load_mesh(path)
+
+
+def test_non_finite_vertex_raises(tmp_path):
+    path = tmp_path / "nan.obj"
+    path.write_text("v nan 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
+    with pytest.raises(ValueError, match=r"nan\.obj: the mesh has a non-finite vertex"):
+        weldcpp.Scene().add_mesh("part", path)
 
 
 def test_missing_file_raises(tmp_path):
@@ -199,8 +207,9 @@ def test_missing_file_raises(tmp_path):
         ("zero.stl", b""),
         ("points.obj", b"v 0 0 0\nv 1 0 0\nv 0 1 0\n"),
         ("lines.obj", b"v 0 0 0\nv 1 0 0\nv 0 1 0\nl 1 2\nl 2 3\n"),
-        ("nofaces.ply", b"ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
-         b"property float z\nelement face 0\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n"),
+        ("nofaces.ply", (b"ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                         b"property float z\nelement face 0\nproperty list uchar int vertex_indices\nend_header\n"
+                         b"0 0 0\n1 0 0\n0 1 0\n")),
     ],
 )
 def test_empty_mesh_raises(tmp_path, name, content):
@@ -242,3 +251,17 @@ def test_million_triangle_mesh(tmp_path):
     expected = np.min(np.linalg.norm(V - [0.5, 1.0, 0.05], axis=1)) - 0.01  # an upper bound (vertices)
     assert 0.0 < res.min_distance <= expected + 1e-9
     print(f"1,000,000-triangle STL: loaded and BVH built in {elapsed:.2f} s")
+
+
+@pytest.mark.parametrize("gap", [0.004, 0.05, -0.01])
+def test_robot_mesh_against_scene_mesh(tmp_path, gap):
+    # Two axis-aligned cubes, both meshes (robot body from the URDF, scene object from a
+    # file): the distance is the gap between facing faces; overlapping cubes are in contact.
+    cube = tmp_path / "cube.obj"
+    cube.write_text(trimesh.creation.box(extents=(0.1, 0.1, 0.1)).export(file_type="obj"))
+    robot = probe(f'<mesh filename="{cube}"/>')
+    s = weldcpp.Scene()
+    s.add_mesh("block", write(tmp_path, "stl"))  # spans [0, EXTENTS]
+    res = s.check(robot, np.zeros(6), pose((EXTENTS[0] + 0.05 + gap, 0.15, 0.1)), exact=True)
+    assert res.min_distance == pytest.approx(max(gap, 0.0), abs=1e-6)
+    assert res.ok == (gap >= 0.01)

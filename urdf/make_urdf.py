@@ -130,11 +130,16 @@ GEOMETRY = {
         "link6": [],
     },
 }
-# Torch, in the flange frame: straight tube along flange z, the 45-degree neck, and the
-# nozzle = the last 0.03 m of the neck before the contact tip (its own link, so that the
-# allowed-collision list can name it: spec/robots.md excludes it against the workpiece).
+# Torch, in the flange frame: a straight 0.04 m tube along flange z up to the 45-degree
+# bend, then the 0.02 m nozzle along the wire to the contact tip. spec/robots.md excludes
+# "the last 0.03 m of the nozzle" against the workpiece, the nozzle's end being 15 mm from
+# the joint: the nozzle is longer than that. Reconstruction: 0.06 m long (a common MIG
+# nozzle length), its last 0.03 m its own link "nozzle" (so that the allowed-collision
+# list can name it), its first 0.03 m part of the torch link. Behind it the 0.04 m tube
+# keeps more than the 0.01 m margin from both plates of a 45-degree fillet.
 TORCH_START = {"puma_like": 0.06, "ur_like": -0.14}
-NOZZLE_LENGTH = 0.03
+NOZZLE_LENGTH = 0.06
+NOZZLE_EXCLUDED = 0.03
 CAMERA = {  # box centre in the flange frame, on the bend side (+x) of the torch tube
     "puma_like": ((0.04, 0.0, 0.22), (0.03, 0.03, 0.05)),
     "ur_like": ((0.04, 0.0, -0.09), (0.03, 0.03, 0.05)),
@@ -216,15 +221,16 @@ def fixed_joint_xml(name: str, parent: str, child: str, xyz, rpy=(0, 0, 0)) -> s
 
 
 def torch_shapes(robot: str):
-    """Torch tube, neck and nozzle in the flange frame (spec/robots.md: Torch)."""
+    """Torch tube and nozzle in the flange frame (spec/robots.md: Torch)."""
     tip = np.array(CONTACT_TIP[robot])
     wire = np.array([math.sin(TORCH_BEND), 0.0, math.cos(TORCH_BEND)])
-    # The neck leaves the straight tube (on flange z) at 45 degrees and ends at the tip.
-    neck_length = tip[0] / wire[0]
-    bend = tip - neck_length * wire
+    # The wire leaves the straight tube (on flange z) at 45 degrees: the bend is where the
+    # wire's line meets flange z. The nozzle runs along the wire and reaches back past it.
+    bend = tip - (tip[0] / wire[0]) * wire
     nozzle_start = tip - NOZZLE_LENGTH * wire
-    tube = [("cyl", (0, 0, TORCH_START[robot]), bend, 0.02), ("cyl", bend, nozzle_start, 0.02)]
-    nozzle = [("cyl", nozzle_start, tip, 0.01)]
+    excluded_start = tip - NOZZLE_EXCLUDED * wire
+    tube = [("cyl", (0, 0, TORCH_START[robot]), bend, 0.02), ("cyl", nozzle_start, excluded_start, 0.01)]
+    nozzle = [("cyl", excluded_start, tip, 0.01)]
     return tube, nozzle
 
 

@@ -151,8 +151,8 @@
       <geometry><cylinder radius="0.02" length="0.27999999999999997"/></geometry>
     </collision>
     <collision>
-      <origin xyz="0.004393398282201788 0.0 0.3443933982822018" rpy="0.0 0.7853981633974458 0.0"/>
-      <geometry><cylinder radius="0.02" length="0.012426406871192884"/></geometry>
+      <origin xyz="-0.0018198051533946363 0.0 0.33818019484660533" rpy="0.0 0.7853981633974474 0.0"/>
+      <geometry><cylinder radius="0.01" length="0.030000000000000023"/></geometry>
     </collision>
   </link>
   <joint name="torch_mount" type="fixed">

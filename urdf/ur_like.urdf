@@ -159,8 +159,8 @@
       <geometry><cylinder radius="0.02" length="0.1"/></geometry>
     </collision>
     <collision>
-      <origin xyz="0.009393398282201789 0.0 -0.030606601717798217" rpy="0.0 0.7853981633974483 0.0"/>
-      <geometry><cylinder radius="0.02" length="0.02656854249492381"/></geometry>
+      <origin xyz="0.008180194846605366 0.0 -0.03181980515339464" rpy="0.0 0.7853981633974483 0.0"/>
+      <geometry><cylinder radius="0.01" length="0.03"/></geometry>
     </collision>
   </link>
   <joint name="torch_mount" type="fixed">

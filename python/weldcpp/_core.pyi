@@ -1,12 +1,13 @@
 """
 weldcpp C++ core: robot kinematics and statics on KDL, collisions on FCL (see the weldcpp package).
 """
-from __future__ import annotations
 import collections.abc
+import typing
+
 import numpy
 import numpy.typing
-import typing
-__all__: list[str] = ['CheckResult', 'CollisionPair', 'IkResult', 'RULES', 'Robot', 'Scene', 'evaluate_path', 'load_mesh', 'posture_name']
+
+__all__: list[str] = ['RULES', 'CheckResult', 'CollisionPair', 'IkResult', 'Robot', 'Scene', 'evaluate_path', 'load_mesh', 'posture_name']
 class Robot:
     """
     A 6R welding robot loaded from a URDF file: forward kinematics, Jacobian and static
@@ -35,8 +36,6 @@ class Robot:
         """
         Load a robot from URDF text (see from_urdf).
         """
-    def __repr__(self) -> str:
-        ...
     def dh(self) -> numpy.typing.NDArray[numpy.float64]:
         """
         Standard-DH parameters read from the URDF's joint axes.
@@ -179,8 +178,6 @@ class IkResult:
     """
     def __len__(self) -> int:
         ...
-    def __repr__(self) -> str:
-        ...
     @property
     def labels(self) -> list[str]:
         """
@@ -201,8 +198,6 @@ class CollisionPair:
     Two bodies closer than the margin: names and signed distance (m).
     """
     def __iter__(self) -> collections.abc.Iterator:
-        ...
-    def __repr__(self) -> str:
         ...
     @property
     def a(self) -> str:
@@ -227,8 +222,6 @@ class CheckResult:
     Result of Scene.check.
     """
     def __bool__(self) -> bool:
-        ...
-    def __repr__(self) -> str:
         ...
     @property
     def min_distance(self) -> float:
@@ -266,8 +259,6 @@ class Scene:
     def __init__(self) -> None:
         ...
     def __len__(self) -> int:
-        ...
-    def __repr__(self) -> str:
         ...
     def add_box(self, name: str, size: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], pose: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], *, workpiece: bool = True) -> None:
         """

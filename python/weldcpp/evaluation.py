@@ -227,7 +227,8 @@ def _scene_of(case: Case):
 
 
 def evaluate(case, robot: str = "ur_like", base: str = "A", seam: str = "1", camera: str = "front",
-             *, collisions: bool = True, spin_step_deg: float = 10.0, **overrides) -> EvaluationResult:
+             *, collisions: bool = True, spin_step_deg: float = 10.0, threads: int = 0,
+             **overrides) -> EvaluationResult:
     """Evaluate one seam of a case from one base, every posture.
 
     Parameters
@@ -240,6 +241,8 @@ def evaluate(case, robot: str = "ur_like", base: str = "A", seam: str = "1", cam
         sample every ``spin_step_deg`` by the engine's dynamic programming).
     collisions : bool
         Check collisions against the case's scene (and self-collisions).
+    threads : int
+        Threads for the postures (0: one per core; 1 inside parallel worker processes).
     **overrides : welding parameters by name (tilt_deg, drag_deg, stick_out_m, speed_cm_min)
     """
     c = _case_of(case)
@@ -254,7 +257,7 @@ def evaluate(case, robot: str = "ur_like", base: str = "A", seam: str = "1", cam
     b = c.bases[base]
     scene = _scene_of(c) if collisions else None
     raw = _core.evaluate_path(r, path.contact_tips, path.times, b.pose, scene, mount=b.mounted_on if scene else None,
-                              free_spin=camera == "free", spin_step_deg=spin_step_deg)
+                              free_spin=camera == "free", spin_step_deg=spin_step_deg, threads=threads)
     postures = [_posture(d, path.s) for d in raw]
     criterion, best = _criterion(c.criterion.name, postures, path, r)
     return EvaluationResult(c.id, robot, base, seam, camera, path, postures, criterion, best)

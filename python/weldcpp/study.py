@@ -23,7 +23,7 @@ import math
 import os
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
-from functools import cache
+from functools import cache, partial
 from pathlib import Path
 
 import numpy as np
@@ -195,10 +195,10 @@ def profile_of(res, p) -> dict:
             "label": p.label, "failure": None if p.first_failure is None else str(p.first_failure)}
 
 
-def run_one(spec: RunSpec) -> tuple[list[dict], dict, dict | None]:
+def run_one(spec: RunSpec, threads: int = 0) -> tuple[list[dict], dict, dict | None]:
     """Evaluate one run: (posture records, run record, best posture's profile)."""
     res = evaluate(_load(spec.case_file), spec.robot, spec.base, spec.seam, spec.camera,
-                   spin_step_deg=spec.spin_step_deg)
+                   spin_step_deg=spec.spin_step_deg, threads=threads)
     records = [posture_record(spec, res, p) for p in res.postures]
     return records, run_record(spec, res), (profile_of(res, res.best) if res.best is not None else None)
 
@@ -311,9 +311,10 @@ def execute(specs: list[RunSpec], jobs: int = 1, progress=None):
             if progress:
                 progress(1)
         return
-    # Chunks keep one case per worker for a while (its scene is loaded once per process).
+    # Chunks keep one case per worker for a while (its scene is loaded once per process);
+    # each worker evaluates on one thread, the processes share the cores.
     with ProcessPoolExecutor(max_workers=jobs) as pool:
-        for out in pool.map(run_one, specs, chunksize=max(1, len(specs) // (8 * jobs))):
+        for out in pool.map(partial(run_one, threads=1), specs, chunksize=max(1, len(specs) // (8 * jobs))):
             yield out
             if progress:
                 progress(1)

@@ -4,6 +4,10 @@
 // most one step between samples, the IK solution followed by continuity; transitions must
 // keep every rule, speed included (forward differences); the cost is the joint motion.
 //
+// Per starting posture (the IK label where its run starts), the DP keeps for every state the
+// longest feasible run ending there (then the least joint motion), so a seam that is only
+// partly weldable (cases 1 and 2) gets its longest weldable part, as with a fixed spin.
+//
 // Spins are counted against a frame that does not turn with the path: the nominal
 // ("front") frames turn about the wire as the travel direction turns (on an arc), so
 // candidate k at sample i is the nominal pose turned by k * step - drift_i, drift_i the
@@ -26,11 +30,17 @@ struct Dp {
   int n, spins;
   std::vector<IkSolutions> solutions;  // [sample * spins + spin]
   std::vector<std::uint8_t> state;     // memo: 0 unknown, 1 feasible, 2 not
-  std::vector<double> cost;            // [(sample * spins + spin) * 8 + solution]
-  std::vector<int> back;               // predecessor (spin * 8 + solution), -1 at the start
-  std::vector<Vector6d> q;             // unwrapped joint angles of each reached state
+  // Per state [(sample * spins + spin) * 8 + solution], the best feasible run ending there:
+  // its first sample (earlier is longer, hence better), then its joint motion.
+  std::vector<int> start;
+  std::vector<double> cost;
+  std::vector<int> back;      // predecessor (spin * 8 + solution), -1 where the run starts
+  std::vector<Vector6d> q;    // unwrapped joint angles along the run
 
   size_t id(int i, int k, int j) const { return (size_t(i) * spins + k) * 8 + j; }
+  const IkSolutions& at(int i, int k) const { return solutions[size_t(i) * spins + k]; }
+  // Is (start s, cost c) better than what state `id` holds?
+  bool better(size_t id, int s, double c) const { return s < start[id] || (s == start[id] && c < cost[id]); }
 };
 
 }  // namespace
@@ -59,6 +69,7 @@ std::vector<PostureTrack> evaluate_path_free_spin(const EvaluationContext& ctx, 
                    dp.solutions[size_t(i) * dp.spins + k]);
   const size_t states = size_t(dp.n) * dp.spins * 8;
   dp.state.assign(states, 0);
+  dp.start.resize(states);
   dp.cost.resize(states);
   dp.back.resize(states);
   dp.q.resize(states);
@@ -69,67 +80,76 @@ std::vector<PostureTrack> evaluate_path_free_spin(const EvaluationContext& ctx, 
     if (s == 0) {
       SampleVerdict v;
       Vector6d tau;
-      checker.check(dp.solutions[size_t(i) * dp.spins + k][j].q, v, tau);
+      checker.check(dp.at(i, k)[j].q, v, tau);
       s = v.feasible() ? 1 : 2;
     }
     return s == 1;
   };
   const Vector6d& vmax = ctx.robot.speed_limits();
+  const int never = std::numeric_limits<int>::max();
 
   std::vector<PostureTrack> tracks;
   for (PostureLabel label = 0; label < 8; ++label) {
-    bool present = false;
+    // The label's first appearance (any spin): where the posture is followed from when it
+    // has no feasible run at all.
+    int first = -1, first_k = 0, first_j = 0;
+    for (int i = 0; i < dp.n && first < 0; ++i)
+      for (int k = 0; k < dp.spins && first < 0; ++k)
+        for (int j = 0; j < dp.at(i, k).count; ++j)
+          if (dp.at(i, k)[j].label == label) {
+            first = i;
+            first_k = k;
+            first_j = j;
+            break;
+          }
+    if (first < 0) continue;
+    std::fill(dp.start.begin(), dp.start.end(), never);
     std::fill(dp.cost.begin(), dp.cost.end(), kInf);
     std::fill(dp.back.begin(), dp.back.end(), -1);
-    for (int k = 0; k < dp.spins; ++k) {
-      const IkSolutions& s = dp.solutions[size_t(k)];
-      for (int j = 0; j < s.count; ++j) {
-        if (s[j].label != label) continue;
-        present = true;
-        if (!feasible(0, k, j)) continue;
-        dp.cost[dp.id(0, k, j)] = 0;
-        dp.q[dp.id(0, k, j)] = s[j].q;
-      }
-    }
-    if (!present) continue;
-    int reached = 0;  // the last sample some feasible sequence reaches
-    for (int i = 0; i + 1 < dp.n; ++i) {
-      const double dt = times[size_t(i) + 1] - times[size_t(i)];
-      bool any = false;
+    // Runs start at any feasible state of this label and grow by transitions that keep
+    // every rule; the longest run (then the least joint motion) wins.
+    int best_i = -1, best_s = 0;
+    for (int i = 0; i < dp.n; ++i) {
       for (int k = 0; k < dp.spins; ++k) {
-        for (int j = 0; j < 8; ++j) {
-          const size_t from = dp.id(i, k, j);
-          if (dp.cost[from] == kInf) continue;
+        const IkSolutions& sol = dp.at(i, k);
+        for (int j = 0; j < sol.count; ++j) {
+          const size_t id = dp.id(i, k, j);
+          if (sol[j].label == label && dp.better(id, i, 0.0) && feasible(i, k, j)) {
+            dp.start[id] = i;
+            dp.cost[id] = 0.0;
+            dp.back[id] = -1;
+            dp.q[id] = sol[j].q;
+          }
+          if (dp.start[id] == never) continue;
+          const size_t best = best_i < 0 ? 0 : dp.id(best_i, best_s / 8, best_s % 8);
+          if (best_i < 0 || i - dp.start[id] > best_i - dp.start[best] ||
+              (i - dp.start[id] == best_i - dp.start[best] && dp.cost[id] < dp.cost[best])) {
+            best_i = i;
+            best_s = k * 8 + j;
+          }
+          if (i + 1 == dp.n) continue;
+          const double dt = times[size_t(i) + 1] - times[size_t(i)];
           for (int dk = -1; dk <= 1; ++dk) {
             if (dp.spins < 3 && dk != 0) continue;
             const int k2 = (k + dk + dp.spins) % dp.spins;
             Vector6d q2 = Vector6d::Zero();
             double jump;
-            const int j2 = nearest_solution(dp.solutions[size_t(i + 1) * dp.spins + k2], dp.q[from], q2, jump);
+            const int j2 = nearest_solution(dp.at(i + 1, k2), dp.q[id], q2, jump);
             if (j2 < 0 || jump > request.jump_tol_rad) continue;
-            const Vector6d dq = q2 - dp.q[from];
+            const Vector6d dq = q2 - dp.q[id];
             if ((dq.cwiseAbs() / dt - vmax).maxCoeff() >= 0) continue;  // rule 4 on this step
-            if (!feasible(i + 1, k2, j2)) continue;
             const size_t to = dp.id(i + 1, k2, j2);
-            const double c = dp.cost[from] + dq.norm();
-            if (c < dp.cost[to]) {
-              dp.cost[to] = c;
-              dp.back[to] = k * 8 + j;
-              dp.q[to] = q2;
-              any = true;
-            }
+            const double c = dp.cost[id] + dq.norm();
+            if (!dp.better(to, dp.start[id], c) || !feasible(i + 1, k2, j2)) continue;
+            dp.start[to] = dp.start[id];
+            dp.cost[to] = c;
+            dp.back[to] = k * 8 + j;
+            dp.q[to] = q2;
           }
         }
       }
-      if (!any) break;
-      reached = i + 1;
     }
-    // The cheapest state at the last sample reached, traced back to the start.
-    int best = -1;
-    for (int s = 0; s < dp.spins * 8; ++s) {
-      const size_t id = dp.id(reached, s / 8, s % 8);
-      if (dp.cost[id] < kInf && (best < 0 || dp.cost[id] < dp.cost[dp.id(reached, best / 8, best % 8)])) best = s;
-    }
+
     PostureTrack tr;
     tr.start_label = label;
     const Vector6d nan = Vector6d::Constant(std::numeric_limits<double>::quiet_NaN());
@@ -137,45 +157,43 @@ std::vector<PostureTrack> evaluate_path_free_spin(const EvaluationContext& ctx, 
     tr.tau.assign(size_t(dp.n), nan);
     tr.spin.assign(size_t(dp.n), std::numeric_limits<double>::quiet_NaN());
     tr.verdicts.assign(size_t(dp.n), SampleVerdict{});
-    int k_last = 0;
-    Vector6d prev = Vector6d::Zero();
-    if (best >= 0) {
-      int s = best;
-      for (int i = reached; i >= 0; --i) {
+    int run_begin, run_end, k_begin, k_end;
+    if (best_i >= 0) {
+      int s = best_s, i = best_i;
+      run_end = best_i;
+      k_end = best_s / 8;
+      while (true) {
         tr.q[size_t(i)] = dp.q[dp.id(i, s / 8, s % 8)];
         tr.spin[size_t(i)] = spin_of(i, s / 8);
-        s = dp.back[dp.id(i, s / 8, s % 8)];
+        k_begin = s / 8;
+        const int prev = dp.back[dp.id(i, s / 8, s % 8)];
+        if (prev < 0) break;
+        s = prev;
+        --i;
       }
-      k_last = best / 8;
-      prev = tr.q[size_t(reached)];
+      run_begin = i;
     } else {
-      // No feasible start: follow the label's first solution with the nominal spin.
-      reached = 0;
-      for (int k = 0; k < dp.spins && best < 0; ++k) {
-        const IkSolutions& s0 = dp.solutions[size_t(k)];
-        for (int j = 0; j < s0.count; ++j)
-          if (s0[j].label == label) {
-            best = k * 8 + j;
-            k_last = k;
-            prev = s0[j].q;
-            break;
-          }
-      }
-      tr.q[0] = prev;
-      tr.spin[0] = spin_of(0, k_last);
+      run_begin = run_end = first;
+      k_begin = k_end = first_k;
+      tr.q[size_t(first)] = dp.at(first, first_k)[first_j].q;
+      tr.spin[size_t(first)] = spin_of(first, first_k);
     }
-    // Past the last feasible sample: keep the spin and follow by continuity, as for a fixed
-    // spin, so the report says where and why the posture fails.
-    for (int i = reached + 1; i < dp.n; ++i) {
-      Vector6d q = Vector6d::Zero();
-      double jump;
-      tr.spin[size_t(i)] = spin_of(i, k_last);
-      if (nearest_solution(dp.solutions[size_t(i) * dp.spins + k_last], prev, q, jump) < 0) {
-        tr.verdicts[size_t(i)].rules |= kRuleReach;
-        continue;
+    // Outside the run: keep its end spins and follow by continuity both ways, as for a
+    // fixed spin, so the report says where and why the posture fails.
+    for (const int dir : {+1, -1}) {
+      const int k = dir > 0 ? k_end : k_begin;
+      Vector6d prev = tr.q[size_t(dir > 0 ? run_end : run_begin)];
+      for (int i = (dir > 0 ? run_end : run_begin) + dir; i >= 0 && i < dp.n; i += dir) {
+        Vector6d q = Vector6d::Zero();
+        double jump;
+        tr.spin[size_t(i)] = spin_of(i, k);
+        if (nearest_solution(dp.at(i, k), prev, q, jump) < 0) {
+          tr.verdicts[size_t(i)].rules |= kRuleReach;
+          continue;
+        }
+        if (jump > request.jump_tol_rad) tr.verdicts[size_t(i)].rules |= kRuleReach;
+        tr.q[size_t(i)] = prev = q;
       }
-      if (jump > request.jump_tol_rad) tr.verdicts[size_t(i)].rules |= kRuleReach;
-      tr.q[size_t(i)] = prev = q;
     }
     for (int i = 0; i < dp.n; ++i)
       if (tr.q[size_t(i)].allFinite()) checker.check(tr.q[size_t(i)], tr.verdicts[size_t(i)], tr.tau[size_t(i)]);

@@ -88,9 +88,10 @@ std::vector<PostureTrack> evaluate_path(const EvaluationContext& ctx, const std:
 
 // Free spin: the spin about tool z is chosen per sample (candidates every
 // request.spin_step_deg, changing by at most one step between samples) by dynamic
-// programming over (sample, spin, tracked solution): per starting posture, the sequence
-// whose samples are all feasible (rules 1-5, speed included) with the smallest total joint
-// motion; when none is, the one that stays feasible longest from the start.
+// programming over (sample, spin, tracked solution): per starting posture (the IK label
+// where its run starts), the longest run of samples that are all feasible (rules 1-5,
+// speed included), then the one with the smallest total joint motion; outside that run
+// the posture is followed with the run's end spins.
 std::vector<PostureTrack> evaluate_path_free_spin(const EvaluationContext& ctx, const std::vector<Pose>& poses,
                                                   const std::vector<double>& times, const Pose& base,
                                                   const EvaluationRequest& request);

@@ -31,7 +31,9 @@ def weldcpp_cmd(*args):
 
 
 def run_study(out, *args):
-    p = subprocess.run(weldcpp_cmd("study", *CASES, "--out", str(out), "--quiet", *args), check=False,
+    # A coarse free spin (30 deg candidates) keeps the runs short; the rules are the same.
+    p = subprocess.run(weldcpp_cmd("study", *CASES, "--out", str(out), "--quiet", "--spin-step-deg", "30", *args),
+                       check=False,
                        capture_output=True, text=True, timeout=300)
     assert p.returncode == 0, p.stderr
     return p

@@ -16,8 +16,8 @@ KEPT, ALL = ("front", "behind"), ("front", "behind", "free")
 @pytest.fixture(scope="module")
 def small():
     # Case 1 (a single-seam criterion) and case 4 (quarters), both robots, every base,
-    # seam and camera: ~2 s.
-    return study.run_study(["case1", "case4"], jobs=1)
+    # seam and camera; a coarse free spin (30 deg candidates) keeps it short.
+    return study.run_study(["case1", "case4"], jobs=1, spin_step_deg=30.0)
 
 
 def test_relative_pct_is_the_ratio_minus_one_in_percent():

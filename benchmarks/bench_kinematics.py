@@ -6,18 +6,16 @@ Run: .venv/bin/python benchmarks/bench_kinematics.py
 
 from __future__ import annotations
 
+import sys
+from pathlib import Path
+
 import numpy as np
 import pinocchio as pin
 import weldcpp
 from common import once_us, per_call_us, table
 
-
-def pin_q(model, q):
-    x = pin.neutral(model)
-    for j, qi in enumerate(q, start=1):
-        i = model.joints[j].idx_q
-        x[i : i + 2] = np.cos(qi), np.sin(qi)
-    return x
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+from test_statics import pinocchio_q as pin_q
 
 
 def bench_robot(name: str, rng: np.random.Generator) -> None:

@@ -137,22 +137,24 @@ def _posture(d: dict, s: np.ndarray) -> PostureResult:
 
 # --- criteria (spec/welding.md "Criteria of the application cases") -------------------
 
-def _height(p: PostureResult, path: TorchPath, robot) -> float:
+def _rise(p: PostureResult, path: TorchPath, axis: int, lengths: float) -> float:
+    """[coordinate(t)] over the longest feasible interval, in units of `lengths` (the weld
+    tip's world coordinate at both ends goes into p.extra)."""
     if p.interval is None:
         return 0.0
-    z = path.poses[:, 2, 3]
+    x = path.poses[:, axis, 3]
     i0, i1 = p.interval
-    p.extra.update(z_start_m=float(z[i0]), z_end_m=float(z[i1]))
-    return float((z[i1] - z[i0]) / robot.l_arm)
+    name = "xyz"[axis]
+    p.extra.update({f"{name}_start_m": float(x[i0]), f"{name}_end_m": float(x[i1])})
+    return float((x[i1] - x[i0]) / lengths)
+
+
+def _height(p: PostureResult, path: TorchPath, robot) -> float:
+    return _rise(p, path, 2, robot.l_arm)  # criterion 1: h = [z(t)] / L_arm
 
 
 def _length(p: PostureResult, path: TorchPath, robot) -> float:
-    if p.interval is None:
-        return 0.0
-    y = path.poses[:, 1, 3]
-    i0, i1 = p.interval
-    p.extra.update(y_start_m=float(y[i0]), y_end_m=float(y[i1]))
-    return float((y[i1] - y[i0]) / (2 * robot.l_arm))
+    return _rise(p, path, 1, 2 * robot.l_arm)  # criterion 2: d = [y(t)] / (2 L_arm)
 
 
 def _speed(p: PostureResult, path: TorchPath, robot) -> float:

@@ -156,6 +156,35 @@ def cmd_check(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_place(args: argparse.Namespace) -> int:
+    import numpy as np
+
+    from . import placement, study
+
+    try:
+        case = study._load(str(study.resolve_case(args.case)))
+        if args.seam not in case.seams:
+            raise ValueError(f"case {case.id}: unknown seam {args.seam!r}; seams: {', '.join(case.seams)}")
+        if args.robot not in robots.names():
+            raise ValueError(f"unknown robot {args.robot!r}; bundled robots: {', '.join(robots.names())}")
+        if not (args.span_m >= 0 and args.step_m > 0):
+            raise ValueError("--span-m must be >= 0 and --step-m > 0")
+        n = round(args.span_m / args.step_m)
+        grid = np.round(np.arange(-n, n + 1) * args.step_m, 12)
+        s = placement.sweep(case, args.robot, args.base, args.seam, args.camera, dx=grid, dy=grid,
+                            dyaw_deg=args.yaw_deg)
+    except ValueError as e:
+        print(f"weldcpp place: {e}", file=sys.stderr)
+        return 2
+    dx, dy, dyaw = s.best_offset
+    print(f"{s.case} {s.robot} seam {s.seam} camera {s.camera}: {s.criterion} from base {s.base} = "
+          f"{s.nominal_value:.4g} {s.unit}; best over {s.values.size} placements = {s.best_value:.4g} at "
+          f"dx = {dx:+.3f} m, dy = {dy:+.3f} m, dyaw = {dyaw:+.1f} deg (in the base frame, along its mount); "
+          f"a one-step move costs at most {s.sensitivity:.4g}")
+    print(s.table())
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="weldcpp", description="Welding-robot morphology and base placement.")
     sub = parser.add_subparsers(dest="command", required=True)
@@ -191,6 +220,17 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--camera", default="front", metavar="CAMERA", help="front (default), behind or free")
     p.add_argument("--json", action="store_true", help="the runs and posture records as JSON")
     p.set_defaults(func=cmd_check)
+
+    p = sub.add_parser("place", help="sweep base placements around a base along its mount: best and sensitivity")
+    p.add_argument("case", metavar="CASE", help="a bundled case id (case1 ... case5) or a case file")
+    p.add_argument("--robot", required=True, metavar="ROBOT", help=", ".join(robots.names()))
+    p.add_argument("--base", required=True, metavar="BASE")
+    p.add_argument("--seam", required=True, metavar="SEAM")
+    p.add_argument("--camera", default="front", metavar="CAMERA", help="front (default), behind or free")
+    p.add_argument("--span-m", type=float, default=0.2, metavar="M", help="offsets up to +-M in x and y (0.2)")
+    p.add_argument("--step-m", type=float, default=0.05, metavar="M", help="grid step (0.05)")
+    p.add_argument("--yaw-deg", type=float, nargs="+", default=[0.0], metavar="DEG", help="turns about base z (0)")
+    p.set_defaults(func=cmd_place)
     return parser
 
 

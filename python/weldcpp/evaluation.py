@@ -230,7 +230,7 @@ def _scene_of(case: Case):
 
 def evaluate(case, robot: str = "ur_like", base: str = "A", seam: str = "1", camera: str = "front",
              *, collisions: bool = True, spin_step_deg: float = 10.0, threads: int = 0,
-             **overrides) -> EvaluationResult:
+             base_pose: np.ndarray | None = None, **overrides) -> EvaluationResult:
     """Evaluate one seam of a case from one base, every posture.
 
     Parameters
@@ -245,6 +245,9 @@ def evaluate(case, robot: str = "ur_like", base: str = "A", seam: str = "1", cam
         Check collisions against the case's scene (and self-collisions).
     threads : int
         Threads for the postures (0: one per core; 1 inside parallel worker processes).
+    base_pose : (4, 4) array, optional
+        Place the base here instead of at the named base (which still names its mounting
+        surface); weldcpp.placement moves bases this way.
     **overrides : welding parameters by name (tilt_deg, drag_deg, stick_out_m, speed_cm_min)
     """
     c = _case_of(case)
@@ -258,7 +261,8 @@ def evaluate(case, robot: str = "ur_like", base: str = "A", seam: str = "1", cam
         raise ValueError(f"unknown robot {robot!r}; bundled robots: {', '.join(robots.names())}")
     b = c.bases[base]
     scene = _scene_of(c) if collisions else None
-    raw = _core.evaluate_path(r, path.contact_tips, path.times, b.pose, scene, mount=b.mounted_on if scene else None,
+    pose = b.pose if base_pose is None else np.asarray(base_pose, float)
+    raw = _core.evaluate_path(r, path.contact_tips, path.times, pose, scene, mount=b.mounted_on if scene else None,
                               free_spin=camera == "free", spin_step_deg=spin_step_deg, threads=threads)
     postures = [_posture(d, path.s) for d in raw]
     criterion, best = _criterion(c.criterion.name, postures, path, r)

@@ -231,7 +231,6 @@ Robot UrdfConverter::convert(const urdf::ModelInterface& model, const std::strin
     } else {
       r.chain_.addSegment(KDL::Segment(j->child_link_name, KDL::Joint(j->name, KDL::Joint::Fixed), origin));
     }
-    r.segment_joint_count_.push_back(count);
   }
 
   // spec/robots.md: L_arm; default = upper arm + forearm lengths at the zero posture:

@@ -74,14 +74,9 @@ class Robot {
   std::vector<std::string> joint_names_;
   std::vector<LinkFrame> links_;
   KDL::Chain chain_, arm_chain_;
-  // For each chain segment, the number of movable joints up to and including it.
-  std::vector<int> segment_joint_count_;
   Vector6d speed_limits_ = Vector6d::Zero();
   Vector6d torque_limits_ = Vector6d::Zero();
   double l_arm_ = 0.0;
-
- public:
-  const std::vector<int>& segment_joint_count() const { return segment_joint_count_; }
 };
 
 }  // namespace weldcpp

@@ -38,7 +38,8 @@ def test_case1_height_and_case2_length(robot):
             values.append(v)
         assert res.criterion.value == pytest.approx(max(values), abs=1e-12)
         top = max(values)
-        assert res.criterion.similar == sum(abs(v - top) <= 0.05 * top for v in values) if top > 0 else True
+        assert top > 0  # both robots weld part of both seams from base A
+        assert res.criterion.similar == sum(abs(v - top) <= 0.05 * top for v in values)
     assert r1.criterion.value > 0.3  # the arm welds a good part of the 1.2 m corner
 
 

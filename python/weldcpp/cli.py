@@ -185,6 +185,16 @@ def cmd_place(args: argparse.Namespace) -> int:
     return 0
 
 
+def _one_run_arguments(p: argparse.ArgumentParser, seam_required: bool) -> None:
+    """CASE, --robot, --base, --seam, --camera: one (case, robot, base, seam, camera)."""
+    p.add_argument("case", metavar="CASE", help="a bundled case id (case1 ... case5) or a case file")
+    p.add_argument("--robot", required=True, metavar="ROBOT", help=", ".join(robots.names()))
+    p.add_argument("--base", required=True, metavar="BASE")
+    p.add_argument("--seam", required=seam_required, metavar="SEAM",
+                   help=None if seam_required else "default: every seam of the case")
+    p.add_argument("--camera", default="front", metavar="CAMERA", help="front (default), behind or free")
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="weldcpp", description="Welding-robot morphology and base placement.")
     sub = parser.add_subparsers(dest="command", required=True)
@@ -213,20 +223,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_study)
 
     p = sub.add_parser("check", help="one case, robot and base: the verdict per posture and the first failure")
-    p.add_argument("case", metavar="CASE", help="a bundled case id (case1 ... case5) or a case file")
-    p.add_argument("--robot", required=True, metavar="ROBOT", help=", ".join(robots.names()))
-    p.add_argument("--base", required=True, metavar="BASE")
-    p.add_argument("--seam", metavar="SEAM", help="default: every seam of the case")
-    p.add_argument("--camera", default="front", metavar="CAMERA", help="front (default), behind or free")
+    _one_run_arguments(p, seam_required=False)
     p.add_argument("--json", action="store_true", help="the runs and posture records as JSON")
     p.set_defaults(func=cmd_check)
 
     p = sub.add_parser("place", help="sweep base placements around a base along its mount: best and sensitivity")
-    p.add_argument("case", metavar="CASE", help="a bundled case id (case1 ... case5) or a case file")
-    p.add_argument("--robot", required=True, metavar="ROBOT", help=", ".join(robots.names()))
-    p.add_argument("--base", required=True, metavar="BASE")
-    p.add_argument("--seam", required=True, metavar="SEAM")
-    p.add_argument("--camera", default="front", metavar="CAMERA", help="front (default), behind or free")
+    _one_run_arguments(p, seam_required=True)
     p.add_argument("--span-m", type=float, default=0.2, metavar="M", help="offsets up to +-M in x and y (0.2)")
     p.add_argument("--step-m", type=float, default=0.05, metavar="M", help="grid step (0.05)")
     p.add_argument("--yaw-deg", type=float, nargs="+", default=[0.0], metavar="DEG", help="turns about base z (0)")

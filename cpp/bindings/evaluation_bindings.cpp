@@ -94,7 +94,7 @@ void bind_evaluation(py::module_& m) {
       "evaluate_path",
       [](RobotHandle& robot, const Array& poses, const Array& times, const Array& base_pose, SceneHandle* scene,
          const std::optional<std::string>& mount, double margin, double singularity_margin_deg, bool free_spin,
-         double spin_step_deg, bool all_rules, double jump_tol_deg, unsigned threads) {
+         double spin_step_deg, const std::string& spin_objective, bool all_rules, double jump_tol_deg, unsigned threads) {
         const std::vector<Pose> path = poses_of(poses);
         if (times.ndim() != 1) throw py::value_error("times: expected shape (N,), got " + shape_of(times));
         const std::vector<double> t(times.data(), times.data() + times.shape(0));
@@ -105,6 +105,13 @@ void bind_evaluation(py::module_& m) {
         request.collision.mount = mount.value_or("");
         request.singularity_margin_deg = singularity_margin_deg;
         request.spin_step_deg = spin_step_deg;
+        if (spin_objective == "longest_run")
+          request.spin_objective = SpinObjective::kLongestRun;
+        else if (spin_objective == "lowest_speed_ratio")
+          request.spin_objective = SpinObjective::kLowestSpeedRatio;
+        else
+          throw py::value_error("spin_objective: expected 'longest_run' or 'lowest_speed_ratio', got '" +
+                                spin_objective + "'");
         request.all_rules = all_rules;
         request.jump_tol_rad = jump_tol_deg * M_PI / 180.0;
         request.check_collisions = scene != nullptr;
@@ -126,7 +133,8 @@ void bind_evaluation(py::module_& m) {
       },
       py::arg("robot"), py::arg("poses"), py::arg("times"), py::arg("base_pose"), py::arg("scene") = py::none(),
       py::kw_only(), py::arg("mount") = py::none(), py::arg("margin") = 0.01, py::arg("singularity_margin_deg") = 6.0,
-      py::arg("free_spin") = false, py::arg("spin_step_deg") = 10.0, py::arg("all_rules") = true,
+      py::arg("free_spin") = false, py::arg("spin_step_deg") = 10.0,
+      py::arg("spin_objective") = "longest_run", py::arg("all_rules") = true,
       py::arg("jump_tol_deg") = 10.0, py::arg("threads") = 0, R"doc(
 Track every IK posture of the first pose along a sampled path and check each sample
 (spec/welding.md: reach, collision, singularity, joint speed, static torque).
@@ -147,7 +155,12 @@ mount : str, optional
 margin, singularity_margin_deg : float
     spec/robots.md: 0.01 m and 6 degrees.
 free_spin : bool
-    Choose the spin about the wire per sample (camera not kept), every spin_step_deg.
+    Choose the spin about the wire per sample (camera not kept): candidates every
+    spin_step_deg plus the exact front and behind spins.
+spin_objective : {"longest_run", "lowest_speed_ratio"}
+    What the free spin optimises after the longest run: the least joint motion with
+    every rule kept (speed included), or, for criterion 3, the lowest peak joint speed
+    ratio with rules 1, 2, 3 and 5 kept (speed is not a failure there).
 all_rules : bool
     Check every rule at every sample (else skip collision where a cheaper rule failed).
 jump_tol_deg : float

@@ -1,18 +1,32 @@
 // Feasibility engine, free torch spin (spec/welding.md: without the camera constraint the
 // spin about the wire is a redundancy the evaluation may choose). Dynamic programming over
-// (sample, spin, IK solution): candidate spins every spin_step_deg, the spin changing by at
-// most one step between samples, the IK solution followed by continuity; transitions must
-// keep every rule, speed included (forward differences); the cost is the joint motion.
+// (sample, spin, IK solution); the IK solution is followed by continuity.
 //
-// Per starting posture (the IK label where its run starts), the DP keeps for every state the
-// longest feasible run ending there (then the least joint motion), so a seam that is only
-// partly weldable (cases 1 and 2) gets its longest weldable part, as with a fixed spin.
+// Candidate spins (spec/welding.md, "Posture ranking and the free spin"): a grid every
+// spin_step_deg, plus the exact front and behind spins of the path, so that the constant
+// kept-camera sequences are among the sequences the DP chooses from. A transition may turn
+// the torch by at most one step between samples.
 //
 // Spins are counted against a frame that does not turn with the path: the nominal
-// ("front") frames turn about the wire as the travel direction turns (on an arc), so
+// ("front") frames turn about the wire as the travel direction turns (on an arc), so grid
 // candidate k at sample i is the nominal pose turned by k * step - drift_i, drift_i the
-// nominal frames' accumulated turn about the wire. A constant k then keeps the torch's
-// heading, whatever the seam does.
+// nominal frames' accumulated turn about the wire; its heading is k * step. The exact
+// front and behind candidates have the headings drift_i and drift_i + pi.
+//
+// Objectives (EvaluationRequest::spin_objective). Per starting posture (the IK label where
+// its run starts), the DP keeps for every state the best run ending there:
+// - kLongestRun: transitions keep every rule, speed included (the step's joint speeds),
+//   and the run is the longest, then the least joint motion; a seam that is only partly
+//   weldable (cases 1 and 2) gets its longest weldable part.
+// - kLowestSpeedRatio (criterion 3, spec/welding.md): speed is not a failure there, since
+//   v_max rescales the travel speed. Transitions keep rules 1, 2, 3 and 5; the run is the
+//   longest, then the one whose largest step speed ratio max_j |dq_j / dt| / qd_j_max is
+//   the lowest (a bottleneck path: exact, as the peak only grows along a run), then the
+//   least joint motion.
+// Step speeds are forward differences between consecutive samples; the reported speeds
+// (finish_track) are central differences, a weighted mean of the two adjacent steps, so a
+// run the DP keeps under the limit is under it in the report too.
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -27,20 +41,48 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 struct Dp {
-  int n, spins;
+  int n = 0, grid = 0, spins = 0;  // spins = grid + 2: the grid, then exact front and behind
+  double step = 0;
+  std::vector<double> drift;
   std::vector<IkSolutions> solutions;  // [sample * spins + spin]
-  std::vector<std::uint8_t> state;     // memo: 0 unknown, 1 feasible, 2 not
-  // Per state [(sample * spins + spin) * 8 + solution], the best feasible run ending there:
-  // its first sample (earlier is longer, hence better), then its joint motion.
+  std::vector<std::uint8_t> state;     // memo of rules 2, 3, 5: 0 unknown, 1 feasible, 2 not
+  // Per state [(sample * spins + spin) * 8 + solution], the best run ending there: its
+  // first sample (earlier is longer, hence better), its peak step speed ratio (lowest
+  // objective only), then its joint motion.
   std::vector<int> start;
-  std::vector<double> cost;
-  std::vector<int> back;      // predecessor (spin * 8 + solution), -1 where the run starts
-  std::vector<Vector6d> q;    // unwrapped joint angles along the run
+  std::vector<double> peak, cost;
+  std::vector<int> back;    // predecessor (spin * 8 + solution), -1 where the run starts
+  std::vector<Vector6d> q;  // unwrapped joint angles along the run
 
   size_t id(int i, int k, int j) const { return (size_t(i) * spins + k) * 8 + j; }
   const IkSolutions& at(int i, int k) const { return solutions[size_t(i) * spins + k]; }
-  // Is (start s, cost c) better than what state `id` holds?
-  bool better(size_t id, int s, double c) const { return s < start[id] || (s == start[id] && c < cost[id]); }
+  double heading(int i, int k) const {
+    return k < grid ? k * step : drift[size_t(i)] + (k == grid ? 0.0 : M_PI);
+  }
+  // The turn about tool z applied to the nominal pose of sample i.
+  double spin(int i, int k) const { return heading(i, k) - drift[size_t(i)]; }
+  // Is the run (start s, peak p, motion c) better than what state `id` holds?
+  bool better(size_t id, int s, double p, double c) const {
+    if (s != start[id]) return s < start[id];
+    if (p != peak[id]) return p < peak[id];
+    return c < cost[id];
+  }
+  // The candidates at sample i + 1 within one step of candidate k at sample i.
+  int next_spins(int i, int k, std::array<int, 6>& out) const {
+    int count = 0;
+    const double h = heading(i, k), tol = step * (1 + 1e-9);
+    auto add = [&](int k2) {
+      if (std::abs(std::remainder(heading(i + 1, k2) - h, 2 * M_PI)) > tol) return;
+      for (int c = 0; c < count; ++c)
+        if (out[size_t(c)] == k2) return;
+      out[size_t(count++)] = k2;
+    };
+    const int k0 = int(std::floor(h / step));
+    for (int d = -1; d <= 2; ++d) add(((k0 + d) % grid + grid) % grid);
+    add(grid);
+    add(grid + 1);
+    return count;
+  }
 };
 
 }  // namespace
@@ -51,25 +93,27 @@ std::vector<PostureTrack> evaluate_path_free_spin(const EvaluationContext& ctx, 
   check_path(poses, times);
   if (!(request.spin_step_deg > 0 && request.spin_step_deg <= 180))
     throw std::invalid_argument("spin_step_deg: expected a step in (0, 180] degrees");
+  const bool lowest_ratio = request.spin_objective == SpinObjective::kLowestSpeedRatio;
   const std::vector<Pose> local = in_base_frame(poses, base);
   Dp dp;
   dp.n = int(poses.size());
-  dp.spins = int(std::ceil(360.0 / request.spin_step_deg - 1e-9));
-  const double step = 2 * M_PI / dp.spins;
-  std::vector<double> drift(size_t(dp.n), 0.0);
+  dp.grid = int(std::ceil(360.0 / request.spin_step_deg - 1e-9));
+  dp.spins = dp.grid + 2;
+  dp.step = 2 * M_PI / dp.grid;
+  dp.drift.assign(size_t(dp.n), 0.0);
   for (int i = 1; i < dp.n; ++i) {
     const Eigen::Matrix3d M = poses[size_t(i) - 1].linear().transpose() * poses[size_t(i)].linear();
-    drift[size_t(i)] = drift[size_t(i) - 1] + std::atan2(M(1, 0), M(0, 0));
+    dp.drift[size_t(i)] = dp.drift[size_t(i) - 1] + std::atan2(M(1, 0), M(0, 0));
   }
-  auto spin_of = [&](int i, int k) { return k * step - drift[size_t(i)]; };
   dp.solutions.resize(size_t(dp.n) * dp.spins);
   for (int i = 0; i < dp.n; ++i)
     for (int k = 0; k < dp.spins; ++k)
-      ctx.ik.solve(local[size_t(i)] * Eigen::AngleAxisd(spin_of(i, k), Eigen::Vector3d::UnitZ()),
+      ctx.ik.solve(local[size_t(i)] * Eigen::AngleAxisd(dp.spin(i, k), Eigen::Vector3d::UnitZ()),
                    dp.solutions[size_t(i) * dp.spins + k]);
   const size_t states = size_t(dp.n) * dp.spins * 8;
   dp.state.assign(states, 0);
   dp.start.resize(states);
+  dp.peak.resize(states);
   dp.cost.resize(states);
   dp.back.resize(states);
   dp.q.resize(states);
@@ -89,6 +133,7 @@ std::vector<PostureTrack> evaluate_path_free_spin(const EvaluationContext& ctx, 
   const int never = std::numeric_limits<int>::max();
 
   std::vector<PostureTrack> tracks;
+  std::array<int, 6> next{};
   for (PostureLabel label = 0; label < 8; ++label) {
     // The label's first appearance (any spin): where the posture is followed from when it
     // has no feasible run at all.
@@ -104,45 +149,55 @@ std::vector<PostureTrack> evaluate_path_free_spin(const EvaluationContext& ctx, 
           }
     if (first < 0) continue;
     std::fill(dp.start.begin(), dp.start.end(), never);
+    std::fill(dp.peak.begin(), dp.peak.end(), kInf);
     std::fill(dp.cost.begin(), dp.cost.end(), kInf);
     std::fill(dp.back.begin(), dp.back.end(), -1);
-    // Runs start at any feasible state of this label and grow by transitions that keep
-    // every rule; the longest run (then the least joint motion) wins.
+    // Runs start at any feasible state of this label and grow by the transitions the
+    // objective allows; the best run over all states wins.
     int best_i = -1, best_s = 0;
+    auto beats_best = [&](int i, size_t id) {
+      if (best_i < 0) return true;
+      const size_t b = dp.id(best_i, best_s / 8, best_s % 8);
+      const int len = i - dp.start[id], best_len = best_i - dp.start[b];
+      if (len != best_len) return len > best_len;
+      if (dp.peak[id] != dp.peak[b]) return dp.peak[id] < dp.peak[b];
+      return dp.cost[id] < dp.cost[b];
+    };
     for (int i = 0; i < dp.n; ++i) {
       for (int k = 0; k < dp.spins; ++k) {
         const IkSolutions& sol = dp.at(i, k);
         for (int j = 0; j < sol.count; ++j) {
           const size_t id = dp.id(i, k, j);
-          if (sol[j].label == label && dp.better(id, i, 0.0) && feasible(i, k, j)) {
+          if (sol[j].label == label && dp.better(id, i, 0.0, 0.0) && feasible(i, k, j)) {
             dp.start[id] = i;
-            dp.cost[id] = 0.0;
+            dp.peak[id] = dp.cost[id] = 0.0;
             dp.back[id] = -1;
             dp.q[id] = sol[j].q;
           }
           if (dp.start[id] == never) continue;
-          const size_t best = best_i < 0 ? 0 : dp.id(best_i, best_s / 8, best_s % 8);
-          if (best_i < 0 || i - dp.start[id] > best_i - dp.start[best] ||
-              (i - dp.start[id] == best_i - dp.start[best] && dp.cost[id] < dp.cost[best])) {
+          if (beats_best(i, id)) {
             best_i = i;
             best_s = k * 8 + j;
           }
           if (i + 1 == dp.n) continue;
           const double dt = times[size_t(i) + 1] - times[size_t(i)];
-          for (int dk = -1; dk <= 1; ++dk) {
-            if (dp.spins < 3 && dk != 0) continue;
-            const int k2 = (k + dk + dp.spins) % dp.spins;
+          const int count = dp.next_spins(i, k, next);
+          for (int c = 0; c < count; ++c) {
+            const int k2 = next[size_t(c)];
             Vector6d q2 = Vector6d::Zero();
             double jump;
             const int j2 = nearest_solution(dp.at(i + 1, k2), dp.q[id], q2, jump);
-            if (j2 < 0 || jump > request.jump_tol_rad) continue;
+            if (j2 < 0 || jump > request.jump_tol_rad) continue;  // rule 1 on this step
             const Vector6d dq = q2 - dp.q[id];
-            if ((dq.cwiseAbs() / dt - vmax).maxCoeff() >= 0) continue;  // rule 4 on this step
+            const double ratio = (dq.cwiseAbs() / dt).cwiseQuotient(vmax).maxCoeff();
+            if (!lowest_ratio && ratio >= 1.0) continue;  // rule 4 on this step
+            const double p = lowest_ratio ? std::max(dp.peak[id], ratio) : 0.0;
             const size_t to = dp.id(i + 1, k2, j2);
-            const double c = dp.cost[id] + dq.norm();
-            if (!dp.better(to, dp.start[id], c) || !feasible(i + 1, k2, j2)) continue;
+            const double cst = dp.cost[id] + dq.norm();
+            if (!dp.better(to, dp.start[id], p, cst) || !feasible(i + 1, k2, j2)) continue;
             dp.start[to] = dp.start[id];
-            dp.cost[to] = c;
+            dp.peak[to] = p;
+            dp.cost[to] = cst;
             dp.back[to] = k * 8 + j;
             dp.q[to] = q2;
           }
@@ -164,7 +219,7 @@ std::vector<PostureTrack> evaluate_path_free_spin(const EvaluationContext& ctx, 
       k_end = best_s / 8;
       while (true) {
         tr.q[size_t(i)] = dp.q[dp.id(i, s / 8, s % 8)];
-        tr.spin[size_t(i)] = spin_of(i, s / 8);
+        tr.spin[size_t(i)] = dp.spin(i, s / 8);
         k_begin = s / 8;
         const int prev = dp.back[dp.id(i, s / 8, s % 8)];
         if (prev < 0) break;
@@ -176,17 +231,17 @@ std::vector<PostureTrack> evaluate_path_free_spin(const EvaluationContext& ctx, 
       run_begin = run_end = first;
       k_begin = k_end = first_k;
       tr.q[size_t(first)] = dp.at(first, first_k)[first_j].q;
-      tr.spin[size_t(first)] = spin_of(first, first_k);
+      tr.spin[size_t(first)] = dp.spin(first, first_k);
     }
-    // Outside the run: keep its end spins and follow by continuity both ways, as for a
-    // fixed spin, so the report says where and why the posture fails.
+    // Outside the run: keep its end candidates and follow by continuity both ways, as for
+    // a fixed spin, so the report says where and why the posture fails.
     for (const int dir : {+1, -1}) {
       const int k = dir > 0 ? k_end : k_begin;
       Vector6d prev = tr.q[size_t(dir > 0 ? run_end : run_begin)];
       for (int i = (dir > 0 ? run_end : run_begin) + dir; i >= 0 && i < dp.n; i += dir) {
         Vector6d q = Vector6d::Zero();
         double jump;
-        tr.spin[size_t(i)] = spin_of(i, k);
+        tr.spin[size_t(i)] = dp.spin(i, k);
         if (nearest_solution(dp.at(i, k), prev, q, jump) < 0) {
           tr.verdicts[size_t(i)].rules |= kRuleReach;
           continue;

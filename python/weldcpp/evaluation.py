@@ -182,17 +182,29 @@ _CRITERIA = {  # case file criterion name -> (per-posture value, unit)
 }
 
 
+def _interval_length(p: PostureResult) -> int:
+    return 0 if p.interval is None else p.interval[1] - p.interval[0] + 1
+
+
 def _rank_key(p: PostureResult):
-    # spec/welding.md: maximise the criterion, then minimise torques and speeds.
-    return (-p.criterion_value, p.tau_mean_pct, p.qd_mean_pct, p.label)
+    # spec/welding.md "Posture ranking": maximise the criterion; where it ties (a seam that
+    # no posture completes scores 0 for criteria 3-5), the highest feasible fraction, then
+    # the longest feasible interval; then minimise torques and speeds.
+    return (-p.criterion_value, -p.feasible_fraction, -_interval_length(p), p.tau_mean_pct, p.qd_mean_pct, p.label)
 
 
-def _criterion(name: str, postures: list[PostureResult], path: TorchPath, robot) -> tuple[Criterion, PostureResult | None]:
+def _score(name: str, postures: list[PostureResult], path: TorchPath, robot) -> None:
+    """Each posture's criterion value (p.criterion_value)."""
     if name not in _CRITERIA:
         raise ValueError(f"unknown criterion {name!r}; known: {', '.join(_CRITERIA)}")
-    value_of, unit = _CRITERIA[name]
+    value_of, _ = _CRITERIA[name]
     for p in postures:
         p.criterion_value = value_of(p, path, robot)
+
+
+def _criterion(name: str, postures: list[PostureResult]) -> tuple[Criterion, PostureResult | None]:
+    """The run's criterion from scored postures: the best posture and the similar count."""
+    _, unit = _CRITERIA[name]
     best = min(postures, key=_rank_key) if postures else None
     top = best.criterion_value if best else 0.0
     similar = sum(1 for p in postures if top > 0 and abs(p.criterion_value - top) <= SIMILAR_REL * abs(top))
@@ -262,11 +274,42 @@ def evaluate(case, robot: str = "ur_like", base: str = "A", seam: str = "1", cam
     b = c.bases[base]
     scene = _scene_of(c) if collisions else None
     pose = b.pose if base_pose is None else np.asarray(base_pose, float)
-    raw = _core.evaluate_path(r, path.contact_tips, path.times, pose, scene, mount=b.mounted_on if scene else None,
-                              free_spin=camera == "free", spin_step_deg=spin_step_deg, threads=threads)
-    postures = [_posture(d, path.s) for d in raw]
-    criterion, best = _criterion(c.criterion.name, postures, path, r)
+    name = c.criterion.name
+
+    def run(p: TorchPath, free: bool) -> list[PostureResult]:
+        raw = _core.evaluate_path(r, p.contact_tips, p.times, pose, scene, mount=b.mounted_on if scene else None,
+                                  free_spin=free, spin_step_deg=spin_step_deg, threads=threads,
+                                  spin_objective=_SPIN_OBJECTIVE.get(name, "longest_run"))
+        postures = [_posture(d, p.s) for d in raw]
+        _score(name, postures, p, r)
+        return postures
+
+    postures = run(path, camera == "free")
+    if camera == "free":
+        postures = _superset(postures, path, run, c, seam, overrides)
+    criterion, best = _criterion(name, postures)
     return EvaluationResult(c.id, robot, base, seam, camera, path, postures, criterion, best)
+
+
+# spec/welding.md criterion 3: v_max rescales the travel speed, so the free spin keeps the
+# other rules and minimises the largest joint speed ratio instead of failing on speed.
+_SPIN_OBJECTIVE = {"max_cartesian_speed": "lowest_speed_ratio"}
+
+
+def _superset(free: list[PostureResult], path: TorchPath, run, case: Case, seam: str, overrides: dict):
+    """spec/welding.md: free spin is a superset of the kept-camera options. The DP's
+    candidates include the exact front and behind spins, but its step-wise speed rule
+    (forward differences) is a little stricter than the reported central differences, so
+    the constant front and behind sequences are also evaluated as such and, per posture
+    label, the best of the three by the ranking is kept (``spin`` 0 or pi for those)."""
+    best = {p.label: p for p in free}  # dicts keep the DP's order, then new labels
+    for camera, spin in (("front", 0.0), ("behind", math.pi)):
+        kept_path = path if camera == "front" else case.path(seam, camera=camera, **overrides)
+        for p in run(kept_path, False):
+            p.spin = np.full(len(kept_path), spin)
+            if p.label not in best or _rank_key(p) < _rank_key(best[p.label]):
+                best[p.label] = p
+    return list(best.values())
 
 
 @dataclass(frozen=True)

@@ -32,6 +32,12 @@ struct SampleVerdict {
   bool feasible() const { return rules == 0; }
 };
 
+// What the free-spin DP optimises (see evaluate_path_free_spin).
+enum class SpinObjective : std::uint8_t {
+  kLongestRun,        // the longest run keeping rules 1-5, then the least joint motion
+  kLowestSpeedRatio,  // criterion 3: keeping rules 1, 2, 3, 5, the lowest peak speed ratio
+};
+
 struct EvaluationRequest {
   CheckRequest collision;                // margin 0.01 m, the base's mount (spec/robots.md)
   double singularity_margin_deg = 6.0;   // spec/robots.md
@@ -46,6 +52,7 @@ struct EvaluationRequest {
   // Free torch spin (camera not kept): candidate spins about tool z at most this far apart,
   // and the largest spin change between two samples (spec/welding.md, issue 6).
   double spin_step_deg = 10.0;
+  SpinObjective spin_objective = SpinObjective::kLongestRun;
   // Threads for the postures of one fixed-spin evaluation (0: one per core). A study that
   // runs evaluations in parallel processes sets 1.
   unsigned threads = 0;
@@ -87,11 +94,12 @@ std::vector<PostureTrack> evaluate_path(const EvaluationContext& ctx, const std:
                                         const EvaluationRequest& request);
 
 // Free spin: the spin about tool z is chosen per sample (candidates every
-// request.spin_step_deg, changing by at most one step between samples) by dynamic
-// programming over (sample, spin, tracked solution): per starting posture (the IK label
-// where its run starts), the longest run of samples that are all feasible (rules 1-5,
-// speed included), then the one with the smallest total joint motion; outside that run
-// the posture is followed with the run's end spins.
+// request.spin_step_deg plus the exact front and behind spins, turning by at most one step
+// between samples) by dynamic programming over (sample, spin, tracked solution): per
+// starting posture (the IK label where its run starts), the longest run of samples that
+// are all feasible, then, by request.spin_objective, the least total joint motion (rules
+// 1-5, speed included) or the lowest peak joint speed ratio (rules 1, 2, 3, 5; criterion
+// 3); outside that run the posture is followed with the run's end spins.
 std::vector<PostureTrack> evaluate_path_free_spin(const EvaluationContext& ctx, const std::vector<Pose>& poses,
                                                   const std::vector<double>& times, const Pose& base,
                                                   const EvaluationRequest& request);

@@ -7,7 +7,8 @@ robots, welding rules, case files, studies and the command line.
 from . import cases, placement, robots
 from ._core import CheckResult, CollisionPair, IkResult, Robot, Scene, load_mesh, posture_name
 from .cases import load_case
-from .evaluation import closest_feasible, evaluate
+from .closest import closest_feasible
+from .evaluation import evaluate
 
 __all__ = ["CheckResult", "CollisionPair", "IkResult", "Robot", "Scene", "cases", "closest_feasible", "evaluate",
            "load_case", "load_mesh", "placement", "posture_name", "robots"]

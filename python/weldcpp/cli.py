@@ -87,11 +87,14 @@ def cmd_study(args: argparse.Namespace) -> int:
     with tqdm(total=len(specs), desc="evaluating", unit="run", file=sys.stderr, disable=args.quiet) as bar:
         result = study.run_study(args.cases or None, _split(args.robots), _split(args.bases), _split(args.seams),
                                  _split(args.cameras), jobs=args.jobs, spin_step_deg=args.spin_step_deg,
-                                 progress=bar.update)
-    if args.closest:
-        with tqdm(total=len(study.closest_targets(result)), desc="closest parameters", unit="seam", file=sys.stderr,
+                                 relaxed=False, progress=bar.update)
+    if not args.no_relaxed:
+        from . import relaxed
+
+        with tqdm(total=len(relaxed.targets(result)), desc="closest parameters", unit="seam", file=sys.stderr,
                   disable=args.quiet) as bar:
-            study.add_closest(result, jobs=args.jobs, progress=bar.update)
+            relaxed.add_relaxed(result, jobs=args.jobs, progress=bar.update)
+        study.compare(result.summary)
     n_plots = len(report.plot_tasks(result, args.out)) if not args.no_plots else 0
     with tqdm(total=n_plots, desc="plotting", unit="plot", file=sys.stderr, disable=args.quiet or not n_plots) as bar:
         written = report.write_report(result, args.out, jobs=args.jobs, plots=not args.no_plots,
@@ -216,8 +219,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--jobs", type=int, default=1, metavar="N", help="worker processes (default: 1)")
     p.add_argument("--spin-step-deg", type=float, default=10.0, metavar="DEG",
                    help="free spin resolution (default: 10)")
-    p.add_argument("--closest", action="store_true",
-                   help="search the closest achievable welding parameters where the best base fails a seam (slow)")
+    p.add_argument("--no-relaxed", action="store_true",
+                   help="skip the closest feasible parameters and the relaxed counts of criteria 4 and 5")
     p.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=cmd_study)

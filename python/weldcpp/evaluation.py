@@ -1,6 +1,6 @@
 """Evaluate a seam of a case: every posture tracked along the torch path by the C++ engine
-(weldcpp._core.evaluate_path), then the case's criterion (spec/welding.md), the best
-posture, and the closest welding parameters that work."""
+(weldcpp._core.evaluate_path), then the case's criterion (spec/welding.md) and the best
+posture. The closest welding parameters that work: weldcpp.closest."""
 
 from __future__ import annotations
 
@@ -242,7 +242,8 @@ def _scene_of(case: Case):
 
 def evaluate(case, robot: str = "ur_like", base: str = "A", seam: str = "1", camera: str = "front",
              *, collisions: bool = True, spin_step_deg: float = 10.0, threads: int = 0,
-             base_pose: np.ndarray | None = None, **overrides) -> EvaluationResult:
+             base_pose: np.ndarray | None = None, spin_objective: str | None = None,
+             **overrides) -> EvaluationResult:
     """Evaluate one seam of a case from one base, every posture.
 
     Parameters
@@ -260,7 +261,11 @@ def evaluate(case, robot: str = "ur_like", base: str = "A", seam: str = "1", cam
     base_pose : (4, 4) array, optional
         Place the base here instead of at the named base (which still names its mounting
         surface); weldcpp.placement moves bases this way.
-    **overrides : welding parameters by name (tilt_deg, drag_deg, stick_out_m, speed_cm_min)
+    spin_objective : {"longest_run", "lowest_speed_ratio"}, optional
+        What the free spin optimises (weldcpp._core.evaluate_path); by default the case's
+        criterion decides (criterion 3: the lowest peak speed ratio).
+    **overrides : welding parameters by name (tilt_deg, drag_deg, stick_out_m, speed_cm_min,
+        corner_transition_m)
     """
     c = _case_of(case)
     if base not in c.bases:
@@ -279,7 +284,7 @@ def evaluate(case, robot: str = "ur_like", base: str = "A", seam: str = "1", cam
     def run(p: TorchPath, free: bool) -> list[PostureResult]:
         raw = _core.evaluate_path(r, p.contact_tips, p.times, pose, scene, mount=b.mounted_on if scene else None,
                                   free_spin=free, spin_step_deg=spin_step_deg, threads=threads,
-                                  spin_objective=_SPIN_OBJECTIVE.get(name, "longest_run"))
+                                  spin_objective=spin_objective or _SPIN_OBJECTIVE.get(name, "longest_run"))
         postures = [_posture(d, p.s) for d in raw]
         _score(name, postures, p, r)
         return postures
@@ -312,73 +317,11 @@ def _superset(free: list[PostureResult], path: TorchPath, run, case: Case, seam:
     return list(best.values())
 
 
-@dataclass(frozen=True)
-class ClosestParameters:
-    """The nearest welding parameters (within the case's ranges) that make a seam feasible
-    for some posture, and how far they are from the defaults."""
-
-    camera: str
-    tilt_deg: float
-    drag_deg: float
-    speed_cm_min: float
-    changed: tuple[str, ...]
-    distance: float
-    result: EvaluationResult
-
-
-def closest_feasible(case, robot: str = "ur_like", base: str = "A", seam: str = "1", camera: str = "front",
-                     *, step_deg: float = 2.5, cameras: tuple[str, ...] | None = None,
-                     collisions: bool = True) -> ClosestParameters | None:
-    """Search the allowed ranges (drag, tilt, speed, camera option; spec/welding.md) for the
-    parameters nearest to the defaults that make the seam feasible, or None.
-
-    Candidates are tried in order of a normalised distance, |d drag| / range + |d tilt| /
-    range + |d speed| / range + 1 for a different camera option. Joint speeds scale
-    linearly with travel speed along a fixed path, so for each geometry the speed is not
-    searched but computed: the fastest speed whose joint speeds stay under the limits.
-    """
-    c = _case_of(case)
-    w = c.welding
-    limits = _bundled_robot(robot, "contact_tip").speed_limits
-    drag0, tilt0, v0 = w.drag_deg.default, w.tilt_deg.default, w.speed_cm_min.default
-
-    def grid(r, x0):
-        n = round((r.max - r.min) / step_deg)
-        return sorted({float(np.clip(x0 + k * step_deg, r.min, r.max)) for k in range(-n, n + 1)})
-
-    options = cameras or tuple(dict.fromkeys((camera, "front", "behind", "free")))
-    span = lambda r: max(r.max - r.min, 1e-9)
-    candidates = sorted(
-        ((abs(d - drag0) / span(w.drag_deg) + abs(t - tilt0) / span(w.tilt_deg) + (cam != camera), cam, t, d)
-         for cam in options for t in grid(w.tilt_deg, tilt0) for d in grid(w.drag_deg, drag0)),
-        key=lambda x: (x[0], options.index(x[1]), x[2], x[3]))
-    for dist, cam, tilt, drag in candidates:
-        res = evaluate(c, robot, base, seam, cam, collisions=collisions, tilt_deg=tilt, drag_deg=drag)
-        for p in sorted(res.postures, key=_rank_key):
-            if (p.rules & ~np.uint8(_BITS["speed"])).any():
-                continue
-            ratio = float(np.max(np.abs(p.qd) / limits))
-            # The fastest speed strictly under the limits, not above the default.
-            speed = v0 if ratio < 1 else v0 / ratio * (1 - 1e-9)
-            if speed < w.speed_cm_min.min:
-                continue
-            changed = tuple(k for k, a, b in (("camera", cam, camera), ("tilt_deg", tilt, tilt0),
-                                              ("drag_deg", drag, drag0), ("speed_cm_min", speed, v0)) if a != b)
-            total = dist + abs(speed - v0) / span(w.speed_cm_min)
-            if speed != v0:
-                res = evaluate(c, robot, base, seam, cam, collisions=collisions, tilt_deg=tilt, drag_deg=drag,
-                               speed_cm_min=speed)
-            return ClosestParameters(cam, tilt, drag, speed, changed, total, res)
-    return None
-
-
 __all__ = [
     "RULES",
-    "ClosestParameters",
     "Criterion",
     "EvaluationResult",
     "Failure",
     "PostureResult",
-    "closest_feasible",
     "evaluate",
 ]

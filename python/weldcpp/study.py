@@ -30,7 +30,7 @@ import numpy as np
 
 from . import robots as _robots
 from .cases import Case, bundled, load_case
-from .evaluation import closest_feasible, evaluate
+from .evaluation import evaluate
 
 CAMERAS = ("front", "behind", "free")
 KEPT = ("front", "behind")
@@ -291,12 +291,13 @@ class Study:
     runs: list[dict]
     bases: list[dict]
     summary: list[dict]
+    closest: list[dict] = field(default_factory=list)  # weldcpp.relaxed: closest parameters per failing seam
     profiles: dict = field(default_factory=dict)  # run key -> profile of its best posture
     case_paths: dict = field(default_factory=dict)  # case id -> case file (not in study.json)
 
     def to_json(self) -> dict:
         return {"settings": self.settings, "records": self.records, "runs": self.runs, "bases": self.bases,
-                "summary": self.summary}
+                "summary": self.summary, "closest": self.closest}
 
 
 def _sort_key(r: dict) -> tuple:
@@ -321,8 +322,10 @@ def execute(specs: list[RunSpec], jobs: int = 1, progress=None):
 
 
 def run_study(cases=None, robots=None, bases=None, seams=None, cameras=None, *, jobs: int = 1,
-              spin_step_deg: float = 10.0, progress=None) -> Study:
-    """Plan, run and aggregate a study; see :func:`plan` for the arguments."""
+              spin_step_deg: float = 10.0, relaxed: bool = True, progress=None, relaxed_progress=None) -> Study:
+    """Plan, run and aggregate a study; see :func:`plan` for the arguments. With ``relaxed``
+    (the default), also the closest feasible parameters of every failing criterion seam and
+    the relaxed counts of criteria 4 and 5 (weldcpp.relaxed)."""
     specs = plan(cases, robots, bases, seams, cameras, spin_step_deg)
     records, runs, profiles = [], [], {}
     for spec, (recs, run, prof) in zip(specs, execute(specs, jobs, progress)):
@@ -344,74 +347,43 @@ def run_study(cases=None, robots=None, bases=None, seams=None, cameras=None, *, 
             b, s = aggregate(case, robot, rr, [r for r in records if r["case"] == cid and r["robot"] == robot])
             bases_out += b
             summary.append(s)
-    for s in summary:
-        ref = next((x for x in summary if x["case"] == s["case"] and x["robot"] == REFERENCE), None)
-        cand = next((x for x in summary if x["case"] == s["case"] and x["robot"] == CANDIDATE), None)
-        both = ref is not None and cand is not None
-        s["relative_pct"] = relative_pct(cand["criterion_value"], ref["criterion_value"]) if both else None
-        s["relative_pct_free"] = (relative_pct(cand["criterion_value_free"], ref["criterion_value_free"])
-                                  if both else None)
     settings = {"cases": sorted(files), "robots": robots_used,
                 "cameras": sorted({s.camera for s in specs}, key=CAMERAS.index),
                 "bases": sorted(set(bases)) if bases else "all", "seams": sorted(set(seams)) if seams else "all",
-                "spin_step_deg": spin_step_deg, "collisions": True, "closest": False,
+                "spin_step_deg": spin_step_deg, "collisions": True, "relaxed": False,
                 "case_files": {cid: os.path.basename(f) for cid, f in sorted(files.items())}}
-    return Study(settings, records, runs, bases_out, summary, profiles, dict(sorted(files.items())))
+    study = Study(settings, records, runs, bases_out, summary, profiles=profiles, case_paths=dict(sorted(files.items())))
+    if relaxed:
+        from .relaxed import add_relaxed  # it builds on this module
+
+        add_relaxed(study, jobs, relaxed_progress)
+    compare(study.summary)
+    return study
 
 
-# --- closest achievable parameters (optional: 1-20 s per seam) ---------------------------
-
-def closest_targets(study: Study) -> list[tuple]:
-    """(case file, case, robot, base, seam) where spec/welding.md asks for the closest
-    achievable values: criteria 3-5 need a whole feasible seam (1 and 2 measure the longest
-    feasible part), so each criterion seam that no posture of the best base welds with the
-    camera kept. Only the best base, to keep the study cheap."""
-    out = []
-    for s in study.summary:
-        if s["criterion"] in ("max_weldable_height", "max_weldable_length") or s["best_base"] is None:
-            continue
-        e = next(e for e in study.bases if (e["case"], e["robot"], e["base"]) == (s["case"], s["robot"], s["best_base"]))
-        if s["criterion"] == "max_cartesian_speed":
-            missing = [e["kept"]["seam"]] if e["kept"]["value"] == 0 and e["kept"]["seam"] else []
-        else:
-            missing = [x for x in e["seams"] if x not in e["kept"]["seams_done"]]
-        out += [(study.case_paths[s["case"]], s["case"], s["robot"], s["best_base"], x) for x in missing]
-    return out
+def compared_value(s: dict) -> float:
+    """The criterion value the morphology comparison uses: the relaxed count where the
+    summary says so (weldcpp.relaxed.COMPARED_ON), else the defaults with the camera kept."""
+    return s["criterion_value_relaxed"] if s.get("compared_on") == "relaxed" else s["criterion_value"]
 
 
-def closest_one(target: tuple) -> dict:
-    case_file, case, robot, base, seam = target
-    r = closest_feasible(_load(case_file), robot, base, seam, "front")
-    out = {"case": case, "robot": robot, "base": base, "seam": seam, "found": r is not None}
-    if r is not None:
-        out.update(camera=r.camera, tilt_deg=_round(r.tilt_deg), drag_deg=_round(r.drag_deg),
-                   speed_cm_min=_round(r.speed_cm_min), changed=list(r.changed), distance=_round(r.distance),
-                   criterion_value=_round(r.result.criterion.value))
-    return out
+def compare(summary: list[dict]) -> None:
+    """The morphology comparison into each summary: ``relative_pct`` on the compared values,
+    ``relative_pct_free`` without the camera constraint, and for criteria 4 and 5 also
+    ``relative_pct_defaults`` and ``relative_pct_relaxed``."""
+    for s in summary:
+        s.setdefault("compared_on", "defaults")
+        ref = next((x for x in summary if x["case"] == s["case"] and x["robot"] == REFERENCE), None)
+        cand = next((x for x in summary if x["case"] == s["case"] and x["robot"] == CANDIDATE), None)
+        both = ref is not None and cand is not None
+        s["relative_pct"] = relative_pct(compared_value(cand), compared_value(ref)) if both else None
+        s["relative_pct_free"] = (relative_pct(cand["criterion_value_free"], ref["criterion_value_free"])
+                                  if both else None)
+        if "criterion_value_relaxed" in s:
+            s["relative_pct_defaults"] = relative_pct(cand["criterion_value"], ref["criterion_value"]) if both else None
+            s["relative_pct_relaxed"] = (relative_pct(cand.get("criterion_value_relaxed"),
+                                                      ref.get("criterion_value_relaxed")) if both else None)
 
 
-def add_closest(study: Study, jobs: int = 1, progress=None) -> list[dict]:
-    """Search the closest achievable parameters (weldcpp.closest_feasible, from the camera in
-    front) for :func:`closest_targets`; stores them in each summary's ``closest``."""
-    targets = closest_targets(study)
-    if jobs > 1 and len(targets) > 1:
-        with ProcessPoolExecutor(max_workers=jobs) as pool:
-            found = []
-            for x in pool.map(closest_one, targets):
-                found.append(x)
-                if progress:
-                    progress(1)
-    else:
-        found = []
-        for t in targets:
-            found.append(closest_one(t))
-            if progress:
-                progress(1)
-    for s in study.summary:
-        s["closest"] = [x for x in found if (x["case"], x["robot"]) == (s["case"], s["robot"])]
-    study.settings["closest"] = True
-    return found
-
-
-__all__ = ["CAMERAS", "KEPT", "RunSpec", "Study", "StudyError", "add_closest", "aggregate", "chains", "closest_targets",
+__all__ = ["CAMERAS", "KEPT", "RunSpec", "Study", "StudyError", "aggregate", "chains", "compare", "compared_value",
            "criterion_seams", "plan", "relative_pct", "run_one", "run_study"]

@@ -83,34 +83,55 @@ def base_tables(data: dict, case: str) -> list[Table]:
     return tables
 
 
+def _relaxed(e: dict) -> dict:
+    return e.get("relaxed") or {}
+
+
 def quarter_table(data: dict, case: str) -> Table:
-    """Criterion 4: quarters feasible from one base, camera kept (front or behind) and free."""
+    """Criterion 4: quarters feasible from one base, camera kept (front or behind) and free,
+    with the defaults; and relaxed (each quarter at its closest feasible parameters)."""
     rows = [[e["robot"], e["base"], int(e["kept"]["value"]), e["kept"]["seams_done"], int(e["free"]["value"]),
-             e["free"]["seams_done"]] for e in data["bases"] if e["case"] == case]
-    return Table(f"{case}_quarters", f"{case}: quarters feasible from one base",
-                 ["robot", "base", "quarters_camera_kept", "kept_done", "quarters_free", "free_done"], rows)
+             e["free"]["seams_done"], _int(_relaxed(e).get("value")), _relaxed(e).get("seams_done")]
+            for e in data["bases"] if e["case"] == case]
+    return Table(f"{case}_quarters", f"{case}: quarters feasible from one base (defaults; relaxed)",
+                 ["robot", "base", "quarters_camera_kept", "kept_done", "quarters_free", "free_done",
+                  "quarters_relaxed", "relaxed_done"], rows,
+                 ["- relaxed: each quarter that the defaults do not weld with the camera kept, at its closest "
+                  "feasible parameters (table closest); the comparison of this case uses the defaults."])
+
+
+def _int(v):
+    return None if v is None else int(v)
 
 
 def postures_table(data: dict, case: str) -> Table:
-    """Criterion 5: feasible postures per seam per base (camera kept / free), whether the
-    base does every seam, and the fewest bases that together do."""
+    """Criterion 5: feasible postures per seam per base (camera kept / free with the
+    defaults; relaxed: each seam at its closest feasible parameters), whether the base does
+    every seam, and the fewest bases that together do."""
     entries = [e for e in data["bases"] if e["case"] == case]
     seams = entries[0]["seams"] if entries else []
     rows = []
     for e in entries:
-        for mode in ("kept", "free"):
+        for mode in ("kept", "free", "relaxed"):
+            if mode not in e:
+                continue
             counts = e[mode]["postures_per_seam"]
             rows.append([e["robot"], e["base"], mode] + [counts[s] for s in seams]
                         + [set(seams) <= set(e[mode]["seams_done"])])
     notes = []
     for s in (x for x in data["summary"] if x["case"] == case):
-        for mode in ("kept", "free"):
+        for mode in ("kept", "free", "relaxed"):
+            if f"fewest_bases_{mode}" not in s:
+                continue
             few = s[f"fewest_bases_{mode}"]
-            notes.append(f"- {s['robot']}, camera {mode}: "
+            notes.append(f"- {s['robot']}, {mode}: "
                          + (f"fewest bases that do seams {', '.join(seams)}: {', '.join(few)}" if few
                             else f"no combination of bases does seams {', '.join(seams)}"))
+    notes.append("- kept / free: the defaults, camera kept / any spin; relaxed: each seam the defaults do not weld "
+                 "with the camera kept at its closest feasible parameters (table closest), as the paper counts; "
+                 "the comparison of this case uses the relaxed counts.")
     return Table(f"{case}_postures", f"{case}: feasible postures per seam per base",
-                 ["robot", "base", "camera"] + [f"seam_{s}" for s in seams] + ["does_all"], rows, notes)
+                 ["robot", "base", "counted"] + [f"seam_{s}" for s in seams] + ["does_all"], rows, notes)
 
 
 def summary_table(data: dict) -> Table:
@@ -123,30 +144,41 @@ def summary_table(data: dict) -> Table:
 
 def relative_table(data: dict) -> Table:
     """spec/welding.md: per case, the UR-like arm relative to the PUMA-like arm, criterion
-    ratio minus one in percent (camera kept; and free)."""
+    ratio minus one in percent, on the values the case's comparison uses (``compared_on``:
+    the defaults with the camera kept, or case 5's relaxed counts); and free."""
     by = {(s["case"], s["robot"]): s for s in data["summary"]}
     rows = []
     for case in sorted({s["case"] for s in data["summary"]}):
         p, u = by.get((case, "puma_like")), by.get((case, "ur_like"))
         if p is None or u is None:
             continue
-        rows.append([case, p["criterion"], p["unit"], p["criterion_value"], u["criterion_value"], u["relative_pct"],
-                     p["criterion_value_free"], u["criterion_value_free"], u["relative_pct_free"]])
+        on = p.get("compared_on", "defaults")
+        value = (lambda s: s["criterion_value_relaxed"]) if on == "relaxed" else (lambda s: s["criterion_value"])
+        rows.append([case, p["criterion"], p["unit"], on, value(p), value(u), u["relative_pct"],
+                     p["criterion_value_free"], u["criterion_value_free"], u["relative_pct_free"],
+                     p.get("criterion_value_relaxed"), u.get("criterion_value_relaxed"), u.get("relative_pct_relaxed")])
     return Table("relative", "Relative performance: UR-like vs PUMA-like (criterion ratio - 1, %)",
-                 ["case", "criterion", "unit", "puma_like", "ur_like", "relative_pct", "puma_like_free",
-                  "ur_like_free", "relative_pct_free"], rows,
-                 [("- relative_pct: camera kept (front or behind); *_free: any spin. "
-                  "– where the PUMA-like value is 0 (no ratio).")])
+                 ["case", "criterion", "unit", "compared_on", "puma_like", "ur_like", "relative_pct", "puma_like_free",
+                  "ur_like_free", "relative_pct_free", "puma_like_relaxed", "ur_like_relaxed", "relative_pct_relaxed"],
+                 rows,
+                 [("- compared_on: the values of puma_like, ur_like and relative_pct: \"defaults\" (camera kept, "
+                   "front or behind) or \"relaxed\" (case 5: each seam at its closest feasible parameters, "
+                   "spec/welding.md). *_free: any spin, defaults; *_relaxed: cases 4 and 5. "
+                   "– where the PUMA-like value is 0 (no ratio).")])
+
+
+CLOSEST_COLUMNS = ["case", "robot", "base", "seam", "found", "camera", "tilt_deg", "drag_deg", "speed_cm_min",
+                   "corner_transition_m", "changed", "criterion_value", "feasible_postures"]
 
 
 def closest_table(data: dict) -> Table:
-    """spec/welding.md: where the defaults make a seam infeasible, the closest achievable
-    welding parameters within the allowed ranges (weldcpp study --closest)."""
-    cols = ["case", "robot", "base", "seam", "found", "camera", "tilt_deg", "drag_deg", "speed_cm_min", "changed",
-            "criterion_value"]
-    rows = [[x.get(c) for c in cols] for s in data["summary"] for x in s.get("closest", [])]
-    return Table("closest", "Closest achievable parameters at the best base (seams infeasible with the defaults)",
-                 cols, rows, [] if rows else ["- every criterion seam of the best bases is feasible with the defaults"])
+    """spec/welding.md: where the defaults make a criterion seam infeasible from a base, the
+    closest achievable welding parameters within the allowed ranges."""
+    rows = [[x.get(c) for c in CLOSEST_COLUMNS] for x in data.get("closest", [])]
+    return Table("closest", "Closest achievable parameters (criterion seams infeasible with the defaults and the "
+                 "camera kept)", list(CLOSEST_COLUMNS), rows,
+                 ["- found no: no parameters within the ranges weld the seam from that base" if rows else
+                  "- every criterion seam of criteria 3-5 is feasible with the defaults from every base"])
 
 
 def all_tables(data: dict) -> dict[str, list[Table]]:
@@ -161,6 +193,6 @@ def all_tables(data: dict) -> dict[str, list[Table]]:
             tables.append(postures_table(data, case))
         out[case] = tables
     out["summary"] = [summary_table(data), relative_table(data)]
-    if data["settings"].get("closest"):
+    if data["settings"].get("relaxed"):
         out["summary"].insert(1, closest_table(data))
     return out

@@ -1,0 +1,117 @@
+"""The closest achievable welding parameters (spec/welding.md, last paragraphs): where the
+defaults make a seam infeasible, the parameters nearest to them, within the case's ranges
+(drag, tilt, speed, corner transition, camera option), that make it feasible for some
+posture."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .evaluation import _BITS, EvaluationResult, _bundled_robot, _case_of, _rank_key, evaluate
+
+KEPT = ("front", "behind")
+# The free spin costs ~20 fixed spins per evaluation: its tier searches a coarser grid.
+FREE_STEP_DEG = 5.0
+# Corner transition lengths tried (m), when the seam has a corner (spec/welding.md: the
+# length is a parameter in [0.02, 0.20]; the closest-feasible search may shorten it).
+TRANSITION_STEP_M = 0.03
+
+
+@dataclass(frozen=True)
+class ClosestParameters:
+    """The nearest welding parameters (within the case's ranges) that make a seam feasible
+    for some posture, how far they are from the defaults, and the evaluation there."""
+
+    camera: str
+    tilt_deg: float
+    drag_deg: float
+    speed_cm_min: float
+    corner_transition_m: float
+    changed: tuple[str, ...]
+    distance: float
+    result: EvaluationResult
+
+    @property
+    def feasible_postures(self) -> list[str]:
+        """The labels of the postures that weld the whole seam with these parameters."""
+        return [p.label for p in self.result.postures if p.feasible]
+
+
+def _grid(r, x0: float, step: float) -> list[float]:
+    n = int(round((r.max - r.min) / step)) + 1
+    return sorted({float(np.clip(x0 + k * step, r.min, r.max)) for k in range(-n, n + 1)})
+
+
+def candidates(case, seam: str, camera: str = "front", *, step_deg: float = 2.5, cameras=None):
+    """The parameter sets in the order they are tried: (tier, distance, camera, tilt, drag,
+    transition). Tier 0 keeps the camera in line (front, behind; the requested one first),
+    tier 1 is the free spin: spec/welding.md, "the camera kept where it can be". The
+    distance is |d drag| / range + |d tilt| / range + |d transition| / range; the
+    transition length is searched only where the seam has a corner (elsewhere it changes
+    nothing)."""
+    c = _case_of(case)
+    w = c.welding
+    options = tuple(dict.fromkeys(cameras or (camera, *KEPT, "free")))
+    span = lambda r: max(r.max - r.min, 1e-9)  # noqa: E731
+    x0 = {"tilt_deg": w.tilt_deg.default, "drag_deg": w.drag_deg.default,
+          "corner_transition_m": w.corner_transition_m.default}
+    corners = bool(c.path(seam, camera="front").transitions)
+    out = []
+    for cam in options:
+        tier = 1 if cam == "free" else 0
+        step = max(step_deg, FREE_STEP_DEG) if tier else step_deg
+        tilts = _grid(w.tilt_deg, x0["tilt_deg"], step)
+        drags = _grid(w.drag_deg, x0["drag_deg"], step)
+        trans = _grid(w.corner_transition_m, x0["corner_transition_m"], TRANSITION_STEP_M) if corners \
+            else [x0["corner_transition_m"]]
+        for t in tilts:
+            for d in drags:
+                for tr in trans:
+                    dist = (abs(d - x0["drag_deg"]) / span(w.drag_deg) + abs(t - x0["tilt_deg"]) / span(w.tilt_deg)
+                            + abs(tr - x0["corner_transition_m"]) / span(w.corner_transition_m))
+                    out.append((tier, dist, cam, t, d, tr))
+    return sorted(out, key=lambda x: (x[0], x[1], options.index(x[2]), x[3], x[4], -x[5]))
+
+
+def closest_feasible(case, robot: str = "ur_like", base: str = "A", seam: str = "1", camera: str = "front",
+                     *, step_deg: float = 2.5, cameras: tuple[str, ...] | None = None, collisions: bool = True,
+                     spin_step_deg: float = 10.0, threads: int = 0, base_pose=None) -> ClosestParameters | None:
+    """Search the allowed ranges (spec/welding.md: drag -10..+15 deg, tilt 40..50 deg, speed
+    15..90 cm/min, corner transition 0.02..0.20 m, camera front / behind / free) for the
+    parameters nearest to the defaults that make the seam feasible for some posture, or
+    None. Candidates are tried in the order of :func:`candidates`. Joint speeds scale
+    linearly with travel speed along a fixed path, so the speed is not searched but
+    computed: the fastest speed, not above the default, whose joint speeds stay under the
+    limits (the free spin then minimises the peak speed ratio, as for criterion 3)."""
+    c = _case_of(case)
+    w = c.welding
+    limits = _bundled_robot(robot, "contact_tip").speed_limits
+    v0, span_v = w.speed_cm_min.default, max(w.speed_cm_min.max - w.speed_cm_min.min, 1e-9)
+    defaults = {"camera": camera, "tilt_deg": w.tilt_deg.default, "drag_deg": w.drag_deg.default,
+                "corner_transition_m": w.corner_transition_m.default, "speed_cm_min": v0}
+    others = ~np.uint8(_BITS["speed"])
+    kw = dict(collisions=collisions, spin_step_deg=spin_step_deg, threads=threads, base_pose=base_pose,
+              spin_objective="lowest_speed_ratio")
+    for _, dist, cam, tilt, drag, trans in candidates(c, seam, camera, step_deg=step_deg, cameras=cameras):
+        res = evaluate(c, robot, base, seam, cam, tilt_deg=tilt, drag_deg=drag, corner_transition_m=trans, **kw)
+        for p in sorted(res.postures, key=_rank_key):
+            if (p.rules & others).any():
+                continue
+            ratio = float(np.max(np.abs(p.qd) / limits))
+            # The fastest speed strictly under the limits, not above the default.
+            speed = v0 if ratio < 1 else v0 / ratio * (1 - 1e-9)
+            if speed < w.speed_cm_min.min:
+                continue
+            values = {"camera": cam, "tilt_deg": tilt, "drag_deg": drag, "corner_transition_m": trans,
+                      "speed_cm_min": speed}
+            changed = tuple(k for k in defaults if values[k] != defaults[k])
+            if speed != v0:
+                res = evaluate(c, robot, base, seam, cam, tilt_deg=tilt, drag_deg=drag, corner_transition_m=trans,
+                               speed_cm_min=speed, **kw)
+            return ClosestParameters(cam, tilt, drag, speed, trans, changed, dist + abs(speed - v0) / span_v, res)
+    return None
+
+
+__all__ = ["ClosestParameters", "candidates", "closest_feasible"]

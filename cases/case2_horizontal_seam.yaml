@@ -42,7 +42,7 @@ welding:
   # Reconstruction: 10..20 mm, the usual stick-out for a 1.2 mm wire (the paper gives 15).
   stick_out_m: {default: 0.015, min: 0.010, max: 0.020}
   speed_cm_min: {default: 90, min: 15, max: 90}    # 90 cm/min = 15 mm/s, the most critical
-  corner_transition_m: {default: 0.20, min: 0.01, max: 0.20}
+  corner_transition_m: {default: 0.20, min: 0.02, max: 0.20}   # spec/welding.md: 0.02..0.20 m
   contour_speed_factor: 1.15
   max_step_m: 0.002
   max_rotation_deg: 0.5

@@ -83,7 +83,10 @@ def test_range_outside_the_physical_one(tmp_path, good):
     assert "welding.tilt_deg: range [40.0, 95.0] must lie in (0, 90]" in error(tmp_path, good)
     good["welding"]["tilt_deg"] = {"default": 45, "min": 40, "max": 50}
     good["welding"]["corner_transition_m"] = {"default": 0.3, "min": 0.01, "max": 0.3}
-    assert "welding.corner_transition_m: range [0.01, 0.3] must lie in (0, 0.2]" in error(tmp_path, good)
+    assert "welding.corner_transition_m: range [0.01, 0.3] must lie in [0.02, 0.2]" in error(tmp_path, good)
+    # spec/welding.md: the transition length is a parameter in [0.02, 0.20] m.
+    good["welding"]["corner_transition_m"] = {"default": 0.2, "min": 0.01, "max": 0.2}
+    assert "welding.corner_transition_m: range [0.01, 0.2] must lie in [0.02, 0.2]" in error(tmp_path, good)
 
 
 def test_missing_mesh(tmp_path, good):

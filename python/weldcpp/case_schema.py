@@ -163,10 +163,10 @@ class WeldingSpec(_Strict):
     stick_out_m: Annotated[Range, AfterValidator(_within(0, 1))] = Range(default=0.015, min=0.010, max=0.020)
     speed_cm_min: Annotated[Range, AfterValidator(_within(0, math.inf, lo_open=True))] = Range(
         default=90, min=15, max=90)
-    # spec/welding.md: the transition is at most 0.20 m; a zero one would turn the torch
-    # in place.
-    corner_transition_m: Annotated[Range, AfterValidator(_within(0, 0.20, lo_open=True))] = Range(
-        default=0.20, min=0.01, max=0.20)
+    # spec/welding.md: the transition length is a parameter in [0.02, 0.20] m (a very short
+    # one would turn the torch almost in place).
+    corner_transition_m: Annotated[Range, AfterValidator(_within(0.02, 0.20))] = Range(
+        default=0.20, min=0.02, max=0.20)
     contour_speed_factor: PositiveFloat = 1.15
     # spec/welding.md sampling limits: a case may sample finer, never coarser.
     max_step_m: float = Field(default=0.002, gt=0, le=0.002)

@@ -17,12 +17,24 @@ scene:
     kind: box
     size_m: [1.4, 0.02, 0.8]
     pose: {xyz_m: [0.1, 0.01, 0.4]}
-  # Rib standing on the floor against the wall: x in [-0.005, 0.005], y in [-0.5, 0],
-  # z in [0, 0.25] (spec). Its free end face is y = -0.5.
+  # Rib plate 0.02 m thick standing on the floor against the wall (spec): x in [-0.01, 0.01],
+  # z in [0, 0.25], from the wall (y = 0) to y = -0.49, where its rounded end begins.
+  # Reconstruction: the straight part as a box and the rounded end as a cylinder (exact
+  # distances for the collision check, and no facets for the bead to run off).
   rib:
     kind: box
-    size_m: [0.01, 0.5, 0.25]
-    pose: {xyz_m: [0.0, -0.25, 0.125]}
+    size_m: [0.02, 0.49, 0.25]
+    pose: {xyz_m: [0.0, -0.245, 0.125]}
+  # The rib's rounded end (spec): the half-cylinder of radius 0.01 (half the thickness, as
+  # spec/welding.md "contour" has it) about the vertical line x = 0, y = -0.49, so the tip
+  # is at y = -0.50. Reconstruction: a whole cylinder, radius 0.01, 0.25 long along z,
+  # centred at (0, -0.49, 0.125); its other half lies inside the box, so the union is the
+  # spec's rib.
+  rib_end:
+    kind: cylinder
+    radius_m: 0.01
+    length_m: 0.25
+    pose: {xyz_m: [0.0, -0.49, 0.125]}
   # Pedestal 0.25 x 0.25 x 0.30 under base A (spec), standing on the floor, top at z = 0.3.
   # A fixture, not welded: the nozzle may not touch it.
   pedestal:
@@ -38,29 +50,37 @@ bases:
   C: {xyz_m: [0.3, -0.8, 0.0], rpy_deg: [0, 0, 180], mounted_on: floor}
   D: {xyz_m: [0.3, 0.0, 0.5], rpy_deg: [0, 90, -90], mounted_on: wall}     # base z along -y
 
-# One trajectory in three parts around the rib's free end, at the rib's foot. Surfaces:
-# the floor (n1 = +z) and the rib face the bead runs on (n2) (spec). The bead covers the
-# last 0.25 m of each side (spec: from base A a bead reaching the wall is out of reach).
-# The anchors (&) let seam "1" reuse the segments of 1.1 and 1.2 exactly.
+# One trajectory in three parts around the rib's free end, at the rib's foot (spec).
+# Surfaces: the floor (n1 = +z) and the rib face the bead runs on (n2; on the rounded end
+# the outward radial normal). The bead covers the last 0.24 m of each flat side, from
+# y = -0.25 (spec: from base A a bead reaching the wall is out of reach) to y = -0.49
+# where the rounded end begins. The anchors (&) let seam "1" reuse 1.1 and 1.2 exactly.
 seams:
-  # 1.1: along the +x face (x = +0.005) from y = -0.25 to the end y = -0.5 (travel -y).
+  # 1.1: along the +x face (x = +0.01) from y = -0.25 to y = -0.49 (travel -y); e1 = n2 = +x.
   "1.1":
     surfaces: [floor, rib]
     segments:
-      - &side_1_1 {kind: line, start_m: [0.005, -0.25, 0], end_m: [0.005, -0.5, 0], n1: [0, 0, 1], n2: [1, 0, 0]}
-  # 1.2: back along the -x face (x = -0.005) from y = -0.5 to y = -0.25 (travel +y).
+      - &side_1_1 {kind: line, start_m: [0.01, -0.25, 0], end_m: [0.01, -0.49, 0], n1: [0, 0, 1], n2: [1, 0, 0]}
+  # 1.2: back along the -x face (x = -0.01) from y = -0.49 to y = -0.25 (travel +y); n2 = -x.
   "1.2":
     surfaces: [floor, rib]
     segments:
-      - &side_1_2 {kind: line, start_m: [-0.005, -0.5, 0], end_m: [-0.005, -0.25, 0], n1: [0, 0, 1], n2: [-1, 0, 0]}
-  # The whole trajectory: 1.1, the contour across the 0.01 m end face (normal -y; two
-  # 90 deg corners 0.01 m apart, welded 15 % faster), then 1.2. The torch turns through
-  # 180 deg within one 0.20 m transition around the contour (spec/welding.md, corners).
+      - &side_1_2 {kind: line, start_m: [-0.01, -0.49, 0], end_m: [-0.01, -0.25, 0], n1: [0, 0, 1], n2: [-1, 0, 0]}
+  # The whole trajectory (spec/welding.md "contour"): 1.1, the 180 deg arc of radius 0.01
+  # about the vertical through (0, -0.49, 0) around the rounded end, then 1.2, one chain.
+  # The arc's start tangent is axis x radial = +z x +x = +y, so the sweep is -180 deg: the
+  # travel starts along -y (continuing 1.1), passes the tip (0, -0.50, 0) at -90 deg and
+  # ends at (-0.01, -0.49, 0) travelling +y (continuing 1.2). n1 = +z and n2 = +x (the
+  # radial normal at the start) turn with the arc, so n2 is -y at the tip and -x at the
+  # end: the rule frames meet those of 1.1 and 1.2 exactly, there is no corner and no
+  # slerp, and the torch turns about z at v / r. contour: welded 15 % faster (spec).
+  # Surface 2 is the rib: the box on the sides, its rounded end (rib_end) on the arc.
   "1":
     surfaces: [floor, rib]
     segments:
       - *side_1_1
-      - {kind: line, start_m: [0.005, -0.5, 0], end_m: [-0.005, -0.5, 0], n1: [0, 0, 1], n2: [0, -1, 0], contour: true}
+      - {kind: arc, center_m: [0.0, -0.49, 0], axis: [0, 0, 1], start_m: [0.01, -0.49, 0], sweep_deg: -180,
+         n1: [0, 0, 1], n2: [1, 0, 0], contour: true}
       - *side_1_2
 
 # spec/welding.md defaults; ranges from the paper's "Welding Process" section.
@@ -70,7 +90,9 @@ welding:
   # Reconstruction: 10..20 mm, the usual stick-out for a 1.2 mm wire (the paper gives 15).
   stick_out_m: {default: 0.015, min: 0.010, max: 0.020}
   speed_cm_min: {default: 90, min: 15, max: 90}    # 90 cm/min = 15 mm/s, the most critical
-  corner_transition_m: {default: 0.20, min: 0.01, max: 0.20}
+  # spec/welding.md: a corner transition of 0.02 to 0.20 m (none occurs in this case: the
+  # contour is an arc, not a corner).
+  corner_transition_m: {default: 0.20, min: 0.02, max: 0.20}
   contour_speed_factor: 1.15
   max_step_m: 0.002
   max_rotation_deg: 0.5

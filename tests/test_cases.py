@@ -40,27 +40,29 @@ BASES = {
     "case3": {"A": (0, -1, 0.3, 0, 0, H), "B": (0.3, -0.3, 0, 0, 0, math.pi), "C": (0.3, -0.8, 0, 0, 0, math.pi),
               "D": (0.3, 0, 0.5, 0, H, -H)},
     "case4": {"A": (0, -0.5, 0.15, 0, 0, H), "B": (0, 0, 0.5, 0, H, -H)},
-    "case5": {"A": (0, 0, 0.29, 0, 0, 0), "B": (0.6, -0.25, 0, 0, 0, math.pi), "C": (0.2, 0.25, 0, 0, 0, -H)},
+    "case5": {"A": (0, 0, 0.29, 0, 0, 0), "B": (0.6, -0.25, 0, 0, 0, math.pi), "C": (0.22, 0.25, 0, 0, 0, -H)},
 }
 # spec/cases.md: the seams, as (start, end) of each; "1" for the single seams of cases 1-2.
 SEAMS = {
     "case1": {"1": ((0, 0, 0), (0, 0, 1.2))},
     "case2": {"1": ((0, -1.5, 0.4), (0, 1.5, 0.4))},
-    "case3": {"1.1": ((0.005, -0.25, 0), (0.005, -0.5, 0)), "1.2": ((-0.005, -0.5, 0), (-0.005, -0.25, 0)),
-              "1": ((0.005, -0.25, 0), (-0.005, -0.25, 0))},
+    "case3": {"1.1": ((0.01, -0.25, 0), (0.01, -0.49, 0)), "1.2": ((-0.01, -0.49, 0), (-0.01, -0.25, 0)),
+              "1": ((0.01, -0.25, 0), (-0.01, -0.25, 0))},
     "case4": {"1.1": ((0, 0, -0.15), (-0.15, 0, 0)), "1.2": ((-0.15, 0, 0), (0, 0, 0.15)),
               "1.3": ((0, 0, -0.15), (0.15, 0, 0)), "1.4": ((0.15, 0, 0), (0, 0, 0.15))},
-    "case5": {"1": ((0.15, 0.005, 0.276), (0.00425, 0.005, 0.276)), "2": ((0.00425, 0.005, 0.276), (0.00425, 0.005, 0.014)),
-              "3": ((0.00425, 0.005, 0.014), (0.15, 0.005, 0.014)), "U": ((0.15, 0.005, 0.276), (0.15, 0.005, 0.014))},
+    # Case 5: stopping at the 0.035 m snipes of the stiffener's inner corners (0.00425 + 0.035,
+    # 0.276 - 0.035, 0.014 + 0.035); no chained "U".
+    "case5": {"1": ((0.15, 0.005, 0.276), (0.03925, 0.005, 0.276)), "2": ((0.00425, 0.005, 0.241), (0.00425, 0.005, 0.049)),
+              "3": ((0.03925, 0.005, 0.014), (0.15, 0.005, 0.014))},
 }
 # spec/cases.md: boxes as (x, y, z) intervals in the world.
 BOXES = {
     "case1": {"P1": ((0, 1), (0, 0.01), (0, 1.2)), "P2": ((-0.01, 0), (-1, 0), (0, 1.2))},
     "case2": {"W": ((-0.02, 0), (-2, 2), (0, 2)), "H": ((0, 0.4), (-1.5, 1.5), (0.39, 0.4))},
-    "case3": {"wall": ((-0.6, 0.8), (0, 0.02), (0, 0.8)), "rib": ((-0.005, 0.005), (-0.5, 0), (0, 0.25)),
+    "case3": {"wall": ((-0.6, 0.8), (0, 0.02), (0, 0.8)), "rib": ((-0.01, 0.01), (-0.49, 0), (0, 0.25)),
               "pedestal": ((-0.125, 0.125), (-1.125, -0.875), (0, 0.3))},
     "case4": {"plate": ((-0.6, 0.6), (0, 0.02), (-0.6, 0.8))},
-    "case5": {"stiffener": ((0.00425, 0.15), (-0.005, 0.005), (0.014, 0.276))},
+    "case5": {},  # the stiffener is a mesh (sniped corners): tests/test_case_geometry.py
 }
 FLOOR_TOP = {"case1": 0.0, "case2": 0.0, "case3": 0.0, "case4": -0.6, "case5": 0.0}
 
@@ -121,13 +123,29 @@ def test_tube_mesh():
     assert mesh.is_watertight
 
 
+def test_rib_end_cylinder():
+    # spec/cases.md, case 3: the rib's rounded end, radius 0.01 about the vertical line
+    # x = 0, y = -0.49, over the rib's height z in [0, 0.25].
+    o = load("case3").scene_objects["rib_end"]
+    assert o.kind == "cylinder" and (o.radius, o.length) == (0.01, 0.25)
+    assert np.abs(o.pose[:3, 3] - [0, -0.49, 0.125]).max() < 1e-12
+    assert np.abs(o.pose[:3, 2] - [0, 0, 1]).max() < 1e-12  # the cylinder's axis (local z) vertical
+
+
 def test_hea300_mesh():
     o = load("case5").scene_objects["beam"]
     mesh = world_mesh(o)
     # spec/cases.md: h 0.290, b 0.300, web 0.0085, flanges 0.014, on the floor along y in [-1, 1].
     assert np.abs(mesh.bounds - [[-0.15, -1.0, 0.0], [0.15, 1.0, 0.29]]).max() < F32
-    area = 2 * 0.300 * 0.014 + 0.0085 * (0.290 - 2 * 0.014)  # no root radii (case file)
-    assert abs(mesh.volume / (2.0 * area) - 1) < 1e-6
+    # Cross-section: flanges, web and four root fillets of r = 0.027 (each r^2 (1 - pi/4)):
+    # 112.5 cm^2, EN 10365's tabulated area of the HEA 300.
+    r = 0.027
+    area = 2 * 0.300 * 0.014 + 0.0085 * (0.290 - 2 * 0.014) + 4 * r * r * (1 - math.pi / 4)
+    assert abs(area - 112.5e-4) < 0.05e-4
+    # The facets (chords inside the circle) add at most 0.1 % of material (case file: within
+    # 0.1 mm of the circle, i.e. a sliver of at most 2/3 * 0.1 mm * the quarter's arc length).
+    excess = mesh.volume / 2.0 - area
+    assert 0 < excess < 4 * (2 / 3) * 1e-4 * (math.pi / 2 * r)
     # The web is in the plane x = 0: a section at mid-height is the web alone.
     section = mesh.section(plane_origin=[0, 0, 0.145], plane_normal=[0, 0, 1])
     xs = section.vertices[:, 0]

@@ -31,7 +31,7 @@ def test_relative_pct_is_the_ratio_minus_one_in_percent():
                                          ("case4", ["1.1", "1.2", "1.3", "1.4"]), ("case5", ["1", "2", "3"])])
 def test_criterion_seams(case, seams):
     # spec/cases.md: case 3's criterion is at the contour (the whole trajectory "1"); case
-    # 5's seams are evaluated alone, "U" chains them.
+    # 5's seams are each a pass of their own (no chained "U": the snipes interrupt it).
     assert study.criterion_seams(study._load(str(study.resolve_case(case)))) == seams
 
 
@@ -97,7 +97,7 @@ def test_case5_one_base_or_the_fewest_bases():
     case = study._load(str(study.resolve_case("case5")))
     # A does seams 1 and 2 (2 is done only with the camera behind), B does 3 only with a
     # free spin, C nothing.
-    runs = {(b, s, c): [] for b in "ABC" for s in ("1", "2", "3", "U") for c in ALL}
+    runs = {(b, s, c): [] for b in "ABC" for s in ("1", "2", "3") for c in ALL}
     runs["A", "1", "front"] = ["P1", "P2"]
     runs["A", "2", "behind"] = ["P2"]
     runs["B", "3", "free"] = ["P1"]

@@ -134,7 +134,7 @@ def test_lowest_speed_ratio_beats_the_camera_in_front():
     whole = [t for t in free if not (t["rules"] & others).any()]
     assert whole
     v = 90.0  # cm/min: any travel speed, v_max scales with it
-    v_max = lambda qd: v * 0.8 / float(np.max(np.abs(qd) / robot.speed_limits))  # noqa: E731
+    v_max = lambda qd: v * 0.8 / float(np.max(np.abs(qd) / robot.speed_limits))
     assert max(v_max(t["qd"]) for t in whole) >= max(v_max(t["qd"]) for t in kept)
     assert min(forward_peak(robot, t["q"], times) for t in whole) <= min(forward_peak(robot, t["q"], times)
                                                                           for t in kept)

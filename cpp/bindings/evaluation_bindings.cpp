@@ -94,7 +94,8 @@ void bind_evaluation(py::module_& m) {
       "evaluate_path",
       [](RobotHandle& robot, const Array& poses, const Array& times, const Array& base_pose, SceneHandle* scene,
          const std::optional<std::string>& mount, double margin, double singularity_margin_deg, bool free_spin,
-         double spin_step_deg, const std::string& spin_objective, bool all_rules, double jump_tol_deg, unsigned threads) {
+         double spin_step_deg, const std::string& spin_objective, bool all_rules, bool whole_seam, double jump_tol_deg,
+         unsigned threads) {
         const std::vector<Pose> path = poses_of(poses);
         if (times.ndim() != 1) throw py::value_error("times: expected shape (N,), got " + shape_of(times));
         const std::vector<double> t(times.data(), times.data() + times.shape(0));
@@ -113,6 +114,7 @@ void bind_evaluation(py::module_& m) {
           throw py::value_error("spin_objective: expected 'longest_run' or 'lowest_speed_ratio', got '" +
                                 spin_objective + "'");
         request.all_rules = all_rules;
+        request.whole_seam = whole_seam;
         request.jump_tol_rad = jump_tol_deg * M_PI / 180.0;
         request.check_collisions = scene != nullptr;
         request.threads = threads;
@@ -134,7 +136,7 @@ void bind_evaluation(py::module_& m) {
       py::arg("robot"), py::arg("poses"), py::arg("times"), py::arg("base_pose"), py::arg("scene") = py::none(),
       py::kw_only(), py::arg("mount") = py::none(), py::arg("margin") = 0.01, py::arg("singularity_margin_deg") = 6.0,
       py::arg("free_spin") = false, py::arg("spin_step_deg") = 10.0,
-      py::arg("spin_objective") = "longest_run", py::arg("all_rules") = true,
+      py::arg("spin_objective") = "longest_run", py::arg("all_rules") = true, py::arg("whole_seam") = false,
       py::arg("jump_tol_deg") = 10.0, py::arg("threads") = 0, R"doc(
 Track every IK posture of the first pose along a sampled path and check each sample
 (spec/welding.md: reach, collision, singularity, joint speed, static torque).
@@ -163,6 +165,10 @@ spin_objective : {"longest_run", "lowest_speed_ratio"}
     ratio with rules 1, 2, 3 and 5 kept (speed is not a failure there).
 all_rules : bool
     Check every rule at every sample (else skip collision where a cheaper rule failed).
+whole_seam : bool
+    Screening for a search: postures (and free-spin runs) start at the first sample and
+    each is checked up to its first failure of rules 1, 2, 3 or 5; later samples are left
+    unchecked (flagged reach, q NaN). Only "does a posture weld the whole seam" is exact.
 jump_tol_deg : float
     A tracked joint moving more than this between two samples is a branch change.
 threads : int

@@ -136,6 +136,28 @@ void track_posture(const EvaluationContext& ctx, const std::vector<IkSolutions>&
   tr.tau.assign(n, nan);
   tr.verdicts.assign(n, SampleVerdict{});
   tr.q[seed] = solutions[seed][p].q;
+  if (request.whole_seam) {
+    // Screening (EvaluationRequest::whole_seam): from the first sample, up to the first
+    // failure of rules 1, 2, 3 or 5.
+    const std::uint8_t stop = kRuleReach | kRuleCollision | kRuleSingular | kRuleTorque;
+    Vector6d q = tr.q[0];
+    for (size_t i = 0; i < n; ++i) {
+      double jump = 0;
+      const Vector6d prev = q;
+      if (i > 0 && (nearest_solution(solutions[i], prev, q, jump) < 0 || jump > request.jump_tol_rad)) {
+        for (size_t k = i; k < n; ++k) tr.verdicts[k].rules |= kRuleReach;
+        break;
+      }
+      tr.q[i] = q;
+      checker.check(q, tr.verdicts[i], tr.tau[i]);
+      if (tr.verdicts[i].rules & stop) {
+        for (size_t k = i + 1; k < n; ++k) tr.verdicts[k].rules |= kRuleReach;
+        break;
+      }
+    }
+    finish_track(ctx.robot, times, tr);
+    return;
+  }
   // Followed from the seed to the end, then from the seed back to the start.
   for (const int dir : {+1, -1}) {
     Vector6d prev = tr.q[seed];
@@ -169,7 +191,7 @@ std::vector<PostureTrack> evaluate_path(const EvaluationContext& ctx, const std:
   std::vector<IkSolutions> solutions(n);
   for (size_t i = 0; i < n; ++i) ctx.ik.solve(local[i], solutions[i]);
 
-  const size_t seed = seed_sample(solutions, local);
+  const size_t seed = request.whole_seam ? 0 : seed_sample(solutions, local);
   std::vector<PostureTrack> tracks(size_t(solutions[seed].count));
   // Postures are independent: split over the cores, each thread with its own workspace.
   parallel_for(

@@ -45,7 +45,7 @@ struct Dp {
   double step = 0;
   std::vector<double> drift;
   std::vector<IkSolutions> solutions;  // [sample * spins + spin]
-  std::vector<std::uint8_t> state;     // memo of rules 2, 3, 5: 0 unknown, 1 feasible, 2 not
+  std::vector<std::uint8_t> state;     // memo of rules 2, 3, 5 (see the lazy checks below)
   // Per state [(sample * spins + spin) * 8 + solution], the best run ending there: its
   // first sample (earlier is longer, hence better), its peak step speed ratio (lowest
   // objective only), then its joint motion.
@@ -119,15 +119,30 @@ std::vector<PostureTrack> evaluate_path_free_spin(const EvaluationContext& ctx, 
   dp.q.resize(states);
 
   SampleChecker checker(ctx, base, request);
-  auto feasible = [&](int i, int k, int j) {
+  // The DP needs a yes or no per state: rules 3 and 5 first (microseconds), the collision
+  // query (the costly one) only where they hold. (Checking collisions lazily, only on the
+  // best run of an optimistic pass, was tried: on the cases' seams the best runs keep
+  // meeting new colliding states, and it costs more passes than it saves.)
+  enum : std::uint8_t { kUnknown = 0, kFeasible = 1, kInfeasible = 2, kCheapOk = 3 };
+  auto cheap_ok = [&](int i, int k, int j) {
     std::uint8_t& s = dp.state[dp.id(i, k, j)];
-    if (s == 0) {
+    if (s == kUnknown) {
       SampleVerdict v;
       Vector6d tau;
-      checker.check(dp.at(i, k)[j].q, v, tau);
-      s = v.feasible() ? 1 : 2;
+      checker.check_cheap(dp.at(i, k)[j].q, v, tau);
+      s = v.feasible() ? kCheapOk : kInfeasible;
     }
-    return s == 1;
+    return s != kInfeasible;
+  };
+  auto feasible = [&](int i, int k, int j) {
+    if (!cheap_ok(i, k, j)) return false;
+    std::uint8_t& s = dp.state[dp.id(i, k, j)];
+    if (s == kCheapOk) {
+      SampleVerdict v;
+      checker.check_collision(dp.at(i, k)[j].q, v);
+      s = v.feasible() ? kFeasible : kInfeasible;
+    }
+    return s == kFeasible;
   };
   const Vector6d& vmax = ctx.robot.speed_limits();
   const int never = std::numeric_limits<int>::max();
@@ -164,17 +179,20 @@ std::vector<PostureTrack> evaluate_path_free_spin(const EvaluationContext& ctx, 
       return dp.cost[id] < dp.cost[b];
     };
     for (int i = 0; i < dp.n; ++i) {
+      bool alive = false;  // a run reaches sample i (whole_seam: a run from the first sample)
       for (int k = 0; k < dp.spins; ++k) {
         const IkSolutions& sol = dp.at(i, k);
         for (int j = 0; j < sol.count; ++j) {
           const size_t id = dp.id(i, k, j);
-          if (sol[j].label == label && dp.better(id, i, 0.0, 0.0) && feasible(i, k, j)) {
+          const bool may_start = !request.whole_seam || i == 0;
+          if (may_start && sol[j].label == label && dp.better(id, i, 0.0, 0.0) && feasible(i, k, j)) {
             dp.start[id] = i;
             dp.peak[id] = dp.cost[id] = 0.0;
             dp.back[id] = -1;
             dp.q[id] = sol[j].q;
           }
           if (dp.start[id] == never) continue;
+          alive = true;
           if (beats_best(i, id)) {
             best_i = i;
             best_s = k * 8 + j;
@@ -203,6 +221,7 @@ std::vector<PostureTrack> evaluate_path_free_spin(const EvaluationContext& ctx, 
           }
         }
       }
+      if (request.whole_seam && !alive) break;  // no run from the first sample gets further
     }
 
     PostureTrack tr;
@@ -234,8 +253,13 @@ std::vector<PostureTrack> evaluate_path_free_spin(const EvaluationContext& ctx, 
       tr.spin[size_t(first)] = dp.spin(first, first_k);
     }
     // Outside the run: keep its end candidates and follow by continuity both ways, as for
-    // a fixed spin, so the report says where and why the posture fails.
+    // a fixed spin, so the report says where and why the posture fails (whole_seam: left
+    // unchecked).
+    if (request.whole_seam)
+      for (int i = 0; i < dp.n; ++i)
+        if (i < run_begin || i > run_end) tr.verdicts[size_t(i)].rules |= kRuleReach;
     for (const int dir : {+1, -1}) {
+      if (request.whole_seam) break;
       const int k = dir > 0 ? k_end : k_begin;
       Vector6d prev = tr.q[size_t(dir > 0 ? run_end : run_begin)];
       for (int i = (dir > 0 ? run_end : run_begin) + dir; i >= 0 && i < dp.n; i += dir) {

@@ -42,6 +42,13 @@ class SampleChecker {
 
   // Rules 3, 5 and 2 at q; the torque is written to tau.
   void check(const Vector6d& q, SampleVerdict& v, Vector6d& tau) {
+    check_cheap(q, v, tau);
+    if (!request_.all_rules && v.rules) return;
+    check_collision(q, v);
+  }
+
+  // Rules 3 and 5 (microseconds), then rule 2 (the collision query, the costly one).
+  void check_cheap(const Vector6d& q, SampleVerdict& v, Vector6d& tau) {
     const SingularityDistances s = ctx_.ik.singularity(q);
     const double d[3] = {s.shoulder_deg, s.elbow_deg, s.wrist_deg};
     for (int f = 0; f < 3; ++f)
@@ -54,7 +61,10 @@ class SampleChecker {
       v.rules |= kRuleTorque;
       v.torque_joint = std::int8_t(worst);
     }
-    if (!collision_ || (!request_.all_rules && v.rules)) return;
+  }
+
+  void check_collision(const Vector6d& q, SampleVerdict& v) {
+    if (!collision_) return;
     weldcpp::check(*ctx_.scene, ctx_.robot, *ctx_.collision_model, *collision_, q, base_, request_.collision, result_);
     if (!result_.ok) {
       v.rules |= kRuleCollision;

@@ -54,7 +54,7 @@ def candidates(case, seam: str, camera: str = "front", *, step_deg: float = 2.5,
     c = _case_of(case)
     w = c.welding
     options = tuple(dict.fromkeys(cameras or (camera, *KEPT, "free")))
-    span = lambda r: max(r.max - r.min, 1e-9)  # noqa: E731
+    span = lambda r: max(r.max - r.min, 1e-9)
     x0 = {"tilt_deg": w.tilt_deg.default, "drag_deg": w.drag_deg.default,
           "corner_transition_m": w.corner_transition_m.default}
     corners = bool(c.path(seam, camera="front").transitions)
@@ -95,6 +95,12 @@ def closest_feasible(case, robot: str = "ur_like", base: str = "A", seam: str = 
     kw = dict(collisions=collisions, spin_step_deg=spin_step_deg, threads=threads, base_pose=base_pose,
               spin_objective="lowest_speed_ratio")
     for _, dist, cam, tilt, drag, trans in candidates(c, seam, camera, step_deg=step_deg, cameras=cameras):
+        # Screened first (each posture checked up to its first failure), evaluated in full
+        # where a posture welds the whole seam.
+        res = evaluate(c, robot, base, seam, cam, tilt_deg=tilt, drag_deg=drag, corner_transition_m=trans,
+                       whole_seam=True, **kw)
+        if not any(not (p.rules & others).any() for p in res.postures):
+            continue
         res = evaluate(c, robot, base, seam, cam, tilt_deg=tilt, drag_deg=drag, corner_transition_m=trans, **kw)
         for p in sorted(res.postures, key=_rank_key):
             if (p.rules & others).any():

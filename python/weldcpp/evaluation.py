@@ -100,19 +100,36 @@ class EvaluationResult:
     best: PostureResult | None
 
 
-def _first_failure(d: dict, s: np.ndarray) -> Failure | None:
+def _longest_run(ok: np.ndarray) -> tuple[int, int] | None:
+    """The first longest run of True in ``ok``, as (first, last) sample indices."""
+    best, start = None, None
+    for i, good in enumerate(ok):
+        if good and start is None:
+            start = i
+        if good and (best is None or i - start > best[1] - best[0]):
+            best = (start, i)
+        if not good:
+            start = None
+    return best
+
+
+def _first_failure(d: dict, s: np.ndarray, ignore: int = 0) -> Failure | None:
     """The failure that limits the posture: the one that ends its longest feasible
     interval (or, when the interval reaches the end of the seam, the one just before it
-    starts); without any feasible sample, the first sample's."""
-    bad = np.flatnonzero(d["rules"])
+    starts); without any feasible sample, the first sample's. Rules in ``ignore`` (bits)
+    are no failure: criterion 3 rescales the speed (spec/welding.md), so there the
+    interval and the failure are those of the other rules."""
+    rules = d["rules"] & ~np.uint8(ignore)
+    bad = np.flatnonzero(rules)
     if len(bad) == 0:
         return None
-    if d["interval"] is None:
+    interval = d["interval"] if not ignore else _longest_run(rules == 0)
+    if interval is None:
         i = int(bad[0])
     else:
-        i0, i1 = d["interval"]
+        i0, i1 = interval
         i = i1 + 1 if i1 + 1 < len(s) else i0 - 1
-    bits = int(d["rules"][i])
+    bits = int(rules[i])
     rule = next(r for r in RULES if bits & _BITS[r])
     if rule == "collision":
         what = f"{d['pair_a'][i]} - {d['pair_b'][i]}"
@@ -127,12 +144,13 @@ def _first_failure(d: dict, s: np.ndarray) -> Failure | None:
     return Failure(rule, what, i, float(s[i]))
 
 
-def _posture(d: dict, s: np.ndarray) -> PostureResult:
+def _posture(d: dict, s: np.ndarray, ignore: int = 0) -> PostureResult:
     return PostureResult(
         label=d["label"], q=d["q"], qd=d["qd"], tau=d["tau"], spin=d["spin"], rules=d["rules"],
         feasible_fraction=d["feasible_fraction"], interval=d["interval"], qd_mean_pct=d["qd_mean_pct"],
         tau_mean_pct=d["tau_mean_pct"], qd_max_pct=d["qd_max_pct"], qd_max_joint=d["qd_max_joint"],
-        tau_max_pct=d["tau_max_pct"], tau_max_joint=d["tau_max_joint"], first_failure=_first_failure(d, s))
+        tau_max_pct=d["tau_max_pct"], tau_max_joint=d["tau_max_joint"],
+        first_failure=_first_failure(d, s, ignore))
 
 
 # --- criteria (spec/welding.md "Criteria of the application cases") -------------------
@@ -242,7 +260,7 @@ def _scene_of(case: Case):
 
 def evaluate(case, robot: str = "ur_like", base: str = "A", seam: str = "1", camera: str = "front",
              *, collisions: bool = True, spin_step_deg: float = 10.0, threads: int = 0,
-             base_pose: np.ndarray | None = None, spin_objective: str | None = None,
+             base_pose: np.ndarray | None = None, spin_objective: str | None = None, whole_seam: bool = False,
              **overrides) -> EvaluationResult:
     """Evaluate one seam of a case from one base, every posture.
 
@@ -264,6 +282,9 @@ def evaluate(case, robot: str = "ur_like", base: str = "A", seam: str = "1", cam
     spin_objective : {"longest_run", "lowest_speed_ratio"}, optional
         What the free spin optimises (weldcpp._core.evaluate_path); by default the case's
         criterion decides (criterion 3: the lowest peak speed ratio).
+    whole_seam : bool
+        Screening for a search (weldcpp.closest): only whether a posture welds the whole
+        seam is exact; each posture is checked up to its first failure.
     **overrides : welding parameters by name (tilt_deg, drag_deg, stick_out_m, speed_cm_min,
         corner_transition_m)
     """
@@ -284,8 +305,9 @@ def evaluate(case, robot: str = "ur_like", base: str = "A", seam: str = "1", cam
     def run(p: TorchPath, free: bool) -> list[PostureResult]:
         raw = _core.evaluate_path(r, p.contact_tips, p.times, pose, scene, mount=b.mounted_on if scene else None,
                                   free_spin=free, spin_step_deg=spin_step_deg, threads=threads,
-                                  spin_objective=spin_objective or _SPIN_OBJECTIVE.get(name, "longest_run"))
-        postures = [_posture(d, p.s) for d in raw]
+                                  spin_objective=spin_objective or _SPIN_OBJECTIVE.get(name, "longest_run"),
+                                  whole_seam=whole_seam)
+        postures = [_posture(d, p.s, _BITS["speed"] if name == "max_cartesian_speed" else 0) for d in raw]
         _score(name, postures, p, r)
         return postures
 

@@ -80,8 +80,9 @@ def _angle(Ra: np.ndarray, Rb: np.ndarray) -> float:
 
 def _transition_windows(seam: Seam, p: WeldParams, camera: str):
     """Corner transitions: [(w0, w1, key_s, key_R)], each spread over at most
-    ``corner_transition_m`` of seam around one corner or a cluster of close corners (a
-    contour: two corners 0.01 m apart), as a slerp through key frames."""
+    ``corner_transition_m`` of seam around one corner or a cluster of close corners (e.g. a
+    squared plate end: two corners 0.01 m apart), as a slerp through key frames. A rounded
+    contour (spec/welding.md) is an arc, not a corner: its rule frames turn continuously."""
     starts, lengths, total = seam.starts, seam.lengths, seam.length
     corners = [k for k in range(1, len(seam.segments))
                if _angle(_rule_frames(seam, k - 1, lengths[k - 1], p, camera)[0],
@@ -103,7 +104,7 @@ def _transition_windows(seam: Seam, p: WeldParams, camera: str):
         left_bound = w1
         # Key frames: the rule frames where the window starts and ends, and the middle
         # of every segment inside the cluster, so that the torch turns the way the seam
-        # turns (a 180 deg contour has no unique shortest rotation).
+        # turns (a 180 deg turn has no unique shortest rotation).
         # The window's ends take the frame of the seam outside it (left and right limits).
         k0 = max(int(np.searchsorted(starts, w0, side="left") - 1), 0)
         k1 = int(np.searchsorted(starts, w1, side="right") - 1)

@@ -11,7 +11,7 @@ Conventions (stated in the README):
   options (front, behind, free spin): without the constraint any spin is allowed.
 - The criterion seams: for criteria 1-3 the seam welded in one go (a chain that contains
   other seams, e.g. case 3's "1" around the rib's end), else the case's seams (value: the
-  best); for criteria 4 and 5 every seam that is not a chain of others (case 5's "U" is
+  best); for criteria 4 and 5 every seam that is not a chain of others (a chain is
   reported but not counted).
 - Joints are numbered from 1 in the study's records and tables, as in failure reasons.
 """

@@ -48,6 +48,12 @@ struct EvaluationRequest {
   // When false, a sample that already fails a cheaper rule skips the collision query (its
   // verdict then lists the rules found so far). True gives every rule that fails.
   bool all_rules = true;
+  // Screening for a search (weldcpp.closest): only whether a posture keeps rules 1, 2, 3
+  // and 5 on the whole path matters. Postures start at the first sample (none when it is
+  // out of reach), the free spin's runs too, and a posture is checked up to its first
+  // failure only: later samples are left unchecked (q NaN, rule reach). Speed is judged
+  // as usual (a search rescales it: joint speeds scale with the travel speed).
+  bool whole_seam = false;
   bool check_collisions = true;
   // Free torch spin (camera not kept): candidate spins about tool z at most this far apart,
   // and the largest spin change between two samples (spec/welding.md, issue 6).

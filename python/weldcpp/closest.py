@@ -12,7 +12,8 @@ import numpy as np
 from .evaluation import _BITS, EvaluationResult, _bundled_robot, _case_of, _rank_key, evaluate
 
 KEPT = ("front", "behind")
-# The free spin costs ~20 fixed spins per evaluation: its tier searches a coarser grid.
+# The free spin costs ~50 fixed spins per evaluation: by default its tier tries the default
+# tilt, drag and transition only (free_grid=True searches them on a 5 degree grid).
 FREE_STEP_DEG = 5.0
 # Corner transition lengths tried (m), when the seam has a corner (spec/welding.md: the
 # length is a parameter in [0.02, 0.20]; the closest-feasible search may shorten it).
@@ -40,14 +41,16 @@ class ClosestParameters:
 
 
 def _grid(r, x0: float, step: float) -> list[float]:
-    n = int(round((r.max - r.min) / step)) + 1
+    n = round((r.max - r.min) / step) + 1
     return sorted({float(np.clip(x0 + k * step, r.min, r.max)) for k in range(-n, n + 1)})
 
 
-def candidates(case, seam: str, camera: str = "front", *, step_deg: float = 2.5, cameras=None):
+def candidates(case, seam: str, camera: str = "front", *, step_deg: float = 2.5, cameras=None,
+               free_grid: bool = False):
     """The parameter sets in the order they are tried: (tier, distance, camera, tilt, drag,
     transition). Tier 0 keeps the camera in line (front, behind; the requested one first),
-    tier 1 is the free spin: spec/welding.md, "the camera kept where it can be". The
+    tier 1 is the free spin (spec/welding.md, "the camera kept where it can be"), at the
+    defaults only unless ``free_grid`` (then on a grid of FREE_STEP_DEG). The
     distance is |d drag| / range + |d tilt| / range + |d transition| / range; the
     transition length is searched only where the seam has a corner (elsewhere it changes
     nothing)."""
@@ -62,10 +65,11 @@ def candidates(case, seam: str, camera: str = "front", *, step_deg: float = 2.5,
     for cam in options:
         tier = 1 if cam == "free" else 0
         step = max(step_deg, FREE_STEP_DEG) if tier else step_deg
-        tilts = _grid(w.tilt_deg, x0["tilt_deg"], step)
-        drags = _grid(w.drag_deg, x0["drag_deg"], step)
-        trans = _grid(w.corner_transition_m, x0["corner_transition_m"], TRANSITION_STEP_M) if corners \
-            else [x0["corner_transition_m"]]
+        search = not tier or free_grid
+        tilts = _grid(w.tilt_deg, x0["tilt_deg"], step) if search else [x0["tilt_deg"]]
+        drags = _grid(w.drag_deg, x0["drag_deg"], step) if search else [x0["drag_deg"]]
+        trans = (_grid(w.corner_transition_m, x0["corner_transition_m"], TRANSITION_STEP_M) if corners and search
+                 else [x0["corner_transition_m"]])
         for t in tilts:
             for d in drags:
                 for tr in trans:
@@ -77,14 +81,16 @@ def candidates(case, seam: str, camera: str = "front", *, step_deg: float = 2.5,
 
 def closest_feasible(case, robot: str = "ur_like", base: str = "A", seam: str = "1", camera: str = "front",
                      *, step_deg: float = 2.5, cameras: tuple[str, ...] | None = None, collisions: bool = True,
-                     spin_step_deg: float = 10.0, threads: int = 0, base_pose=None) -> ClosestParameters | None:
+                     spin_step_deg: float = 10.0, threads: int = 0, base_pose=None,
+                     free_grid: bool = False) -> ClosestParameters | None:
     """Search the allowed ranges (spec/welding.md: drag -10..+15 deg, tilt 40..50 deg, speed
     15..90 cm/min, corner transition 0.02..0.20 m, camera front / behind / free) for the
     parameters nearest to the defaults that make the seam feasible for some posture, or
     None. Candidates are tried in the order of :func:`candidates`. Joint speeds scale
     linearly with travel speed along a fixed path, so the speed is not searched but
     computed: the fastest speed, not above the default, whose joint speeds stay under the
-    limits (the free spin then minimises the peak speed ratio, as for criterion 3)."""
+    limits (the free spin then minimises the peak speed ratio, as for criterion 3). Each
+    candidate is screened (``whole_seam``) before it is evaluated in full."""
     c = _case_of(case)
     w = c.welding
     limits = _bundled_robot(robot, "contact_tip").speed_limits
@@ -92,9 +98,10 @@ def closest_feasible(case, robot: str = "ur_like", base: str = "A", seam: str = 
     defaults = {"camera": camera, "tilt_deg": w.tilt_deg.default, "drag_deg": w.drag_deg.default,
                 "corner_transition_m": w.corner_transition_m.default, "speed_cm_min": v0}
     others = ~np.uint8(_BITS["speed"])
-    kw = dict(collisions=collisions, spin_step_deg=spin_step_deg, threads=threads, base_pose=base_pose,
-              spin_objective="lowest_speed_ratio")
-    for _, dist, cam, tilt, drag, trans in candidates(c, seam, camera, step_deg=step_deg, cameras=cameras):
+    kw = {"collisions": collisions, "spin_step_deg": spin_step_deg, "threads": threads, "base_pose": base_pose,
+          "spin_objective": "lowest_speed_ratio"}
+    order = candidates(c, seam, camera, step_deg=step_deg, cameras=cameras, free_grid=free_grid)
+    for _, dist, cam, tilt, drag, trans in order:
         # Screened first (each posture checked up to its first failure), evaluated in full
         # where a posture welds the whole seam.
         res = evaluate(c, robot, base, seam, cam, tilt_deg=tilt, drag_deg=drag, corner_transition_m=trans,

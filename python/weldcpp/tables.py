@@ -96,8 +96,8 @@ def quarter_table(data: dict, case: str) -> Table:
     return Table(f"{case}_quarters", f"{case}: quarters feasible from one base (defaults; relaxed)",
                  ["robot", "base", "quarters_camera_kept", "kept_done", "quarters_free", "free_done",
                   "quarters_relaxed", "relaxed_done"], rows,
-                 ["- relaxed: each quarter that the defaults do not weld with the camera kept, at its closest "
-                  "feasible parameters (table closest); the comparison of this case uses the defaults."])
+                 [("- relaxed: each quarter that the defaults do not weld with the camera kept, at its closest "
+                   "feasible parameters (table closest); the comparison of this case uses the defaults.")])
 
 
 def _int(v):

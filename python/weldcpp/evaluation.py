@@ -5,6 +5,7 @@ posture. The closest welding parameters that work: weldcpp.closest."""
 from __future__ import annotations
 
 import math
+from collections import OrderedDict
 from dataclasses import dataclass, field
 from functools import cache
 
@@ -302,18 +303,25 @@ def evaluate(case, robot: str = "ur_like", base: str = "A", seam: str = "1", cam
     pose = b.pose if base_pose is None else np.asarray(base_pose, float)
     name = c.criterion.name
 
-    def run(p: TorchPath, free: bool) -> list[PostureResult]:
-        raw = _core.evaluate_path(r, p.contact_tips, p.times, pose, scene, mount=b.mounted_on if scene else None,
-                                  free_spin=free, spin_step_deg=spin_step_deg, threads=threads,
-                                  spin_objective=spin_objective or _SPIN_OBJECTIVE.get(name, "longest_run"),
-                                  whole_seam=whole_seam)
+    def run(cam: str) -> tuple[TorchPath, list[PostureResult]]:
+        def compute():
+            p = path if cam == camera else c.path(seam, camera=cam, **overrides)
+            return p, _core.evaluate_path(
+                r, p.contact_tips, p.times, pose, scene, mount=b.mounted_on if scene else None,
+                free_spin=cam == "free", spin_step_deg=spin_step_deg, threads=threads,
+                spin_objective=spin_objective or _SPIN_OBJECTIVE.get(name, "longest_run"), whole_seam=whole_seam)
+
+        # A fixed spin's result is kept for the free spin's superset of the same seam (the
+        # study evaluates front, behind and free one after the other).
+        key = (robot, base, seam, cam, tuple(sorted(overrides.items())), pose.tobytes(), collisions, whole_seam)
+        p, raw = compute() if cam == "free" else _recent(c, key, compute)
         postures = [_posture(d, p.s, _BITS["speed"] if name == "max_cartesian_speed" else 0) for d in raw]
         _score(name, postures, p, r)
-        return postures
+        return p, postures
 
-    postures = run(path, camera == "free")
+    postures = run(camera)[1]
     if camera == "free":
-        postures = _superset(postures, path, run, c, seam, overrides)
+        postures = _superset(postures, run)
     criterion, best = _criterion(name, postures)
     return EvaluationResult(c.id, robot, base, seam, camera, path, postures, criterion, best)
 
@@ -323,7 +331,7 @@ def evaluate(case, robot: str = "ur_like", base: str = "A", seam: str = "1", cam
 _SPIN_OBJECTIVE = {"max_cartesian_speed": "lowest_speed_ratio"}
 
 
-def _superset(free: list[PostureResult], path: TorchPath, run, case: Case, seam: str, overrides: dict):
+def _superset(free: list[PostureResult], run) -> list[PostureResult]:
     """spec/welding.md: free spin is a superset of the kept-camera options. The DP's
     candidates include the exact front and behind spins, but its step-wise speed rule
     (forward differences) is a little stricter than the reported central differences, so
@@ -331,12 +339,31 @@ def _superset(free: list[PostureResult], path: TorchPath, run, case: Case, seam:
     label, the best of the three by the ranking is kept (``spin`` 0 or pi for those)."""
     best = {p.label: p for p in free}  # dicts keep the DP's order, then new labels
     for camera, spin in (("front", 0.0), ("behind", math.pi)):
-        kept_path = path if camera == "front" else case.path(seam, camera=camera, **overrides)
-        for p in run(kept_path, False):
+        kept_path, kept = run(camera)
+        for p in kept:
             p.spin = np.full(len(kept_path), spin)
             if p.label not in best or _rank_key(p) < _rank_key(best[p.label]):
                 best[p.label] = p
     return list(best.values())
+
+
+_RECENT: OrderedDict = OrderedDict()  # (id(case), key) -> (case, value), most recent last
+_RECENT_SIZE = 16
+
+
+def _recent(case: Case, key: tuple, compute):
+    """compute(), remembered for the last _RECENT_SIZE keys of a case (the entry holds the
+    case, so its id cannot be reused while it is remembered)."""
+    k = (id(case), key)
+    hit = _RECENT.get(k)
+    if hit is not None and hit[0] is case:
+        _RECENT.move_to_end(k)
+        return hit[1]
+    value = compute()
+    _RECENT[k] = (case, value)
+    while len(_RECENT) > _RECENT_SIZE:
+        _RECENT.popitem(last=False)
+    return value
 
 
 __all__ = [

@@ -1,8 +1,9 @@
 """Closest feasible parameters and relaxed counts (spec/welding.md, last paragraphs) on a
 constructed seam that fails only because of the default drag angle: the PUMA-like arm,
-welding a 0.1 m fillet between the floor and a wall, folds link 2 onto link 4 when it
-pushes at 7 degrees, and not at 5. The reported drag is checked against a brute-force
-scan of the drag range with every other parameter at its default."""
+0.4 m from a wall, welding a 0.1 m fillet between the floor and the wall, cannot push at
+7 degrees with the camera in front or behind, and can at 12 with the camera behind. The
+reported drag is checked against a brute-force scan of the drag range with every other
+parameter at its default."""
 
 from __future__ import annotations
 
@@ -25,6 +26,7 @@ def case_file(tmp_path_factory):
     d["id"], d["title"] = "dragtest", "A seam the default drag does not weld"
     d["scene"] = {"floor": d["scene"]["floor"],
                   "wall": {"kind": "box", "size_m": [0.01, 1.0, 0.6], "pose": {"xyz_m": [-0.005, -0.3, 0.3]}}}
+    d["bases"] = {"A": {"xyz_m": [0.4, -0.3, 0.0], "rpy_deg": [0, 0, 180], "mounted_on": "floor"}}
     d["seams"] = {"1": {"surfaces": ["floor", "wall"], "segments": [
         {"kind": "line", "start_m": [0, -0.35, 0], "end_m": [0, -0.25, 0], "n1": [0, 0, 1], "n2": [1, 0, 0]}]}}
     d["criterion"] = {"number": 5, "name": "postures_per_seam", "description": "postures per seam"}
@@ -44,13 +46,15 @@ def feasible_at(case, camera="front", **params) -> int:
 
 def test_fails_only_because_of_the_drag(case):
     assert feasible_at(case) == 0 and feasible_at(case, "behind") == 0
-    assert feasible_at(case, drag_deg=0.0) > 0
+    assert feasible_at(case, "behind", drag_deg=12.0) > 0
 
 
 def test_closest_drag_agrees_with_a_brute_force_scan(case):
     found = weldcpp.closest_feasible(case, ROBOT, "A", "1", "front")
     assert found is not None
-    assert found.changed == ("drag_deg",) and found.camera in ("front", "behind")
+    # Only the drag changes (and the camera side, asked in front, where behind is nearer).
+    assert "drag_deg" in found.changed and set(found.changed) <= {"drag_deg", "camera"}
+    assert found.camera in ("front", "behind")
     assert (found.tilt_deg, found.speed_cm_min, found.corner_transition_m) == (45.0, 90.0, 0.20)
     # Brute force: every drag of the range on a 0.5 degree scan, the camera kept.
     scan = {float(d): max(feasible_at(case, c, drag_deg=float(d)) for c in ("front", "behind"))
@@ -69,7 +73,7 @@ def test_relaxed_counts_in_the_study(case_file, case):
     (entry,) = s.bases
     assert entry["kept"]["postures_per_seam"] == {"1": 0}
     (x,) = s.closest
-    assert x["found"] and x["changed"] == ["drag_deg"]
+    assert x["found"] and "drag_deg" in x["changed"] and set(x["changed"]) <= {"drag_deg", "camera"}
     want = feasible_at(case, x["camera"], drag_deg=x["drag_deg"])
     assert entry["relaxed"]["postures_per_seam"] == {"1": want} and want > 0
     (summary,) = s.summary

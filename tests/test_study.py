@@ -17,7 +17,7 @@ KEPT, ALL = ("front", "behind"), ("front", "behind", "free")
 def small():
     # Case 1 (a single-seam criterion) and case 4 (quarters), both robots, every base,
     # seam and camera; a coarse free spin (30 deg candidates) keeps it short.
-    return study.run_study(["case1", "case4"], jobs=1, spin_step_deg=30.0)
+    return study.run_study(["case1", "case4"], jobs=1, spin_step_deg=30.0, relaxed=False)
 
 
 def test_relative_pct_is_the_ratio_minus_one_in_percent():
@@ -135,33 +135,42 @@ def test_bad_names_raise_one_line():
         assert "\n" not in str(e.value) and "unknown" in str(e.value)
 
 
-def test_closest_parameters_only_where_the_best_base_fails_a_seam(small, monkeypatch):
+def test_closest_parameters_and_relaxed_counts_where_the_defaults_fail(small, monkeypatch):
     import copy
     from types import SimpleNamespace
 
-    from weldcpp import tables
+    from weldcpp import relaxed, tables
 
     s = copy.deepcopy(small)
-    # Criterion 1 measures the longest feasible part: no search. Criterion 4: the quarters
-    # that the best base does not weld with a kept camera, recounted from the records.
-    expected = set()
-    for summ in s.summary:
-        if summ["case"] != "case4":
-            continue
-        done = {r["seam"] for r in s.records if r["case"] == "case4" and r["robot"] == summ["robot"]
-                and r["base"] == summ["best_base"] and r["feasible"] and r["camera"] in KEPT}
-        expected |= {("case4", summ["robot"], summ["best_base"], q) for q in ("1.1", "1.2", "1.3", "1.4")
-                     if q not in done}
-    assert {t[1:] for t in study.closest_targets(s)} == expected
+    # Criterion 1 measures the longest feasible part: no search. Criterion 4: every base's
+    # quarters that no posture welds with a kept camera, recounted from the records.
+    expected, done = set(), {}
+    for robot, base in itertools.product(("puma_like", "ur_like"), "AB"):
+        done[robot, base] = {r["seam"] for r in s.records if (r["case"], r["robot"], r["base"]) == ("case4", robot, base)
+                             and r["feasible"] and r["camera"] in KEPT}
+        expected |= {("case4", robot, base, q) for q in ("1.1", "1.2", "1.3", "1.4") if q not in done[robot, base]}
+    assert {t[1:] for t in relaxed.targets(s)} == expected
 
-    def fake(case, robot, base, seam, camera):
+    def fake(case, robot, base, seam, camera, threads=0):  # 1.1 is welded by two postures, behind
         if seam != "1.1":
             return None
-        return SimpleNamespace(camera="behind", tilt_deg=42.5, drag_deg=7.0, speed_cm_min=90.0, changed=("camera",
-                               "tilt_deg"), distance=1.25, result=SimpleNamespace(criterion=SimpleNamespace(value=1.0)))
-    monkeypatch.setattr(study, "closest_feasible", fake)
-    found = study.add_closest(s)
-    assert len(found) == len(expected)
+        return SimpleNamespace(camera="behind", tilt_deg=42.5, drag_deg=7.0, speed_cm_min=90.0, corner_transition_m=0.2,
+                               changed=("camera", "tilt_deg"), distance=0.25, feasible_postures=["S+E-W+", "S-E+W-"],
+                               result=SimpleNamespace(criterion=SimpleNamespace(value=1.0)))
+    monkeypatch.setattr(relaxed, "closest_feasible", fake)
+    found = relaxed.add_relaxed(s)
+    study.compare(s.summary)
+    assert len(found) == len(expected) == len(s.closest)
     rows = tables.closest_table(s.to_json()).rows
-    assert sorted((r[2], r[3], r[4]) for r in rows) == sorted((b, q, q == "1.1") for _, _, b, q in expected)
-    assert all(r[6] == 42.5 and r[9] == ["camera", "tilt_deg"] for r in rows if r[4])
+    assert sorted((r[1], r[2], r[3], r[4]) for r in rows) == sorted((rb, b, q, q == "1.1") for _, rb, b, q in expected)
+    assert all(r[6] == 42.5 and r[10] == ["camera", "tilt_deg"] for r in rows if r[4])
+    # Relaxed quarters: those done with the defaults, plus 1.1 wherever it was missing.
+    for e in s.bases:
+        if e["case"] != "case4":
+            continue
+        want = done[e["robot"], e["base"]] | {"1.1"}
+        assert set(e["relaxed"]["seams_done"]) == want and e["relaxed"]["value"] == len(want)
+    for summ in (x for x in s.summary if x["case"] == "case4"):
+        assert summ["compared_on"] == "defaults"
+        assert summ["criterion_value_relaxed"] == max(len(done[summ["robot"], b] | {"1.1"}) for b in "AB")
+

@@ -86,7 +86,8 @@ def closest_feasible(case, robot: str = "ur_like", base: str = "A", seam: str = 
     """Search the allowed ranges (spec/welding.md: drag -10..+15 deg, tilt 40..50 deg, speed
     15..90 cm/min, corner transition 0.02..0.20 m, camera front / behind / free) for the
     parameters nearest to the defaults that make the seam feasible for some posture, or
-    None. Candidates are tried in the order of :func:`candidates`. Joint speeds scale
+    None. Candidates are tried in the order of :func:`candidates`, coarse to fine (below).
+    Joint speeds scale
     linearly with travel speed along a fixed path, so the speed is not searched but
     computed: the fastest speed, not above the default, whose joint speeds stay under the
     limits (the free spin then minimises the peak speed ratio, as for criterion 3). Each
@@ -100,14 +101,22 @@ def closest_feasible(case, robot: str = "ur_like", base: str = "A", seam: str = 
     others = ~np.uint8(_BITS["speed"])
     kw = {"collisions": collisions, "spin_step_deg": spin_step_deg, "threads": threads, "base_pose": base_pose,
           "spin_objective": "lowest_speed_ratio"}
-    order = candidates(c, seam, camera, step_deg=step_deg, cameras=cameras, free_grid=free_grid)
-    for _, dist, cam, tilt, drag, trans in order:
+
+    tried: dict = {}
+
+    def attempt(candidate) -> ClosestParameters | None:
+        if candidate not in tried:
+            tried[candidate] = evaluate_candidate(candidate)
+        return tried[candidate]
+
+    def evaluate_candidate(candidate) -> ClosestParameters | None:
+        _, dist, cam, tilt, drag, trans = candidate
         # Screened first (each posture checked up to its first failure), evaluated in full
         # where a posture welds the whole seam.
         res = evaluate(c, robot, base, seam, cam, tilt_deg=tilt, drag_deg=drag, corner_transition_m=trans,
                        whole_seam=True, **kw)
         if not any(not (p.rules & others).any() for p in res.postures):
-            continue
+            return None
         res = evaluate(c, robot, base, seam, cam, tilt_deg=tilt, drag_deg=drag, corner_transition_m=trans, **kw)
         for p in sorted(res.postures, key=_rank_key):
             if (p.rules & others).any():
@@ -124,6 +133,20 @@ def closest_feasible(case, robot: str = "ur_like", base: str = "A", seam: str = 
                 res = evaluate(c, robot, base, seam, cam, tilt_deg=tilt, drag_deg=drag, corner_transition_m=trans,
                                speed_cm_min=speed, **kw)
             return ClosestParameters(cam, tilt, drag, speed, trans, changed, dist + abs(speed - v0) / span_v, res)
+        return None
+
+    fine = candidates(c, seam, camera, step_deg=step_deg, cameras=cameras, free_grid=free_grid)
+    coarse = set(candidates(c, seam, camera, step_deg=2 * step_deg, cameras=cameras, free_grid=free_grid))
+    for tier in (0, 1):
+        # Coarse to fine: the grid of twice the step (a subset of the fine grid) first; once
+        # a candidate of it works, the fine candidates before it, in order, give exactly
+        # the fine grid's nearest. Where no coarse candidate works the search stops: a
+        # feasible region narrower than two steps is missed (it saves ~3/4 of the
+        # evaluations of a seam that nothing welds).
+        mine = [x for x in fine if x[0] == tier]
+        hit = next((i for i, x in enumerate(mine) if x in coarse and attempt(x)), None)
+        if hit is not None:
+            return next(r for r in map(attempt, mine[:hit + 1]) if r is not None)
     return None
 
 

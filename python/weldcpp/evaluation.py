@@ -328,7 +328,12 @@ def evaluate(case, robot: str = "ur_like", base: str = "A", seam: str = "1", cam
 
 # spec/welding.md criterion 3: v_max rescales the travel speed, so the free spin keeps the
 # other rules and minimises the largest joint speed ratio instead of failing on speed.
-_SPIN_OBJECTIVE = {"max_cartesian_speed": "lowest_speed_ratio"}
+# Criteria 4 and 5 ask whether the whole seam is welded: the same objective answers it at
+# least as often (a whole-seam run whose step speeds stay under the limits exists iff the
+# lowest peak ratio is under 1; and a peak at 1 or above can still report central speeds
+# under the limits), where the longest-run objective prunes every step at the limit.
+_SPIN_OBJECTIVE = {"max_cartesian_speed": "lowest_speed_ratio", "feasible_quarters": "lowest_speed_ratio",
+                   "postures_per_seam": "lowest_speed_ratio"}
 
 
 def _superset(free: list[PostureResult], run) -> list[PostureResult]:

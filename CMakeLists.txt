@@ -26,6 +26,7 @@ find_package(orocos_kdl REQUIRED)
 find_package(urdfdom REQUIRED)   # no version file: ask for none (design.md)
 find_package(fcl 0.7 REQUIRED)   # target fcl (design.md)
 find_package(assimp REQUIRED)    # target assimp::assimp
+find_package(nlohmann_json 3 REQUIRED)   # the controller scene file (Debian nlohmann-json3-dev)
 
 add_subdirectory(cpp)
 

@@ -18,6 +18,8 @@ add_library(weldcpp_core
   src/collision_check.cpp
   src/evaluation.cpp
   src/evaluation_free_spin.cpp
+  src/seam_check.cpp
+  src/seam_files.cpp
 )
 add_library(weldcpp::core ALIAS weldcpp_core)
 set_target_properties(weldcpp_core PROPERTIES EXPORT_NAME core OUTPUT_NAME weldcpp_core)
@@ -28,7 +30,7 @@ target_include_directories(weldcpp_core PUBLIC
 target_include_directories(weldcpp_core SYSTEM PUBLIC ${orocos_kdl_INCLUDE_DIRS})
 target_link_libraries(weldcpp_core
   PUBLIC Eigen3::Eigen ${orocos_kdl_LIBRARIES}
-  PRIVATE urdfdom::urdfdom_model ${console_bridge_LIBRARIES} fcl assimp::assimp)
+  PRIVATE urdfdom::urdfdom_model ${console_bridge_LIBRARIES} fcl assimp::assimp nlohmann_json::nlohmann_json)
 target_include_directories(weldcpp_core SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
 target_compile_options(weldcpp_core PRIVATE -Wall -Wextra)
 

@@ -1,7 +1,13 @@
+import os
+import shutil
+import subprocess
+from pathlib import Path
+
 import numpy as np
 import pytest
 import weldcpp
 
+ROOT = Path(__file__).resolve().parents[1]
 ROBOTS = ["puma_like", "ur_like"]
 
 
@@ -18,3 +24,24 @@ def robot(robot_name):
 @pytest.fixture
 def rng():
     return np.random.default_rng(20261214)
+
+
+@pytest.fixture(scope="session")
+def example(tmp_path_factory):
+    """examples/cpp built against the installed core (find_package(weldcpp)); the path of
+    fk_example, beside it check_seam."""
+    prefix = os.environ.get("WELDCPP_INSTALL_PREFIX")
+    if not prefix:
+        # Not run through scripts/test.sh: install the core into a temporary prefix.
+        build = tmp_path_factory.mktemp("core")
+        prefix = str(tmp_path_factory.mktemp("prefix"))
+        subprocess.run(["cmake", "-S", ROOT, "-B", build, "-DWELDCPP_BUILD_TESTS=OFF", f"-DCMAKE_INSTALL_PREFIX={prefix}"],
+                       check=True, capture_output=True)
+        subprocess.run(["cmake", "--build", build], check=True, capture_output=True)
+        subprocess.run(["cmake", "--install", build, "--component", "dev"], check=True, capture_output=True)
+    assert shutil.which("cmake")
+    build = tmp_path_factory.mktemp("example")
+    subprocess.run(["cmake", "-S", ROOT / "examples" / "cpp", "-B", build, f"-DCMAKE_PREFIX_PATH={prefix}"],
+                   check=True, capture_output=True)
+    subprocess.run(["cmake", "--build", build], check=True, capture_output=True)
+    return build / "fk_example"

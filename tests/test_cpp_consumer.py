@@ -1,35 +1,10 @@
 """examples/cpp builds against the installed core (find_package(weldcpp)) and prints the
 same FK and torques as Python."""
 
-import os
-import shutil
 import subprocess
-from pathlib import Path
 
 import numpy as np
-import pytest
 import weldcpp
-
-ROOT = Path(__file__).resolve().parents[1]
-
-
-@pytest.fixture(scope="module")
-def example(tmp_path_factory):
-    prefix = os.environ.get("WELDCPP_INSTALL_PREFIX")
-    if not prefix:
-        # Not run through scripts/test.sh: install the core into a temporary prefix.
-        build = tmp_path_factory.mktemp("core")
-        prefix = str(tmp_path_factory.mktemp("prefix"))
-        subprocess.run(["cmake", "-S", ROOT, "-B", build, "-DWELDCPP_BUILD_TESTS=OFF", f"-DCMAKE_INSTALL_PREFIX={prefix}"],
-                       check=True, capture_output=True)
-        subprocess.run(["cmake", "--build", build], check=True, capture_output=True)
-        subprocess.run(["cmake", "--install", build, "--component", "dev"], check=True, capture_output=True)
-    assert shutil.which("cmake")
-    build = tmp_path_factory.mktemp("example")
-    subprocess.run(["cmake", "-S", ROOT / "examples" / "cpp", "-B", build, f"-DCMAKE_PREFIX_PATH={prefix}"],
-                   check=True, capture_output=True)
-    subprocess.run(["cmake", "--build", build], check=True, capture_output=True)
-    return build / "fk_example"
 
 
 def test_consumer_prints_python_fk(example, robot_name, rng):

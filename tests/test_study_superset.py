@@ -36,7 +36,8 @@ def test_free_spin_is_never_worse_than_a_kept_camera(default_study):
         free, kept = runs[k + ("free",)], [runs[k + (c,)] for c in ("front", "behind")]
         if free["value"] < max(r["value"] for r in kept) - TOL:
             worse.append((k, "criterion", free["value"], [r["value"] for r in kept]))
-        fraction = lambda cam: max((r["feasible_fraction"] for r in records.get(k + (cam,), [])), default=0.0)  # noqa: E731
+        def fraction(cam, k=k):
+            return max((r["feasible_fraction"] for r in records.get(k + (cam,), [])), default=0.0)
         if fraction("free") < max(fraction("front"), fraction("behind")) - TOL:
             worse.append((k, "feasible fraction", fraction("free"), fraction("front"), fraction("behind")))
     assert not worse

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from pathlib import Path
 
 import numpy as np
 
@@ -159,6 +160,44 @@ def cmd_check(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_export(args: argparse.Namespace) -> int:
+    from . import export, study
+    from .evaluation import evaluate
+
+    try:
+        case = study._load(str(study.resolve_case(args.case)))
+        if args.robot not in robots.names():
+            raise study.StudyError(f"unknown robot {args.robot!r}; bundled robots: {', '.join(robots.names())}")
+        for what, name, known in (("base", args.base, case.bases), ("seam", args.seam, case.seams)):
+            if name not in known:
+                raise study.StudyError(f"case {case.id}: unknown {what} {name!r}; {what}s: {', '.join(known)}")
+        if args.camera not in study.CAMERAS:
+            raise study.StudyError(f"unknown camera {args.camera!r}; cameras: {', '.join(study.CAMERAS)}")
+        if Path(args.out).suffix.lower() not in (".csv", ".json"):
+            raise study.StudyError(f"--out {args.out}: expected a .csv or .json file")
+        if Path(args.out).is_dir():
+            raise study.StudyError(f"--out {args.out}: is a folder, expected a .csv or .json file")
+        res = evaluate(case, args.robot, args.base, args.seam, args.camera)
+        chosen = res.best if args.posture is None else next((p for p in res.postures if p.label == args.posture), None)
+        if chosen is None:
+            labels = ", ".join(p.label for p in res.postures) or "none (the first pose has no IK solution)"
+            raise study.StudyError(f"no posture {args.posture!r} in this run; postures: {labels}")
+    except ValueError as e:
+        print(f"weldcpp export: {e}", file=sys.stderr)
+        return 2
+    try:
+        written = [export.write_trajectory(args.out, res, chosen)]
+        if args.controller_files:
+            written += export.write_controller_files(args.controller_files, case, res)
+    except OSError as e:
+        print(f"weldcpp export: cannot write {e.filename}: {e.strerror}", file=sys.stderr)
+        return 2
+    print(f"{case.id} {args.robot} base {args.base} seam {args.seam} camera {args.camera}: posture {chosen.label} "
+          f"({'FEASIBLE' if chosen.feasible else 'infeasible'}, {100 * chosen.feasible_fraction:.1f} % of "
+          f"{len(res.path)} samples); wrote {', '.join(str(p) for p in written)}")
+    return 0
+
+
 def cmd_place(args: argparse.Namespace) -> int:
     import numpy as np
 
@@ -229,6 +268,14 @@ def build_parser() -> argparse.ArgumentParser:
     _one_run_arguments(p, seam_required=False)
     p.add_argument("--json", action="store_true", help="the runs and posture records as JSON")
     p.set_defaults(func=cmd_check)
+
+    p = sub.add_parser("export", help="a posture's joint trajectory (CSV or JSON), and the controller's files")
+    _one_run_arguments(p, seam_required=True)
+    p.add_argument("--posture", metavar="LABEL", help="the posture to export, e.g. S+E-W+ (default: the best)")
+    p.add_argument("--out", required=True, metavar="FILE", help="the trajectory, .csv or .json")
+    p.add_argument("--controller-files", metavar="DIR",
+                   help="also write robot.urdf, scene.json and path.csv of the run (check_seam replays them)")
+    p.set_defaults(func=cmd_export)
 
     p = sub.add_parser("place", help="sweep base placements around a base along its mount: best and sensitivity")
     _one_run_arguments(p, seam_required=True)

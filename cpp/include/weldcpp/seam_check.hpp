@@ -1,0 +1,80 @@
+#pragma once
+// The whole seam check a welding controller embeds, with no Python: the robot (URDF) and
+// the scene (a JSON file: meshes through assimp, primitives, the base and its mount) loaded
+// once, then paths (a CSV file of tool poses and times) checked by evaluate_path. The file
+// formats are documented in the README ("Controller files"); they are read here and
+// nowhere else in C++ (python/weldcpp/export.py writes them).
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "weldcpp/evaluation.hpp"
+
+namespace weldcpp {
+
+// What the scene file says besides its objects: where the robot is clamped, the scene
+// object it is mounted on, its tool frame, and the check's parameters (EvaluationRequest:
+// margin, singularity margin, jump tolerance, free spin, spin step and objective).
+struct SceneSetup {
+  Pose base = Pose::Identity();
+  std::string mount;
+  std::string tool = "weld_tip";
+  bool free_spin = false;  // evaluate_path_free_spin instead of evaluate_path
+  EvaluationRequest request;
+};
+
+// Reads a scene file into `scene` and `setup`. Throws std::invalid_argument naming the
+// file and the field ("scene.json: objects[2].size_m: expected 3 positive numbers").
+void read_scene_file(const std::string& file, Scene& scene, SceneSetup& setup);
+
+// A path: tool poses in the world and their times (s).
+struct SeamPath {
+  std::vector<Pose> poses;
+  std::vector<double> times;
+};
+
+// Reads a path file (CSV with the header t,x,y,z,qx,qy,qz,qw: metres, a unit quaternion,
+// strictly increasing times). Throws std::invalid_argument naming the file, the line and
+// the field ("path.csv:7: qw: not a number: 'abc'").
+SeamPath read_path_file(const std::string& file);
+
+// Why a posture fails: the rule that ends its longest feasible interval (or, when that
+// interval reaches the end of the path, the one just before it starts; without a feasible
+// sample, the first sample's), with its joint (speed, torque), singular family or pair.
+// rule 0: the posture is feasible.
+struct PostureFailure {
+  std::uint8_t rule = 0;  // one Rule bit, in the order reach, collision, singular, speed, torque
+  int sample = -1;
+  int joint = -1;  // 0-based, speed and torque
+  int family = -1;  // SingularFamily
+  CollisionPair pair;
+};
+PostureFailure first_failure(const PostureTrack& track);
+const char* rule_name(std::uint8_t rule);  // "reach", "collision", ...
+
+// The posture to run: a feasible one with the lowest mean torque (then speed), else the one
+// with the highest feasible fraction (then the longest feasible interval); -1 if none.
+int best_posture(const std::vector<PostureTrack>& tracks);
+
+// Writes a posture's joint trajectory as CSV: t, q1..q6 (rad), qd1..qd6 (rad/s),
+// tau1..tau6 (N m), x_m, y_m, z_m (the tool point), feasible (0/1), full precision.
+void write_trajectory_file(const std::string& file, const PostureTrack& track, const SeamPath& path);
+
+// The robot, its IK, the scene and its collision model, built once from the files.
+class SeamChecker {
+ public:
+  SeamChecker(const std::string& urdf_file, const std::string& scene_file);
+  std::vector<PostureTrack> check(const SeamPath& path) const;
+  const Robot& robot() const { return *robot_; }
+  const Scene& scene() const { return *scene_; }
+  const SceneSetup& setup() const { return setup_; }
+
+ private:
+  SceneSetup setup_;
+  std::unique_ptr<Scene> scene_;
+  std::unique_ptr<Robot> robot_;
+  std::unique_ptr<IkSolver> ik_;
+  std::unique_ptr<RobotCollisionModel> model_;
+};
+
+}  // namespace weldcpp

@@ -1,0 +1,108 @@
+"""What a welding controller is handed (README "Controller files"): a posture's joint
+trajectory (CSV or JSON), and the scene JSON and path CSV of a run, which the C++ seam
+check (weldcpp/seam_check.hpp, examples/cpp/check_seam) reads back. The files are
+written here and nowhere else in Python; each one atomically (weldcpp.atomic)."""
+
+from __future__ import annotations
+
+import json
+import shutil
+from pathlib import Path
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from . import robots
+from .atomic import atomic_path, write_text
+from .cases import Case
+from .evaluation import _SPIN_OBJECTIVE, EvaluationResult, PostureResult
+
+SCENE_FORMAT = "weldcpp-scene/1"
+PATH_HEADER = "t,x,y,z,qx,qy,qz,qw"
+# The tool frame the paths are tracked at (weldcpp.evaluate: the stick-out is a welding
+# parameter, so the contact tip is the robot's fixed tool, spec/robots.md "Torch").
+TOOL = "contact_tip"
+
+
+def _g(x: float) -> str:
+    return repr(float(x))  # shortest text that reads back to the same double
+
+
+def _pose(T: np.ndarray) -> dict:
+    return {"xyz_m": [float(v) for v in T[:3, 3]],
+            "quat_xyzw": [float(v) for v in Rotation.from_matrix(T[:3, :3]).as_quat()]}
+
+
+def trajectory_columns() -> list[str]:
+    return (["t"] + [f"{n}{j}" for n in ("q", "qd", "tau") for j in range(1, 7)]
+            + ["x_m", "y_m", "z_m", "feasible"])
+
+
+def trajectory_rows(res: EvaluationResult, p: PostureResult) -> np.ndarray:
+    """(N, 23): t, q1..q6, qd1..qd6, tau1..tau6, the welding point (the wire tip on the
+    seam, world frame), feasible (1/0) per sample."""
+    path = res.path
+    return np.column_stack([path.times, p.q, p.qd, p.tau, path.poses[:, :3, 3], (p.rules == 0).astype(float)])
+
+
+def write_trajectory(file: str | Path, res: EvaluationResult, p: PostureResult) -> Path:
+    """The posture's joint trajectory: CSV, or JSON (columns and rows) when ``file`` ends in
+    .json. NaN (untracked samples) is written as an empty CSV cell / JSON null."""
+    file = Path(file)
+    rows = trajectory_rows(res, p)
+    cols = trajectory_columns()
+    if file.suffix.lower() == ".json":
+        data = {"case": res.case, "robot": res.robot, "base": res.base, "seam": res.seam, "camera": res.camera,
+                "posture": p.label, "feasible": bool(p.feasible), "columns": cols,
+                "rows": [[None if not np.isfinite(v) else (int(v) if c == "feasible" else float(v))
+                          for c, v in zip(cols, row)] for row in rows]}
+        return write_text(file, json.dumps(data, indent=1) + "\n")
+    lines = [",".join(cols)]
+    for row in rows:
+        cells = ["" if not np.isfinite(v) else _g(v) for v in row[:-1]] + [str(int(row[-1]))]
+        lines.append(",".join(cells))
+    return write_text(file, "\n".join(lines) + "\n")
+
+
+def scene_document(case: Case, res: EvaluationResult, spin_step_deg: float) -> dict:
+    """The scene JSON of a run: every object of the case, the base and its mount, the tool
+    frame the path is given at, and the check's parameters."""
+    objects = []
+    for o in case.scene_objects.values():
+        d = {"name": o.name, "kind": o.kind, "pose": _pose(o.pose), "workpiece": bool(o.workpiece)}
+        if o.kind == "box":
+            d["size_m"] = [float(v) for v in o.size]
+        elif o.kind == "cylinder":
+            d.update(radius_m=float(o.radius), length_m=float(o.length))
+        else:
+            d.update(path=str(Path(o.path).resolve()), scale=float(o.scale))
+        objects.append(d)
+    base = case.bases[res.base]
+    return {"format": SCENE_FORMAT,
+            "robot": {"base": _pose(base.pose), "mount": base.mounted_on, "tool": TOOL},
+            "objects": objects,
+            "check": {"margin_m": 0.01, "singularity_margin_deg": 6.0, "jump_tol_deg": 10.0,
+                      "free_spin": res.camera == "free", "spin_step_deg": float(spin_step_deg),
+                      "spin_objective": _SPIN_OBJECTIVE.get(case.criterion.name, "longest_run")}}
+
+
+def write_controller_files(folder: str | Path, case: Case, res: EvaluationResult,
+                           spin_step_deg: float = 10.0) -> list[Path]:
+    """robot.urdf (the robot's URDF), scene.json and path.csv (the run's contact-tip poses
+    and times) in ``folder``: ``check_seam robot.urdf scene.json path.csv`` replays the run."""
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    urdf = folder / "robot.urdf"
+    with atomic_path(urdf) as tmp:
+        shutil.copyfile(robots.urdf_path(res.robot), tmp)
+    scene = write_text(folder / "scene.json", json.dumps(scene_document(case, res, spin_step_deg), indent=1) + "\n")
+    T = res.path.contact_tips
+    quat = Rotation.from_matrix(T[:, :3, :3]).as_quat()
+    lines = [PATH_HEADER] + [",".join(_g(v) for v in (t, *T[i, :3, 3], *quat[i]))
+                             for i, t in enumerate(res.path.times)]
+    path = write_text(folder / "path.csv", "\n".join(lines) + "\n")
+    return [urdf, scene, path]
+
+
+__all__ = ["PATH_HEADER", "SCENE_FORMAT", "TOOL", "scene_document", "trajectory_columns", "trajectory_rows",
+           "write_controller_files", "write_trajectory"]

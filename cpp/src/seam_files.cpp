@@ -135,7 +135,7 @@ void read_object(const std::string& file, const std::string& folder, const Json&
 
 void read_check(const std::string& file, const Json& j, EvaluationRequest& r) {
   known_keys(file, j, "check", {"margin_m", "singularity_margin_deg", "jump_tol_deg", "free_spin", "spin_step_deg",
-                                "spin_objective"});
+                                "spin_objective", "threads"});
   auto in = [&](const char* key, double lo, double hi) {
     const double x = number(file, j[key], std::string("check.") + key);
     if (!(x >= lo && x <= hi))
@@ -146,6 +146,11 @@ void read_check(const std::string& file, const Json& j, EvaluationRequest& r) {
   if (j.contains("singularity_margin_deg")) r.singularity_margin_deg = in("singularity_margin_deg", 0.0, 90.0);
   if (j.contains("jump_tol_deg")) r.jump_tol_rad = in("jump_tol_deg", 1e-6, 180.0) * M_PI / 180.0;
   if (j.contains("spin_step_deg")) r.spin_step_deg = in("spin_step_deg", 1e-3, 180.0);
+  if (j.contains("threads")) {
+    if (!j["threads"].is_number_unsigned() || j["threads"].get<unsigned>() > 1024)
+      fail(file, "check.threads", "expected a whole number in [0, 1024] (0: one per core)");
+    r.threads = j["threads"].get<unsigned>();
+  }
   if (j.contains("free_spin") && !j["free_spin"].is_boolean()) fail(file, "check.free_spin", "expected true or false");
   if (j.contains("spin_objective")) {
     const std::string o = text(file, j["spin_objective"], "check.spin_objective");

@@ -1,4 +1,4 @@
-// Usage: check_seam ROBOT.urdf SCENE.json PATH.csv [TRAJECTORY.csv]
+// Usage: check_seam [--repeat N] ROBOT.urdf SCENE.json PATH.csv [TRAJECTORY.csv]
 //
 // The seam check a welding controller runs before it strikes the arc: which postures weld
 // the path (tool poses and times, PATH.csv) from where the robot is clamped (SCENE.json),
@@ -8,10 +8,15 @@
 //   S+E-W+ FEASIBLE
 //   S-E+W+ collision link2 - link4 at sample 57 (t = 0.76 s)
 // Exit code: 0 when a posture is feasible, 1 when none is, 2 on bad input (one line on
-// stderr naming the file, line and field).
+// stderr naming the file, line and field). --repeat N checks the path N times more and
+// prints the median time of one check on stderr (the controller's latency; the files are
+// read once, before).
 #include <weldcpp/seam_check.hpp>
 
+#include <algorithm>
+#include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <string>
 
@@ -31,8 +36,14 @@ std::string what_of(const weldcpp::SeamChecker& c, const weldcpp::PostureFailure
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 4 && argc != 5) {
-    std::fprintf(stderr, "usage: %s ROBOT.urdf SCENE.json PATH.csv [TRAJECTORY.csv]\n", argv[0]);
+  int repeat = 0;
+  if (argc > 2 && std::string(argv[1]) == "--repeat") {
+    repeat = std::atoi(argv[2]);
+    argv += 2;
+    argc -= 2;
+  }
+  if ((argc != 4 && argc != 5) || repeat < 0) {
+    std::fprintf(stderr, "usage: check_seam [--repeat N] ROBOT.urdf SCENE.json PATH.csv [TRAJECTORY.csv]\n");
     return 2;
   }
   const std::string out = argc == 5 ? argv[4] : "trajectory.csv";
@@ -40,6 +51,17 @@ int main(int argc, char** argv) {
     const weldcpp::SeamChecker checker(argv[1], argv[2]);
     const weldcpp::SeamPath path = weldcpp::read_path_file(argv[3]);
     const std::vector<weldcpp::PostureTrack> tracks = checker.check(path);
+    if (repeat > 0) {
+      std::vector<double> ms;
+      for (int r = 0; r < repeat; ++r) {
+        const auto t0 = std::chrono::steady_clock::now();
+        checker.check(path);
+        ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+      }
+      std::nth_element(ms.begin(), ms.begin() + ms.size() / 2, ms.end());
+      std::fprintf(stderr, "check: median %.3f ms over %d runs (%zu samples, %zu postures)\n", ms[ms.size() / 2],
+                   repeat, path.poses.size(), tracks.size());
+    }
     bool any = false;
     for (const weldcpp::PostureTrack& t : tracks) {
       const std::string label = weldcpp::posture_name(t.start_label);

@@ -64,9 +64,11 @@ def write_trajectory(file: str | Path, res: EvaluationResult, p: PostureResult) 
     return write_text(file, "\n".join(lines) + "\n")
 
 
-def scene_document(case: Case, res: EvaluationResult, spin_step_deg: float) -> dict:
-    """The scene JSON of a run: every object of the case, the base and its mount, the tool
-    frame the path is given at, and the check's parameters."""
+def scene_document(case: Case, base: str, camera: str = "front", spin_step_deg: float = 10.0,
+                   threads: int = 0) -> dict:
+    """The scene JSON of a case seen from one base: every object of the case, the base and
+    its mount, the tool frame paths are given at, and the check's parameters (those of
+    weldcpp.evaluate; ``threads`` 0: one per core)."""
     objects = []
     for o in case.scene_objects.values():
         d = {"name": o.name, "kind": o.kind, "pose": _pose(o.pose), "workpiece": bool(o.workpiece)}
@@ -77,13 +79,20 @@ def scene_document(case: Case, res: EvaluationResult, spin_step_deg: float) -> d
         else:
             d.update(path=str(Path(o.path).resolve()), scale=float(o.scale))
         objects.append(d)
-    base = case.bases[res.base]
+    b = case.bases[base]
     return {"format": SCENE_FORMAT,
-            "robot": {"base": _pose(base.pose), "mount": base.mounted_on, "tool": TOOL},
+            "robot": {"base": _pose(b.pose), "mount": b.mounted_on, "tool": TOOL},
             "objects": objects,
             "check": {"margin_m": 0.01, "singularity_margin_deg": 6.0, "jump_tol_deg": 10.0,
-                      "free_spin": res.camera == "free", "spin_step_deg": float(spin_step_deg),
-                      "spin_objective": _SPIN_OBJECTIVE.get(case.criterion.name, "longest_run")}}
+                      "free_spin": camera == "free", "spin_step_deg": float(spin_step_deg),
+                      "spin_objective": _SPIN_OBJECTIVE.get(case.criterion.name, "longest_run"), "threads": threads}}
+
+
+def write_path(file: str | Path, times: np.ndarray, poses: np.ndarray) -> Path:
+    """A path file: times (N,) and tool poses (N, 4, 4) in the world."""
+    quat = Rotation.from_matrix(poses[:, :3, :3]).as_quat()
+    lines = [PATH_HEADER] + [",".join(_g(v) for v in (t, *poses[i, :3, 3], *quat[i])) for i, t in enumerate(times)]
+    return write_text(file, "\n".join(lines) + "\n")
 
 
 def write_controller_files(folder: str | Path, case: Case, res: EvaluationResult,
@@ -95,14 +104,10 @@ def write_controller_files(folder: str | Path, case: Case, res: EvaluationResult
     urdf = folder / "robot.urdf"
     with atomic_path(urdf) as tmp:
         shutil.copyfile(robots.urdf_path(res.robot), tmp)
-    scene = write_text(folder / "scene.json", json.dumps(scene_document(case, res, spin_step_deg), indent=1) + "\n")
-    T = res.path.contact_tips
-    quat = Rotation.from_matrix(T[:, :3, :3]).as_quat()
-    lines = [PATH_HEADER] + [",".join(_g(v) for v in (t, *T[i, :3, 3], *quat[i]))
-                             for i, t in enumerate(res.path.times)]
-    path = write_text(folder / "path.csv", "\n".join(lines) + "\n")
-    return [urdf, scene, path]
+    document = scene_document(case, res.base, res.camera, spin_step_deg)
+    scene = write_text(folder / "scene.json", json.dumps(document, indent=1) + "\n")
+    return [urdf, scene, write_path(folder / "path.csv", res.path.times, res.path.contact_tips)]
 
 
 __all__ = ["PATH_HEADER", "SCENE_FORMAT", "TOOL", "scene_document", "trajectory_columns", "trajectory_rows",
-           "write_controller_files", "write_trajectory"]
+           "write_controller_files", "write_path", "write_trajectory"]

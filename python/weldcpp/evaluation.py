@@ -282,7 +282,7 @@ def evaluate(case, robot: str = "ur_like", base: str = "A", seam: str = "1", cam
         surface); weldcpp.placement moves bases this way.
     spin_objective : {"longest_run", "lowest_speed_ratio"}, optional
         What the free spin optimises (weldcpp._core.evaluate_path); by default the case's
-        criterion decides (criterion 3: the lowest peak speed ratio).
+        criterion decides (criteria 3-5: the lowest peak speed ratio; 1 and 2: the longest run).
     whole_seam : bool
         Screening for a search (weldcpp.closest): only whether a posture welds the whole
         seam is exact; each posture is checked up to its first failure.

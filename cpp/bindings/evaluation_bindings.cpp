@@ -60,6 +60,8 @@ py::dict to_dict(const PostureTrack& t, const Scene* scene, const Robot& robot) 
   d["q"] = rows_of(t.q);
   d["qd"] = rows_of(t.qd);
   d["tau"] = rows_of(t.tau);
+  d["qdd"] = rows_of(t.qdd);
+  d["tau_dyn"] = rows_of(t.tau_dyn);
   d["spin"] = t.spin.empty() ? py::object(py::none()) : py::object(py::array_t<double>(py::ssize_t(t.spin.size()), t.spin.data()));
   d["rules"] = rules;
   d["speed_joint"] = speed_joint;
@@ -76,6 +78,12 @@ py::dict to_dict(const PostureTrack& t, const Scene* scene, const Robot& robot) 
   d["qd_max_joint"] = t.qd_max_joint;
   d["tau_max_pct"] = t.tau_max_pct;
   d["tau_max_joint"] = t.tau_max_joint;
+  d["tau_dyn_mean_pct"] = t.tau_dyn_mean_pct;
+  d["tau_dyn_max_pct"] = t.tau_dyn_max_pct;
+  d["tau_dyn_max_joint"] = t.tau_dyn_max_joint;
+  d["tau_diff_max_nm"] = t.tau_diff_max_nm;
+  d["tau_diff_max_pct"] = t.tau_diff_max_pct;
+  d["tau_diff_max_joint"] = t.tau_diff_max_joint;
   return d;
 }
 
@@ -95,7 +103,7 @@ void bind_evaluation(py::module_& m) {
       [](RobotHandle& robot, const Array& poses, const Array& times, const Array& base_pose, SceneHandle* scene,
          const std::optional<std::string>& mount, double margin, double singularity_margin_deg, bool free_spin,
          double spin_step_deg, const std::string& spin_objective, bool all_rules, bool whole_seam, double jump_tol_deg,
-         unsigned threads) {
+         unsigned threads, const std::string& torque_model) {
         const std::vector<Pose> path = poses_of(poses);
         if (times.ndim() != 1) throw py::value_error("times: expected shape (N,), got " + shape_of(times));
         const std::vector<double> t(times.data(), times.data() + times.shape(0));
@@ -113,6 +121,12 @@ void bind_evaluation(py::module_& m) {
         else
           throw py::value_error("spin_objective: expected 'longest_run' or 'lowest_speed_ratio', got '" +
                                 spin_objective + "'");
+        if (torque_model == "static")
+          request.torque_model = TorqueModel::kStatic;
+        else if (torque_model == "dynamic")
+          request.torque_model = TorqueModel::kDynamic;
+        else
+          throw py::value_error("torque_model: expected 'static' or 'dynamic', got '" + torque_model + "'");
         request.all_rules = all_rules;
         request.whole_seam = whole_seam;
         request.jump_tol_rad = jump_tol_deg * M_PI / 180.0;
@@ -137,9 +151,9 @@ void bind_evaluation(py::module_& m) {
       py::kw_only(), py::arg("mount") = py::none(), py::arg("margin") = 0.01, py::arg("singularity_margin_deg") = 6.0,
       py::arg("free_spin") = false, py::arg("spin_step_deg") = 10.0,
       py::arg("spin_objective") = "longest_run", py::arg("all_rules") = true, py::arg("whole_seam") = false,
-      py::arg("jump_tol_deg") = 10.0, py::arg("threads") = 0, R"doc(
+      py::arg("jump_tol_deg") = 10.0, py::arg("threads") = 0, py::arg("torque_model") = "static", R"doc(
 Track every IK posture of the first pose along a sampled path and check each sample
-(spec/welding.md: reach, collision, singularity, joint speed, static torque).
+(spec/welding.md: reach, collision, singularity, joint speed, torque).
 
 Parameters
 ----------
@@ -173,14 +187,22 @@ jump_tol_deg : float
     A tracked joint moving more than this between two samples is a branch change.
 threads : int
     Threads for the postures (0: one per core; 1 inside parallel processes).
+torque_model : {"static", "dynamic"}
+    The torques rule 5 checks: the static holding torques (the paper's rule, the
+    default) or the dynamic ones along the path (inverse dynamics with the tracked
+    speeds and accelerations). Both are computed and reported either way.
 
 Returns
 -------
 list of dict
-    One per starting posture: label, q, qd, tau (N, 6), spin (N,) or None, rules (N,)
+    One per starting posture: label, q, qd, qdd (accelerations, central second
+    differences), tau (static), tau_dyn (dynamic) (N, 6), spin (N,) or None, rules (N,)
     bit flags (RULES), speed_joint, torque_joint, family (N,), pair_a, pair_b,
     pair_distance, feasible_fraction, interval (first, last) or None, and the figures
-    qd_mean_pct, tau_mean_pct, qd_max_pct, qd_max_joint, tau_max_pct, tau_max_joint.
+    qd_mean_pct, tau_mean_pct, qd_max_pct, qd_max_joint, tau_max_pct, tau_max_joint,
+    tau_dyn_mean_pct, tau_dyn_max_pct, tau_dyn_max_joint, and the largest
+    |tau_dyn - tau|: tau_diff_max_nm (N·m), tau_diff_max_pct (% of the joint's limit)
+    and tau_diff_max_joint (the joint of the % maximum), over the same samples.
 )doc");
 }
 

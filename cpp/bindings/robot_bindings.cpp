@@ -1,4 +1,4 @@
-// Python bindings of Robot: kinematics (fk, link_poses, jacobian) and statics.
+// Python bindings of Robot: kinematics (fk, link_poses, jacobian), statics and dynamics.
 #include <pybind11/stl.h>
 
 #include <optional>
@@ -206,6 +206,50 @@ gravity (0, 0, -9.81) m/s^2 in the world (spec/robots.md).
 Parameters
 ----------
 q : array_like, shape (6,) or (N, 6)
+base_pose : array_like, shape (4, 4), optional
+    The base placement in the world (floor, wall or ceiling); default: the identity.
+
+Returns
+-------
+ndarray, shape (6,) or (N, 6)
+)doc")
+      .def(
+          "inverse_dynamics",
+          [](RobotHandle& r, const Array& q, const Array& qd, const Array& qdd,
+             const std::optional<Array>& base_pose) -> py::array_t<double> {
+            const py::ssize_t n = check_joints(q, "q");
+            auto same_shape = [&](const Array& a, const char* name) {
+              if (check_joints(a, name) != n)
+                throw py::value_error(std::string(name) + ": expected the shape of q, " + shape_of(q) + ", got " +
+                                      shape_of(a));
+              check_rows(a, n, name);
+            };
+            check_rows(q, n, "q");
+            same_shape(qd, "qd");
+            same_shape(qdd, "qdd");
+            const Pose base = base_or_identity(base_pose);
+            if (n < 0) return vector_out(inverse_dynamics(*r.model, *r.data, row(q, -1), row(qd, -1), row(qdd, -1), base));
+            py::array_t<double> out({n, py::ssize_t(kDof)});
+            double* o = out.mutable_data();
+            for_each_row(*r.model, q, n, [&](RobotData& d, py::ssize_t i, const Vector6d& qi) {
+              Eigen::Map<Vector6d> tau(o + kDof * i);
+              tau = inverse_dynamics(*r.model, d, qi, row(qd, i), row(qdd, i), base);
+            });
+            return out;
+          },
+          py::arg("q"), py::arg("qd"), py::arg("qdd"), py::arg("base_pose") = py::none(), R"doc(
+Dynamic joint torques in N·m (inverse dynamics, KDL's recursive Newton-Euler solver): the
+torque each motor applies for the arm at q to move with speeds qd and accelerations qdd
+under gravity (0, 0, -9.81) m/s^2 in the world. The bodies are those of gravity_torques
+(the spec's masses and centres of mass, the hose point mass) with the URDF's inertia
+tensors; with qd = qdd = 0 it equals gravity_torques.
+
+Parameters
+----------
+q : array_like, shape (6,) or (N, 6)
+    Joint angles in rad.
+qd, qdd : array_like, the shape of q
+    Joint speeds in rad/s and accelerations in rad/s^2.
 base_pose : array_like, shape (4, 4), optional
     The base placement in the world (floor, wall or ceiling); default: the identity.
 

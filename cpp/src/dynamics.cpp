@@ -1,5 +1,6 @@
 #include "weldcpp/dynamics.hpp"
 
+#include <limits>
 #include <stdexcept>
 
 namespace weldcpp {
@@ -23,6 +24,57 @@ Vector6d gravity_torques(const Robot& /*robot: d holds its chain*/, RobotData& d
 Vector6d gravity_torques(const Robot& robot, RobotData& d, const Vector6d& q, const Pose& base) {
   // The world's gravity seen from the base: R_base^T g (spec/robots.md "Conventions").
   return gravity_torques(robot, d, q, Eigen::Vector3d(base.linear().transpose() * world_gravity()));
+}
+
+Vector6d inverse_dynamics(const Robot& /*robot: d holds its chain*/, RobotData& d, const Vector6d& q,
+                          const Vector6d& qd, const Vector6d& qdd, const Eigen::Vector3d& gravity_in_base) {
+  check_finite(q);
+  check_finite(qd, "qd");
+  check_finite(qdd, "qdd");
+  if (!gravity_in_base.allFinite()) throw std::invalid_argument("gravity: expected a finite vector");
+  if (!d.rne || d.rne_gravity != gravity_in_base) {
+    // The same chain and gravity as ChainDynParam's own RNE solver in gravity_torques, so
+    // that qd = qdd = 0 gives the same numbers.
+    d.rne = std::make_unique<KDL::ChainIdSolver_RNE>(
+        d.arm_chain, KDL::Vector(gravity_in_base.x(), gravity_in_base.y(), gravity_in_base.z()));
+    d.rne_gravity = gravity_in_base;
+  }
+  d.q.data = q;
+  d.qd.data = qd;
+  d.qdd.data = qdd;
+  const int rc = d.rne->CartToJnt(d.q, d.qd, d.qdd, d.f_ext, d.tau);
+  if (rc < 0) throw std::runtime_error("KDL ChainIdSolver_RNE::CartToJnt failed with code " + std::to_string(rc));
+  return d.tau.data;
+}
+
+Vector6d inverse_dynamics(const Robot& robot, RobotData& d, const Vector6d& q, const Vector6d& qd,
+                          const Vector6d& qdd, const Pose& base) {
+  return inverse_dynamics(robot, d, q, qd, qdd, Eigen::Vector3d(base.linear().transpose() * world_gravity()));
+}
+
+void joint_accelerations(const std::vector<Vector6d>& q, const std::vector<double>& t, std::vector<Vector6d>& qdd) {
+  if (t.size() != q.size())
+    throw std::invalid_argument("times: expected " + std::to_string(q.size()) + " values (one per sample), got " +
+                                std::to_string(t.size()));
+  const long n = long(q.size());
+  qdd.assign(q.size(), Vector6d::Constant(std::numeric_limits<double>::quiet_NaN()));
+  auto ok = [&](long i) { return i >= 0 && i < n && q[size_t(i)].allFinite(); };
+  // The second divided difference (times 2) through samples a < b < c.
+  auto second = [&](long a, long b, long c) -> Vector6d {
+    const double hm = t[size_t(b)] - t[size_t(a)], hp = t[size_t(c)] - t[size_t(b)];
+    return 2.0 * ((q[size_t(c)] - q[size_t(b)]) / hp - (q[size_t(b)] - q[size_t(a)]) / hm) / (hm + hp);
+  };
+  for (long i = 0; i < n; ++i) {
+    if (!ok(i)) continue;
+    if (ok(i - 1) && ok(i + 1))
+      qdd[size_t(i)] = second(i - 1, i, i + 1);
+    else if (ok(i + 1) && ok(i + 2))
+      qdd[size_t(i)] = second(i, i + 1, i + 2);
+    else if (ok(i - 1) && ok(i - 2))
+      qdd[size_t(i)] = second(i - 2, i - 1, i);
+    else
+      qdd[size_t(i)] = Vector6d::Zero();
+  }
 }
 
 }  // namespace weldcpp

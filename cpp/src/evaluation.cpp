@@ -1,6 +1,7 @@
 // Feasibility engine, fixed torch spin: every posture at the first sample, tracked by the
 // nearest IK solution (continuity, not labels: three-parallel-axes arms can be cuspidal,
 // spec/robots.md), checked at every sample.
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -49,7 +50,8 @@ size_t seed_sample(const std::vector<IkSolutions>& solutions, const std::vector<
 
 }  // namespace evaluation_detail
 
-void finish_track(const Robot& robot, const std::vector<double>& t, PostureTrack& track) {
+void finish_track(const Robot& robot, const std::vector<double>& t, PostureTrack& track, RobotData& data,
+                  const Pose& base, TorqueModel torque_model) {
   const size_t n = track.q.size();
   const Vector6d nan = Vector6d::Constant(std::numeric_limits<double>::quiet_NaN());
   auto ok = [&](size_t i) { return track.q[i].allFinite(); };
@@ -77,6 +79,23 @@ void finish_track(const Robot& robot, const std::vector<double>& t, PostureTrack
       track.verdicts[i].speed_joint = std::int8_t(worst);
     }
   }
+  // issue 15: accelerations on the same samples, then the dynamic torques; with the dynamic
+  // model, rule 5 is judged on them (SampleChecker left it to this step).
+  joint_accelerations(track.q, t, track.qdd);
+  track.tau_dyn.assign(n, nan);
+  for (size_t i = 0; i < n; ++i) {
+    if (!ok(i)) continue;
+    track.tau_dyn[i] = inverse_dynamics(robot, data, track.q[i], track.qd[i], track.qdd[i], base);
+    if (torque_model != TorqueModel::kDynamic) continue;
+    SampleVerdict& v = track.verdicts[i];
+    v.rules &= std::uint8_t(~kRuleTorque);
+    v.torque_joint = -1;
+    int worst;
+    if (track.tau_dyn[i].cwiseAbs().cwiseQuotient(robot.torque_limits()).maxCoeff(&worst) >= 1.0) {
+      v.rules |= kRuleTorque;
+      v.torque_joint = std::int8_t(worst);
+    }
+  }
   // The longest contiguous feasible interval.
   int feasible = 0, run_start = -1;
   track.interval_begin = track.interval_end = -1;
@@ -99,9 +118,10 @@ void finish_track(const Robot& robot, const std::vector<double>& t, PostureTrack
     b = size_t(track.interval_begin);
     e = size_t(track.interval_end);
   }
-  double qd_sum = 0, tau_sum = 0;
+  double qd_sum = 0, tau_sum = 0, dyn_sum = 0;
   int count = 0;
-  track.qd_max_pct = track.tau_max_pct = 0;
+  track.qd_max_pct = track.tau_max_pct = track.tau_dyn_max_pct = 0;
+  track.tau_diff_max_nm = track.tau_diff_max_pct = 0;
   for (size_t i = b; i <= e; ++i) {
     if (!ok(i)) continue;
     const Vector6d qd = track.qd[i].cwiseAbs().cwiseQuotient(robot.speed_limits()) * 100.0;
@@ -118,17 +138,30 @@ void finish_track(const Robot& robot, const std::vector<double>& t, PostureTrack
       track.tau_max_pct = tau[j];
       track.tau_max_joint = j;
     }
+    const Vector6d dyn = track.tau_dyn[i].cwiseAbs().cwiseQuotient(robot.torque_limits()) * 100.0;
+    dyn_sum += dyn.sum();
+    if (dyn.maxCoeff(&j) > track.tau_dyn_max_pct || track.tau_dyn_max_joint < 0) {
+      track.tau_dyn_max_pct = dyn[j];
+      track.tau_dyn_max_joint = j;
+    }
+    const Vector6d diff = (track.tau_dyn[i] - track.tau[i]).cwiseAbs();
+    track.tau_diff_max_nm = std::max(track.tau_diff_max_nm, diff.maxCoeff());
+    const Vector6d diff_pct = diff.cwiseQuotient(robot.torque_limits()) * 100.0;
+    if (diff_pct.maxCoeff(&j) > track.tau_diff_max_pct || track.tau_diff_max_joint < 0) {
+      track.tau_diff_max_pct = diff_pct[j];
+      track.tau_diff_max_joint = j;
+    }
   }
   track.qd_mean_pct = count ? qd_sum / (count * kDof) : 0.0;
   track.tau_mean_pct = count ? tau_sum / (count * kDof) : 0.0;
+  track.tau_dyn_mean_pct = count ? dyn_sum / (count * kDof) : 0.0;
 }
 
 namespace {
 
 // One posture (solution p at the seed sample) followed along the path and checked.
-void track_posture(const EvaluationContext& ctx, const std::vector<IkSolutions>& solutions, size_t seed, int p,
-                   const std::vector<double>& times, const EvaluationRequest& request, SampleChecker& checker,
-                   PostureTrack& tr) {
+void track_posture(const std::vector<IkSolutions>& solutions, size_t seed, int p, const std::vector<double>& times,
+                   const EvaluationRequest& request, SampleChecker& checker, PostureTrack& tr) {
   const size_t n = solutions.size();
   const Vector6d nan = Vector6d::Constant(std::numeric_limits<double>::quiet_NaN());
   tr.start_label = solutions[seed][p].label;
@@ -155,7 +188,7 @@ void track_posture(const EvaluationContext& ctx, const std::vector<IkSolutions>&
         break;
       }
     }
-    finish_track(ctx.robot, times, tr);
+    checker.finish(times, tr);
     return;
   }
   // Followed from the seed to the end, then from the seed back to the start.
@@ -176,7 +209,7 @@ void track_posture(const EvaluationContext& ctx, const std::vector<IkSolutions>&
     if (!tr.q[i].allFinite()) continue;
     checker.check(tr.q[i], tr.verdicts[i], tr.tau[i]);
   }
-  finish_track(ctx.robot, times, tr);
+  checker.finish(times, tr);
 }
 
 }  // namespace
@@ -198,8 +231,8 @@ std::vector<PostureTrack> evaluate_path(const EvaluationContext& ctx, const std:
       std::ptrdiff_t(tracks.size()),
       [&](std::ptrdiff_t begin, std::ptrdiff_t end) {
         SampleChecker checker(ctx, base, request);
-        for (std::ptrdiff_t p = begin; p < end; ++p) track_posture(ctx, solutions, seed, int(p), times, request, checker,
-                                                                    tracks[size_t(p)]);
+        for (std::ptrdiff_t p = begin; p < end; ++p)
+          track_posture(solutions, seed, int(p), times, request, checker, tracks[size_t(p)]);
       },
       1, request.threads);
   return tracks;

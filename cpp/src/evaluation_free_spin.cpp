@@ -129,7 +129,7 @@ std::vector<PostureTrack> evaluate_path_free_spin(const EvaluationContext& ctx, 
     if (s == kUnknown) {
       SampleVerdict v;
       Vector6d tau;
-      checker.check_cheap(dp.at(i, k)[j].q, v, tau);
+      checker.check_cheap(dp.at(i, k)[j].q, v, tau, /*static_torque_rule=*/true);  // see TorqueModel
       s = v.feasible() ? kCheapOk : kInfeasible;
     }
     return s != kInfeasible;
@@ -276,7 +276,7 @@ std::vector<PostureTrack> evaluate_path_free_spin(const EvaluationContext& ctx, 
     }
     for (int i = 0; i < dp.n; ++i)
       if (tr.q[size_t(i)].allFinite()) checker.check(tr.q[size_t(i)], tr.verdicts[size_t(i)], tr.tau[size_t(i)]);
-    finish_track(ctx.robot, times, tr);
+    checker.finish(times, tr);
     tracks.push_back(std::move(tr));
   }
   return tracks;

@@ -47,20 +47,32 @@ class SampleChecker {
     check_collision(q, v);
   }
 
-  // Rules 3 and 5 (microseconds), then rule 2 (the collision query, the costly one).
+  // Rules 3 and 5 (microseconds), then rule 2 (the collision query, the costly one). Rule 5
+  // is judged here on the static torques, unless the request's torque model is dynamic:
+  // then finish() judges it on the path's dynamic torques (static_torque_rule forces the
+  // static rule, for the free spin's search).
   void check_cheap(const Vector6d& q, SampleVerdict& v, Vector6d& tau) {
+    check_cheap(q, v, tau, request_.torque_model == TorqueModel::kStatic);
+  }
+  void check_cheap(const Vector6d& q, SampleVerdict& v, Vector6d& tau, bool static_torque_rule) {
     const SingularityDistances s = ctx_.ik.singularity(q);
     const double d[3] = {s.shoulder_deg, s.elbow_deg, s.wrist_deg};
     for (int f = 0; f < 3; ++f)
       if (d[f] < request_.singularity_margin_deg && (v.family < 0 || d[f] < d[v.family])) v.family = std::int8_t(f);
     if (v.family >= 0) v.rules |= kRuleSingular;
     tau = gravity_torques(ctx_.robot, data_, q, base_);
+    if (!static_torque_rule) return;
     const Vector6d ratio = tau.cwiseAbs().cwiseQuotient(ctx_.robot.torque_limits());
     int worst;
     if (ratio.maxCoeff(&worst) >= 1.0) {
       v.rules |= kRuleTorque;
       v.torque_joint = std::int8_t(worst);
     }
+  }
+
+  // finish_track with this checker's workspace, base and torque model.
+  void finish(const std::vector<double>& times, PostureTrack& track) {
+    finish_track(ctx_.robot, times, track, data_, base_, request_.torque_model);
   }
 
   void check_collision(const Vector6d& q, SampleVerdict& v) {

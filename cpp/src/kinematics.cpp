@@ -16,7 +16,10 @@ RobotData::RobotData(const Robot& r)
       q(r.chain().getNrOfJoints()),
       tau(r.chain().getNrOfJoints()),
       jac(r.chain().getNrOfJoints()),
-      joint_frames(kDof + 1) {}
+      joint_frames(kDof + 1),
+      qd(r.chain().getNrOfJoints()),
+      qdd(r.chain().getNrOfJoints()),
+      f_ext(r.arm_chain().getNrOfSegments(), KDL::Wrench::Zero()) {}
 
 void check_finite(const Vector6d& q, const char* what) {
   if (!q.allFinite()) throw std::invalid_argument(std::string(what) + ": expected finite joint angles, got NaN or inf");

@@ -41,6 +41,56 @@ TEST(Evaluation, TracksAJointLineAndItsTorques) {
   EXPECT_LT((mine->qd[50] - (q1 - q0) / 50.0).cwiseAbs().maxCoeff(), 1e-9);
 }
 
+TEST(Evaluation, DynamicTorquesAlongAJointParabola) {
+  // issue 15: a joint-space parabola has one acceleration, which the central second
+  // differences give back exactly; the dynamic torques are inverse_dynamics there; and the
+  // torque model decides which torques rule 5 judges.
+  const Robot robot = Robot::from_urdf_file(kUrdf);
+  const IkSolver ik(robot);
+  RobotData data(robot);
+  const Vector6d q0 = (Vector6d() << 0.1, -1.2, 1.3, -0.5, 1.0, 0.2).finished();
+  const Vector6d dq = (Vector6d() << 0.4, 0.3, -0.2, 0.2, 0.3, 0.4).finished();
+  const double T = 0.1;  // a fast move from rest: 0.3 rad in 0.1 s, 60 rad/s^2 on joint 2
+  std::vector<Pose> poses;
+  std::vector<double> times;
+  for (int i = 0; i <= 100; ++i) {
+    const double s = i / 100.0;
+    poses.push_back(fk(robot, data, q0 + dq * s * s));
+    times.push_back(s * T);
+  }
+  const Vector6d acc = 2 * dq / (T * T);
+  const EvaluationContext ctx{robot, ik, nullptr, nullptr};
+  for (const TorqueModel model : {TorqueModel::kStatic, TorqueModel::kDynamic}) {
+    EvaluationRequest request;
+    request.torque_model = model;
+    const auto tracks = evaluate_path(ctx, poses, times, Pose::Identity(), request);
+    const PostureTrack* mine = nullptr;
+    for (const auto& t : tracks)
+      if ((t.q[0] - q0).cwiseAbs().maxCoeff() < 1e-9) mine = &t;
+    ASSERT_NE(mine, nullptr);
+    double worst_static = 0, worst_dynamic = 0, interval_dynamic = 0;
+    for (size_t i = 0; i < poses.size(); ++i) {
+      EXPECT_LT((mine->qdd[i] - acc).cwiseAbs().maxCoeff(), 1e-6) << i;
+      EXPECT_LT((mine->tau_dyn[i] - inverse_dynamics(robot, data, mine->q[i], mine->qd[i], mine->qdd[i],
+                                                     Pose::Identity())).norm(), 1e-12);
+      const double rs = mine->tau[i].cwiseAbs().cwiseQuotient(robot.torque_limits()).maxCoeff();
+      const double rd = mine->tau_dyn[i].cwiseAbs().cwiseQuotient(robot.torque_limits()).maxCoeff();
+      worst_static = std::max(worst_static, rs);
+      worst_dynamic = std::max(worst_dynamic, rd);
+      // The figures are over the longest feasible interval, or every sample when none is.
+      const bool in = mine->interval_begin < 0 || (int(i) >= mine->interval_begin && int(i) <= mine->interval_end);
+      if (in) interval_dynamic = std::max(interval_dynamic, rd);
+      const bool fails = mine->verdicts[i].rules & kRuleTorque;
+      EXPECT_EQ(fails, (model == TorqueModel::kStatic ? rs : rd) >= 1.0) << i;
+    }
+    EXPECT_GT(mine->tau_diff_max_nm, 0.1);
+    EXPECT_NEAR(mine->tau_dyn_max_pct, 100 * interval_dynamic, 1e-9);
+    // The move is fast enough that only the dynamic torques break a limit.
+    EXPECT_LT(worst_static, 1.0);
+    EXPECT_GE(worst_dynamic, 1.0);
+  }
+}
+
 TEST(Evaluation, FindsABoxInTheWay) {
   const Robot robot = Robot::from_urdf_file(kUrdf);
   const IkSolver ik(robot);

@@ -71,6 +71,38 @@ TEST(NoAlloc, FkJacobianGravityLinkPoses) {
   }
 }
 
+TEST(NoAlloc, InverseDynamics) {
+  // issue 15: the RNE solver at one base, and the accelerations of a path into a vector
+  // that already has its size.
+  for (const char* name : {"puma_like", "ur_like"}) {
+    const Robot robot = Robot::from_urdf_file(std::string(WELDCPP_URDF_DIR) + "/" + name + ".urdf");
+    RobotData data(robot);
+    Pose wall = Pose::Identity();
+    wall.linear() = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();
+    Vector6d q = Vector6d::Constant(0.3), qd = Vector6d::Constant(0.2), qdd = Vector6d::Constant(-0.4);
+    inverse_dynamics(robot, data, q, qd, qdd, wall);  // first call at a new base builds the solver
+    std::vector<Vector6d> path(50), acc(50);
+    std::vector<double> t(50);
+    for (size_t i = 0; i < path.size(); ++i) {
+      t[i] = 0.1 * double(i);
+      path[i] = Vector6d::Constant(0.01 * double(i * i));
+    }
+    double sink = 0;
+    counting = true;
+    allocations = 0;
+    for (int k = 0; k < 100; ++k) {
+      q[k % 6] += 0.01;
+      qd[(k + 1) % 6] -= 0.02;
+      qdd[(k + 2) % 6] += 0.03;
+      sink += inverse_dynamics(robot, data, q, qd, qdd, wall)[1];
+    }
+    joint_accelerations(path, t, acc);
+    counting = false;
+    EXPECT_EQ(allocations, 0) << name;
+    EXPECT_TRUE(std::isfinite(sink + acc[10][0]));
+  }
+}
+
 TEST(NoAlloc, IkAndSingularity) {
   for (const char* name : {"puma_like", "ur_like"}) {
     const Robot robot = Robot::from_urdf_file(std::string(WELDCPP_URDF_DIR) + "/" + name + ".urdf");

@@ -1,5 +1,8 @@
 #pragma once
-// Static joint torques (spec/robots.md "Masses": gravity only, dynamic torques neglected).
+// Joint torques: static (spec/robots.md "Masses": gravity only, the paper's assumption) and
+// dynamic (issue 15: inverse dynamics, to measure what the static assumption neglects).
+#include <vector>
+
 #include "weldcpp/kinematics.hpp"
 
 namespace weldcpp {
@@ -14,5 +17,29 @@ Vector6d gravity_torques(const Robot& robot, RobotData& data, const Vector6d& q,
 
 // Same, for a base placed at `base` in the world (floor, wall, ceiling mounts).
 Vector6d gravity_torques(const Robot& robot, RobotData& data, const Vector6d& q, const Pose& base);
+
+// Inverse dynamics: the torque each motor applies, in N·m, for the arm at q to move with
+// joint speeds qd (rad/s) and accelerations qdd (rad/s^2) under gravity, by KDL's recursive
+// Newton-Euler solver (ChainIdSolver_RNE) on the bodies of the statics (the spec's masses,
+// centres of mass and hose point mass) with the URDF's inertia tensors (urdf/make_urdf.py).
+// With qd = qdd = 0 it equals gravity_torques. The solver is rebuilt only when the gravity
+// in the base frame changes, so many samples at one base never allocate.
+Vector6d inverse_dynamics(const Robot& robot, RobotData& data, const Vector6d& q, const Vector6d& qd,
+                          const Vector6d& qdd, const Eigen::Vector3d& gravity_in_base);
+
+// Same, for a base placed at `base` in the world.
+Vector6d inverse_dynamics(const Robot& robot, RobotData& data, const Vector6d& q, const Vector6d& qd,
+                          const Vector6d& qdd, const Pose& base);
+
+// Joint accelerations along a sampled path (issue 15): central second differences of the
+// joint positions q over the times t, on the samples the speeds use (finish_track): where
+// sample i and both neighbours are tracked (finite q),
+//   qdd_i = 2 [(q_{i+1} - q_i) / h_+ - (q_i - q_{i-1}) / h_-] / (h_- + h_+),
+// second order in the step for evenly spaced times; at the end of a tracked run, the same
+// difference over the three nearest tracked samples of the run (first order); zero on a run
+// of one or two samples (no curvature to measure); NaN where q is not tracked. `qdd` is
+// resized to q.size(). Accelerations of the path as welded, at constant travel speed: the
+// start and stop ramps a controller adds are not part of the path.
+void joint_accelerations(const std::vector<Vector6d>& q, const std::vector<double>& t, std::vector<Vector6d>& qdd);
 
 }  // namespace weldcpp

@@ -2,8 +2,8 @@
 // The feasibility engine (spec/welding.md "Feasibility of one posture along one seam"):
 // every IK posture at the first sample, tracked by continuity along a sampled torch path,
 // with a verdict at every sample: reach (no jump), collision (margin), singularity
-// (margin), joint speed and static torque limits. One call per (robot, scene, base,
-// path); no per-sample call crosses into Python.
+// (margin), joint speed and torque limits (static torques, or dynamic ones on request). One
+// call per (robot, scene, base, path); no per-sample call crosses into Python.
 #include <cstdint>
 #include <vector>
 
@@ -18,7 +18,7 @@ enum Rule : std::uint8_t {
   kRuleCollision = 2,  // a pair of bodies within the margin
   kRuleSingular = 4,   // within the singularity margin
   kRuleSpeed = 8,      // a joint speed at or above its limit
-  kRuleTorque = 16,    // a static torque at or above its limit
+  kRuleTorque = 16,    // a torque at or above its limit (static by default, see TorqueModel)
 };
 
 enum SingularFamily : std::int8_t { kShoulder = 0, kElbow = 1, kWrist = 2 };
@@ -36,6 +36,16 @@ struct SampleVerdict {
 enum class SpinObjective : std::uint8_t {
   kLongestRun,        // the longest run keeping rules 1-5, then the least joint motion
   kLowestSpeedRatio,  // criterion 3: keeping rules 1, 2, 3, 5, the lowest peak speed ratio
+};
+
+// Which torques rule 5 checks against the limits (issue 15). Both are always computed and
+// reported; kStatic is the paper's rule (spec/robots.md: gravity only).
+enum class TorqueModel : std::uint8_t {
+  kStatic,   // the holding torques (gravity_torques)
+  kDynamic,  // the inverse dynamics along the path (inverse_dynamics with the tracked
+             // speeds and accelerations). The free spin's DP keeps the static rule in its
+             // search (a sample's acceleration depends on its neighbours, not on a state);
+             // the track it returns is judged on the dynamic torques.
 };
 
 struct EvaluationRequest {
@@ -59,6 +69,7 @@ struct EvaluationRequest {
   // and the largest spin change between two samples (spec/welding.md, issue 6).
   double spin_step_deg = 10.0;
   SpinObjective spin_objective = SpinObjective::kLongestRun;
+  TorqueModel torque_model = TorqueModel::kStatic;
   // Threads for the postures of one fixed-spin evaluation (0: one per core). A study that
   // runs evaluations in parallel processes sets 1.
   unsigned threads = 0;
@@ -70,6 +81,8 @@ struct PostureTrack {
   std::vector<Vector6d> q;             // tracked joint angles, unwrapped (NaN where lost)
   std::vector<Vector6d> qd;            // joint speeds, rad/s (central differences)
   std::vector<Vector6d> tau;           // static holding torques, N·m
+  std::vector<Vector6d> qdd;           // joint accelerations, rad/s^2 (joint_accelerations)
+  std::vector<Vector6d> tau_dyn;       // dynamic torques, N·m (inverse_dynamics at q, qd, qdd)
   std::vector<double> spin;            // free spin: the turn about tool z applied to each given pose (rad)
   std::vector<SampleVerdict> verdicts;
   // Summary (spec/welding.md "Figures"), over the longest contiguous feasible interval
@@ -79,6 +92,11 @@ struct PostureTrack {
   int interval_begin = -1, interval_end = -1;
   double qd_mean_pct = 0, tau_mean_pct = 0, qd_max_pct = 0, tau_max_pct = 0;
   int qd_max_joint = -1, tau_max_joint = -1;
+  // The dynamic torques over the same samples, and the largest |tau_dyn - tau| over joints
+  // and samples: in N·m, and in % of the joint's limit (each its own maximum; the joint is
+  // that of the % one).
+  double tau_dyn_mean_pct = 0, tau_dyn_max_pct = 0, tau_diff_max_nm = 0, tau_diff_max_pct = 0;
+  int tau_dyn_max_joint = -1, tau_diff_max_joint = -1;
   bool feasible() const { return feasible_fraction == 1.0; }
 };
 
@@ -110,8 +128,10 @@ std::vector<PostureTrack> evaluate_path_free_spin(const EvaluationContext& ctx, 
                                                   const std::vector<double>& times, const Pose& base,
                                                   const EvaluationRequest& request);
 
-// Fills a track's speeds, per-sample speed verdicts and summary from its q, tau and
-// verdicts (shared by both evaluations).
-void finish_track(const Robot& robot, const std::vector<double>& times, PostureTrack& track);
+// Fills a track's speeds, accelerations, dynamic torques (with `data`, for the base placed at
+// `base`), per-sample speed verdicts (and, with TorqueModel::kDynamic, torque verdicts) and
+// summary from its q, tau and verdicts (shared by both evaluations).
+void finish_track(const Robot& robot, const std::vector<double>& times, PostureTrack& track, RobotData& data,
+                  const Pose& base, TorqueModel torque_model = TorqueModel::kStatic);
 
 }  // namespace weldcpp

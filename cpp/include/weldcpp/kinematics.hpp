@@ -1,12 +1,13 @@
 #pragma once
 // Forward kinematics and the geometric Jacobian with KDL, for a Robot and its workspace.
-// Hot-path calls (fk, link_poses, jacobian, gravity_torques) do not allocate once the
-// RobotData exists (cpp/tests/test_no_alloc.cpp proves it).
+// Hot-path calls (fk, link_poses, jacobian, gravity_torques, inverse_dynamics) do not
+// allocate once the RobotData exists (cpp/tests/test_no_alloc.cpp proves it).
 #include <memory>
 #include <vector>
 
 #include <kdl/chaindynparam.hpp>
 #include <kdl/chainfksolverpos_recursive.hpp>
+#include <kdl/chainidsolver_recursive_newton_euler.hpp>
 #include <kdl/chainjnttojacsolver.hpp>
 #include <kdl/jacobian.hpp>
 #include <kdl/jntarray.hpp>
@@ -38,6 +39,11 @@ class RobotData {
   // placement), so that many configurations at one base never allocate.
   std::unique_ptr<KDL::ChainDynParam> dyn;
   Eigen::Vector3d dyn_gravity = Eigen::Vector3d::Constant(std::nan(""));
+  // Inverse dynamics (RNE) solver, rebuilt the same way; it keeps a reference to arm_chain.
+  std::unique_ptr<KDL::ChainIdSolver_RNE> rne;
+  Eigen::Vector3d rne_gravity = Eigen::Vector3d::Constant(std::nan(""));
+  KDL::JntArray qd, qdd;
+  KDL::Wrenches f_ext;  // no external wrench (zeros), one per segment of arm_chain
 };
 
 // Throws std::invalid_argument naming `what` if q holds a NaN or an infinity.

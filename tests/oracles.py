@@ -19,6 +19,15 @@ MASSES = {  # (mass, centre of mass in DH frame i)
                   (0.86, (0, 0.1, -0.05)), (0.74, (0, 0, 0)), (2.0, (-0.03, 0, 0.11))],
 }
 HOSE = 2.0  # kg at the origin of DH frame 2
+# The inertia assumption (urdf/make_urdf.py, issue 15), written again by hand: each body a
+# solid cylinder (radius, length, axis in DH frame i) of its largest collision cylinder,
+# centred on the spec's centre of mass. Body 6: the torch tube.
+CYLINDERS = {
+    "puma_like": [(0.055, 0.12, "z"), (0.04, 0.42, "x"), (0.045, 0.10, "z"), (0.04, 0.28, "y"),
+                  (0.045, 0.04, "z"), (0.02, 0.28, "z")],
+    "ur_like": [(0.055, 0.12, "z"), (0.04, 0.38, "x"), (0.04, 0.355, "x"), (0.045, 0.10, "z"),
+                (0.04, 0.17, "y"), (0.02, 0.10, "z")],
+}
 TIP = {"puma_like": (0.03, 0, 0.37), "ur_like": (0.04, 0, 0)}
 STICK_OUT = 0.015
 GRAVITY = np.array([0.0, 0.0, -9.81])

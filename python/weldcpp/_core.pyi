@@ -74,6 +74,27 @@ class Robot:
         -------
         ndarray, shape (6,) or (N, 6)
         """
+    def inverse_dynamics(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qdd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], base_pose: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None = None) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        Dynamic joint torques in N·m (inverse dynamics, KDL's recursive Newton-Euler solver): the
+        torque each motor applies for the arm at q to move with speeds qd and accelerations qdd
+        under gravity (0, 0, -9.81) m/s^2 in the world. The bodies are those of gravity_torques
+        (the spec's masses and centres of mass, the hose point mass) with the URDF's inertia
+        tensors; with qd = qdd = 0 it equals gravity_torques.
+        
+        Parameters
+        ----------
+        q : array_like, shape (6,) or (N, 6)
+            Joint angles in rad.
+        qd, qdd : array_like, the shape of q
+            Joint speeds in rad/s and accelerations in rad/s^2.
+        base_pose : array_like, shape (4, 4), optional
+            The base placement in the world (floor, wall or ceiling); default: the identity.
+        
+        Returns
+        -------
+        ndarray, shape (6,) or (N, 6)
+        """
     def ik(self, pose: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> IkResult:
         """
         Every closed-form IK solution of a tool pose.
@@ -345,10 +366,10 @@ class Scene:
         """
         Names of the objects, in the order they were added.
         """
-def evaluate_path(robot: Robot, poses: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], times: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], base_pose: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], scene: Scene = None, *, mount: str | None = None, margin: typing.SupportsFloat | typing.SupportsIndex = 0.01, singularity_margin_deg: typing.SupportsFloat | typing.SupportsIndex = 6.0, free_spin: bool = False, spin_step_deg: typing.SupportsFloat | typing.SupportsIndex = 10.0, all_rules: bool = True, jump_tol_deg: typing.SupportsFloat | typing.SupportsIndex = 10.0, threads: typing.SupportsInt | typing.SupportsIndex = 0) -> list:
+def evaluate_path(robot: Robot, poses: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], times: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], base_pose: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], scene: Scene = None, *, mount: str | None = None, margin: typing.SupportsFloat | typing.SupportsIndex = 0.01, singularity_margin_deg: typing.SupportsFloat | typing.SupportsIndex = 6.0, free_spin: bool = False, spin_step_deg: typing.SupportsFloat | typing.SupportsIndex = 10.0, spin_objective: str = 'longest_run', all_rules: bool = True, whole_seam: bool = False, jump_tol_deg: typing.SupportsFloat | typing.SupportsIndex = 10.0, threads: typing.SupportsInt | typing.SupportsIndex = 0, torque_model: str = 'static') -> list:
     """
     Track every IK posture of the first pose along a sampled path and check each sample
-    (spec/welding.md: reach, collision, singularity, joint speed, static torque).
+    (spec/welding.md: reach, collision, singularity, joint speed, torque).
     
     Parameters
     ----------
@@ -366,21 +387,38 @@ def evaluate_path(robot: Robot, poses: typing.Annotated[numpy.typing.ArrayLike, 
     margin, singularity_margin_deg : float
         spec/robots.md: 0.01 m and 6 degrees.
     free_spin : bool
-        Choose the spin about the wire per sample (camera not kept), every spin_step_deg.
+        Choose the spin about the wire per sample (camera not kept): candidates every
+        spin_step_deg plus the exact front and behind spins.
+    spin_objective : {"longest_run", "lowest_speed_ratio"}
+        What the free spin optimises after the longest run: the least joint motion with
+        every rule kept (speed included), or, for criterion 3, the lowest peak joint speed
+        ratio with rules 1, 2, 3 and 5 kept (speed is not a failure there).
     all_rules : bool
         Check every rule at every sample (else skip collision where a cheaper rule failed).
+    whole_seam : bool
+        Screening for a search: postures (and free-spin runs) start at the first sample and
+        each is checked up to its first failure of rules 1, 2, 3 or 5; later samples are left
+        unchecked (flagged reach, q NaN). Only "does a posture weld the whole seam" is exact.
     jump_tol_deg : float
         A tracked joint moving more than this between two samples is a branch change.
     threads : int
         Threads for the postures (0: one per core; 1 inside parallel processes).
+    torque_model : {"static", "dynamic"}
+        The torques rule 5 checks: the static holding torques (the paper's rule, the
+        default) or the dynamic ones along the path (inverse dynamics with the tracked
+        speeds and accelerations). Both are computed and reported either way.
     
     Returns
     -------
     list of dict
-        One per starting posture: label, q, qd, tau (N, 6), spin (N,) or None, rules (N,)
+        One per starting posture: label, q, qd, qdd (accelerations, central second
+        differences), tau (static), tau_dyn (dynamic) (N, 6), spin (N,) or None, rules (N,)
         bit flags (RULES), speed_joint, torque_joint, family (N,), pair_a, pair_b,
         pair_distance, feasible_fraction, interval (first, last) or None, and the figures
-        qd_mean_pct, tau_mean_pct, qd_max_pct, qd_max_joint, tau_max_pct, tau_max_joint.
+        qd_mean_pct, tau_mean_pct, qd_max_pct, qd_max_joint, tau_max_pct, tau_max_joint,
+        tau_dyn_mean_pct, tau_dyn_max_pct, tau_dyn_max_joint, and the largest
+        |tau_dyn - tau|: tau_diff_max_nm (N·m), tau_diff_max_pct (% of the joint's limit)
+        and tau_diff_max_joint (the joint of the % maximum), over the same samples.
     """
 def load_mesh(path: typing.Any, scale: typing.Any = 1.0) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.int32], bool]:
     """

@@ -77,7 +77,7 @@ def cmd_study(args: argparse.Namespace) -> int:
     t0 = time.perf_counter()
     try:
         specs = study.plan(args.cases or None, _split(args.robots), _split(args.bases), _split(args.seams),
-                           _split(args.cameras), args.spin_step_deg)
+                           _split(args.cameras), args.spin_step_deg, args.torque_model)
     except ValueError as e:  # StudyError, or a case file that does not validate
         print(f"weldcpp study: {e}", file=sys.stderr)
         return 2
@@ -87,7 +87,7 @@ def cmd_study(args: argparse.Namespace) -> int:
     with tqdm(total=len(specs), desc="evaluating", unit="run", file=sys.stderr, disable=args.quiet) as bar:
         result = study.run_study(args.cases or None, _split(args.robots), _split(args.bases), _split(args.seams),
                                  _split(args.cameras), jobs=args.jobs, spin_step_deg=args.spin_step_deg,
-                                 relaxed=False, progress=bar.update)
+                                 relaxed=False, progress=bar.update, torque_model=args.torque_model)
     if not args.no_relaxed:
         from . import relaxed
 
@@ -111,6 +111,7 @@ _REASONS = {"reach": "the pose is out of reach or the tracked solution jumped",
             "singularity": "within 6 deg of a singularity",
             "speed": "a joint speed over its limit",
             "torque": "a static torque over its limit"}
+_DYNAMIC_TORQUE = "a dynamic torque (inverse dynamics along the path) over its limit"
 
 
 def cmd_check(args: argparse.Namespace) -> int:
@@ -135,8 +136,9 @@ def cmd_check(args: argparse.Namespace) -> int:
         return 2
     out = []
     for seam in [args.seam] if args.seam else case.seams:
-        spec = study.RunSpec(str(path), case.id, args.robot, args.base, seam, args.camera)
-        res = evaluate(case, args.robot, args.base, seam, args.camera)
+        spec = study.RunSpec(str(path), case.id, args.robot, args.base, seam, args.camera,
+                             torque_model=args.torque_model)
+        res = evaluate(case, args.robot, args.base, seam, args.camera, torque_model=args.torque_model)
         out.append((res, study.run_record(spec, res), [study.posture_record(spec, res, p) for p in res.postures]))
     if args.json:
         print(json.dumps([{"run": run, "postures": recs} for _, run, recs in out], indent=1, sort_keys=True))
@@ -154,7 +156,8 @@ def cmd_check(args: argparse.Namespace) -> int:
             line = f"  {r['posture']}  {verdict}  {part}"
             f = r["first_failure"]
             if f:
-                line += f"; first failure: {f['rule']} ({f['what']}) at s = {f['s_m']:.3f} m: {_REASONS[f['rule']]}"
+                reason = _DYNAMIC_TORQUE if f["rule"] == "torque" and args.torque_model == "dynamic" else _REASONS[f["rule"]]
+                line += f"; first failure: {f['rule']} ({f['what']}) at s = {f['s_m']:.3f} m: {reason}"
             print(line)
     return 0
 
@@ -198,6 +201,12 @@ def _one_run_arguments(p: argparse.ArgumentParser, seam_required: bool) -> None:
     p.add_argument("--camera", default="front", metavar="CAMERA", help="front (default), behind or free")
 
 
+def _torque_model_argument(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--torque-model", default="static", choices=("static", "dynamic"),
+                   help="the torques the torque rule checks: static holding torques (the paper's, default) or "
+                        "dynamic ones along the path (inverse dynamics); both are reported")
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="weldcpp", description="Welding-robot morphology and base placement.")
     sub = parser.add_subparsers(dest="command", required=True)
@@ -223,11 +232,13 @@ def build_parser() -> argparse.ArgumentParser:
                    help="skip the closest feasible parameters and the relaxed counts of criteria 4 and 5")
     p.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
+    _torque_model_argument(p)
     p.set_defaults(func=cmd_study)
 
     p = sub.add_parser("check", help="one case, robot and base: the verdict per posture and the first failure")
     _one_run_arguments(p, seam_required=False)
     p.add_argument("--json", action="store_true", help="the runs and posture records as JSON")
+    _torque_model_argument(p)
     p.set_defaults(func=cmd_check)
 
     p = sub.add_parser("place", help="sweep base placements around a base along its mount: best and sensitivity")

@@ -61,6 +61,18 @@ class PostureResult:
     first_failure: Failure | None
     criterion_value: float = 0.0
     extra: dict = field(default_factory=dict)
+    # issue 15: the joint accelerations (central second differences of q over the path's
+    # times), the dynamic torques (robot.inverse_dynamics at q, qd, qdd), their figures over
+    # the same interval as the static ones, and the largest |tau_dyn - tau| over joints and
+    # samples, in N·m and in % of the joint's limit (tau_diff_max_joint: the % one's joint).
+    qdd: np.ndarray | None = None
+    tau_dyn: np.ndarray | None = None
+    tau_dyn_mean_pct: float = 0.0
+    tau_dyn_max_pct: float = 0.0
+    tau_dyn_max_joint: int = -1
+    tau_diff_max_nm: float = 0.0
+    tau_diff_max_pct: float = 0.0
+    tau_diff_max_joint: int = -1
 
     @property
     def feasible(self) -> bool:
@@ -151,7 +163,13 @@ def _posture(d: dict, s: np.ndarray, ignore: int = 0) -> PostureResult:
         feasible_fraction=d["feasible_fraction"], interval=d["interval"], qd_mean_pct=d["qd_mean_pct"],
         tau_mean_pct=d["tau_mean_pct"], qd_max_pct=d["qd_max_pct"], qd_max_joint=d["qd_max_joint"],
         tau_max_pct=d["tau_max_pct"], tau_max_joint=d["tau_max_joint"],
-        first_failure=_first_failure(d, s, ignore))
+        first_failure=_first_failure(d, s, ignore), qdd=d["qdd"], tau_dyn=d["tau_dyn"],
+        **{k: d[k] for k in _DYNAMIC_FIGURES})
+
+
+_DYNAMIC_FIGURES = ("tau_dyn_mean_pct", "tau_dyn_max_pct", "tau_dyn_max_joint", "tau_diff_max_nm", "tau_diff_max_pct",
+                    "tau_diff_max_joint")
+TORQUE_MODELS = ("static", "dynamic")
 
 
 # --- criteria (spec/welding.md "Criteria of the application cases") -------------------
@@ -262,7 +280,7 @@ def _scene_of(case: Case):
 def evaluate(case, robot: str = "ur_like", base: str = "A", seam: str = "1", camera: str = "front",
              *, collisions: bool = True, spin_step_deg: float = 10.0, threads: int = 0,
              base_pose: np.ndarray | None = None, spin_objective: str | None = None, whole_seam: bool = False,
-             **overrides) -> EvaluationResult:
+             torque_model: str = "static", **overrides) -> EvaluationResult:
     """Evaluate one seam of a case from one base, every posture.
 
     Parameters
@@ -286,10 +304,17 @@ def evaluate(case, robot: str = "ur_like", base: str = "A", seam: str = "1", cam
     whole_seam : bool
         Screening for a search (weldcpp.closest): only whether a posture welds the whole
         seam is exact; each posture is checked up to its first failure.
+    torque_model : {"static", "dynamic"}
+        The torques the torque rule checks against the limits: the static holding torques
+        (the paper's rule, the default) or the dynamic ones along the path (inverse
+        dynamics with the tracked speeds and accelerations). Both are reported either way
+        (PostureResult.tau, tau_dyn and their figures).
     **overrides : welding parameters by name (tilt_deg, drag_deg, stick_out_m, speed_cm_min,
         corner_transition_m)
     """
     c = _case_of(case)
+    if torque_model not in TORQUE_MODELS:
+        raise ValueError(f"torque_model: expected one of {', '.join(TORQUE_MODELS)}, got {torque_model!r}")
     if base not in c.bases:
         raise ValueError(f"case {c.id}: no base {base!r}; bases: {', '.join(c.bases)}")
     path = c.path(seam, camera=camera, **overrides)
@@ -309,11 +334,13 @@ def evaluate(case, robot: str = "ur_like", base: str = "A", seam: str = "1", cam
             return p, _core.evaluate_path(
                 r, p.contact_tips, p.times, pose, scene, mount=b.mounted_on if scene else None,
                 free_spin=cam == "free", spin_step_deg=spin_step_deg, threads=threads,
-                spin_objective=spin_objective or _SPIN_OBJECTIVE.get(name, "longest_run"), whole_seam=whole_seam)
+                spin_objective=spin_objective or _SPIN_OBJECTIVE.get(name, "longest_run"), whole_seam=whole_seam,
+                torque_model=torque_model)
 
         # A fixed spin's result is kept for the free spin's superset of the same seam (the
         # study evaluates front, behind and free one after the other).
-        key = (robot, base, seam, cam, tuple(sorted(overrides.items())), pose.tobytes(), collisions, whole_seam)
+        key = (robot, base, seam, cam, tuple(sorted(overrides.items())), pose.tobytes(), collisions, whole_seam,
+               torque_model)
         p, raw = compute() if cam == "free" else _recent(c, key, compute)
         postures = [_posture(d, p.s, _BITS["speed"] if name == "max_cartesian_speed" else 0) for d in raw]
         _score(name, postures, p, r)
@@ -373,6 +400,7 @@ def _recent(case: Case, key: tuple, compute):
 
 __all__ = [
     "RULES",
+    "TORQUE_MODELS",
     "Criterion",
     "EvaluationResult",
     "Failure",

@@ -30,7 +30,7 @@ import numpy as np
 
 from . import robots as _robots
 from .cases import Case, bundled, load_case
-from .evaluation import evaluate
+from .evaluation import TORQUE_MODELS, evaluate
 
 CAMERAS = ("front", "behind", "free")
 KEPT = ("front", "behind")
@@ -108,15 +108,19 @@ class RunSpec:
     seam: str
     camera: str
     spin_step_deg: float = 10.0
+    torque_model: str = "static"  # weldcpp.evaluate: which torques the torque rule checks
 
     @property
     def key(self) -> tuple:
         return (self.case, self.robot, self.base, self.seam, self.camera)
 
 
-def plan(cases=None, robots=None, bases=None, seams=None, cameras=None, spin_step_deg: float = 10.0) -> list[RunSpec]:
+def plan(cases=None, robots=None, bases=None, seams=None, cameras=None, spin_step_deg: float = 10.0,
+         torque_model: str = "static") -> list[RunSpec]:
     """Every run of the study, in a fixed order; unknown names raise StudyError. ``bases``
     and ``seams`` filter each case's (a name must exist in at least one selected case)."""
+    if torque_model not in TORQUE_MODELS:
+        raise StudyError(f"unknown torque model {torque_model!r}; torque models: {', '.join(TORQUE_MODELS)}")
     files = [resolve_case(c) for c in (cases or list(case_ids()))]
     robots = list(robots or (REFERENCE, CANDIDATE))
     for r in robots:
@@ -137,7 +141,7 @@ def plan(cases=None, robots=None, bases=None, seams=None, cameras=None, spin_ste
         for r, b, s, cam in itertools.product(robots, c.bases, c.seams, cameras):
             if (bases and b not in bases) or (seams and s not in seams):
                 continue
-            specs.append(RunSpec(str(f), c.id, r, b, s, cam, spin_step_deg))
+            specs.append(RunSpec(str(f), c.id, r, b, s, cam, spin_step_deg, torque_model))
     return specs
 
 
@@ -170,6 +174,11 @@ def posture_record(spec: RunSpec, res, p) -> dict:
         "qd_max_pct": _round(p.qd_max_pct), "qd_max_joint": _joint(p.qd_max_joint),
         "tau_max_pct": _round(p.tau_max_pct), "tau_max_joint": _joint(p.tau_max_joint),
         "first_failure": _failure(p.first_failure),
+        # issue 15: the dynamic torques over the same samples, and the largest dynamic-minus-
+        # static difference (N·m; % of the joint's limit, and its joint).
+        "tau_dyn_mean_pct": _round(p.tau_dyn_mean_pct), "tau_dyn_max_pct": _round(p.tau_dyn_max_pct),
+        "tau_dyn_max_joint": _joint(p.tau_dyn_max_joint), "tau_diff_max_nm": _round(p.tau_diff_max_nm),
+        "tau_diff_max_pct": _round(p.tau_diff_max_pct), "tau_diff_max_joint": _joint(p.tau_diff_max_joint),
     }
 
 
@@ -198,7 +207,7 @@ def profile_of(res, p) -> dict:
 def run_one(spec: RunSpec, threads: int = 0) -> tuple[list[dict], dict, dict | None]:
     """Evaluate one run: (posture records, run record, best posture's profile)."""
     res = evaluate(_load(spec.case_file), spec.robot, spec.base, spec.seam, spec.camera,
-                   spin_step_deg=spec.spin_step_deg, threads=threads)
+                   spin_step_deg=spec.spin_step_deg, threads=threads, torque_model=spec.torque_model)
     records = [posture_record(spec, res, p) for p in res.postures]
     return records, run_record(spec, res), (profile_of(res, res.best) if res.best is not None else None)
 
@@ -292,12 +301,13 @@ class Study:
     bases: list[dict]
     summary: list[dict]
     closest: list[dict] = field(default_factory=list)  # weldcpp.relaxed: closest parameters per failing seam
+    dynamics: list[dict] = field(default_factory=list)  # weldcpp.dynamics: dynamic-minus-static per (case, robot)
     profiles: dict = field(default_factory=dict)  # run key -> profile of its best posture
     case_paths: dict = field(default_factory=dict)  # case id -> case file (not in study.json)
 
     def to_json(self) -> dict:
         return {"settings": self.settings, "records": self.records, "runs": self.runs, "bases": self.bases,
-                "summary": self.summary, "closest": self.closest}
+                "summary": self.summary, "closest": self.closest, "dynamics": self.dynamics}
 
 
 def _sort_key(r: dict) -> tuple:
@@ -322,11 +332,13 @@ def execute(specs: list[RunSpec], jobs: int = 1, progress=None):
 
 
 def run_study(cases=None, robots=None, bases=None, seams=None, cameras=None, *, jobs: int = 1,
-              spin_step_deg: float = 10.0, relaxed: bool = True, progress=None, relaxed_progress=None) -> Study:
+              spin_step_deg: float = 10.0, relaxed: bool = True, progress=None, relaxed_progress=None,
+              torque_model: str = "static") -> Study:
     """Plan, run and aggregate a study; see :func:`plan` for the arguments. With ``relaxed``
     (the default), also the closest feasible parameters of every failing criterion seam and
-    the relaxed counts of criteria 4 and 5 (weldcpp.relaxed)."""
-    specs = plan(cases, robots, bases, seams, cameras, spin_step_deg)
+    the relaxed counts of criteria 4 and 5 (weldcpp.relaxed). The dynamic-minus-static
+    torques of each (case, robot)'s best posture go into ``dynamics`` (weldcpp.dynamics)."""
+    specs = plan(cases, robots, bases, seams, cameras, spin_step_deg, torque_model)
     records, runs, profiles = [], [], {}
     for spec, (recs, run, prof) in zip(specs, execute(specs, jobs, progress)):
         records += recs
@@ -350,9 +362,12 @@ def run_study(cases=None, robots=None, bases=None, seams=None, cameras=None, *, 
     settings = {"cases": sorted(files), "robots": robots_used,
                 "cameras": sorted({s.camera for s in specs}, key=CAMERAS.index),
                 "bases": sorted(set(bases)) if bases else "all", "seams": sorted(set(seams)) if seams else "all",
-                "spin_step_deg": spin_step_deg, "collisions": True, "relaxed": False,
+                "spin_step_deg": spin_step_deg, "collisions": True, "relaxed": False, "torque_model": torque_model,
                 "case_files": {cid: os.path.basename(f) for cid, f in sorted(files.items())}}
     study = Study(settings, records, runs, bases_out, summary, profiles=profiles, case_paths=dict(sorted(files.items())))
+    from .dynamics import add_dynamics  # it builds on this module
+
+    add_dynamics(study)
     if relaxed:
         from .relaxed import add_relaxed  # it builds on this module
 

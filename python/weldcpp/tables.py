@@ -167,6 +167,24 @@ def relative_table(data: dict) -> Table:
                    "– where the PUMA-like value is 0 (no ratio).")])
 
 
+def dynamics_table(data: dict) -> Table:
+    """issue 15: per case and robot, the best posture's largest dynamic-minus-static torque
+    difference (weldcpp.dynamics), at the welding speed and, for criterion 3, at v_max."""
+    from .dynamics import COLUMNS
+
+    rows = [[x.get(c) for c in COLUMNS] for x in data.get("dynamics", [])]
+    return Table("dynamics", "Dynamic minus static torques of the best postures (what the paper's static rule "
+                 "neglects)", list(COLUMNS), rows,
+                 [("- at default: the case's speed, over the posture's longest feasible interval (as tau_max_pct); "
+                   "at v_max: criterion 3's largest speed, over the whole seam (where no base welds the criterion "
+                   "seam, the fastest of the case's other seams). tau_diff_max_nm / _pct: the largest "
+                   "|tau_dyn - tau| over joints and samples, N·m and % of the joint's limit (joint: the % one's). "
+                   "Dynamic torques: inverse dynamics with the inertia assumption of urdf/make_urdf.py; "
+                   "accelerations by central second differences of the tracked joint angles. Where a seam's "
+                   "joint speeds jump (the end of a contour), the second difference measures the jump over one "
+                   "sample and grows as the sampling is refined.")])
+
+
 CLOSEST_COLUMNS = ["case", "robot", "base", "seam", "found", "camera", "tilt_deg", "drag_deg", "speed_cm_min",
                    "corner_transition_m", "changed", "criterion_value", "feasible_postures"]
 
@@ -193,6 +211,8 @@ def all_tables(data: dict) -> dict[str, list[Table]]:
             tables.append(postures_table(data, case))
         out[case] = tables
     out["summary"] = [summary_table(data), relative_table(data)]
+    if data.get("dynamics"):
+        out["summary"].append(dynamics_table(data))
     if data["settings"].get("relaxed"):
         out["summary"].insert(1, closest_table(data))
     return out

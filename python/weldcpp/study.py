@@ -30,13 +30,11 @@ import numpy as np
 
 from . import robots as _robots
 from .cases import Case, bundled, load_case
+from .comparison import CANDIDATE, REFERENCE, compare, compared_value, relative_pct
 from .evaluation import TORQUE_MODELS, evaluate
 
 CAMERAS = ("front", "behind", "free")
 KEPT = ("front", "behind")
-# Reference morphology of the comparison (spec/welding.md: the UR-like arm's performance
-# relative to the PUMA-like arm).
-REFERENCE, CANDIDATE = "puma_like", "ur_like"
 SINGLE_SEAM = ("max_weldable_height", "max_weldable_length", "max_cartesian_speed")
 DIGITS = 6  # floats in study.json are rounded so that the file reads well and diffs cleanly
 
@@ -218,14 +216,6 @@ def _feasible_labels(records_by_run, key_prefix, cameras) -> set[str]:
     return {r["posture"] for cam in cameras for r in records_by_run.get(key_prefix + (cam,), []) if r["feasible"]}
 
 
-def relative_pct(candidate: float | None, reference: float | None) -> float | None:
-    """spec/welding.md: the UR-like arm's performance relative to the PUMA-like arm, the
-    criterion ratio minus one, in percent; None when the reference is 0 (no ratio)."""
-    if candidate is None or reference is None or reference == 0:
-        return None
-    return _round(100.0 * (candidate / reference - 1.0))
-
-
 def _fewest_bases(done: dict[str, set], needed: list[str]) -> list[str] | None:
     for k in range(1, len(done) + 1):
         for combo in itertools.combinations(sorted(done), k):
@@ -374,30 +364,6 @@ def run_study(cases=None, robots=None, bases=None, seams=None, cameras=None, *, 
         add_relaxed(study, jobs, relaxed_progress)
     compare(study.summary)
     return study
-
-
-def compared_value(s: dict) -> float:
-    """The criterion value the morphology comparison uses: the relaxed count where the
-    summary says so (weldcpp.relaxed.COMPARED_ON), else the defaults with the camera kept."""
-    return s["criterion_value_relaxed"] if s.get("compared_on") == "relaxed" else s["criterion_value"]
-
-
-def compare(summary: list[dict]) -> None:
-    """The morphology comparison into each summary: ``relative_pct`` on the compared values,
-    ``relative_pct_free`` without the camera constraint, and for criteria 4 and 5 also
-    ``relative_pct_defaults`` and ``relative_pct_relaxed``."""
-    for s in summary:
-        s.setdefault("compared_on", "defaults")
-        ref = next((x for x in summary if x["case"] == s["case"] and x["robot"] == REFERENCE), None)
-        cand = next((x for x in summary if x["case"] == s["case"] and x["robot"] == CANDIDATE), None)
-        both = ref is not None and cand is not None
-        s["relative_pct"] = relative_pct(compared_value(cand), compared_value(ref)) if both else None
-        s["relative_pct_free"] = (relative_pct(cand["criterion_value_free"], ref["criterion_value_free"])
-                                  if both else None)
-        if "criterion_value_relaxed" in s:
-            s["relative_pct_defaults"] = relative_pct(cand["criterion_value"], ref["criterion_value"]) if both else None
-            s["relative_pct_relaxed"] = (relative_pct(cand.get("criterion_value_relaxed"),
-                                                      ref.get("criterion_value_relaxed")) if both else None)
 
 
 __all__ = ["CAMERAS", "KEPT", "RunSpec", "Study", "StudyError", "aggregate", "chains", "compare", "compared_value",

@@ -69,7 +69,9 @@ def _split(values):
 
 
 def cmd_study(args: argparse.Namespace) -> int:
+    import contextlib
     import time
+    from concurrent.futures import ProcessPoolExecutor
 
     from tqdm import tqdm
 
@@ -85,17 +87,21 @@ def cmd_study(args: argparse.Namespace) -> int:
     if args.jobs < 1:
         print(f"weldcpp study: --jobs must be at least 1, got {args.jobs}", file=sys.stderr)
         return 2
-    with tqdm(total=len(specs), desc="evaluating", unit="run", file=sys.stderr, disable=args.quiet) as bar:
-        result = study.run_study(args.cases or None, _split(args.robots), _split(args.bases), _split(args.seams),
-                                 _split(args.cameras), jobs=args.jobs, spin_step_deg=args.spin_step_deg,
-                                 relaxed=False, progress=bar.update, torque_model=args.torque_model)
-    if not args.no_relaxed:
-        from . import relaxed
+    # One pool of workers for the evaluations and the closest-parameter search: they keep
+    # the cases and scenes they have loaded.
+    with contextlib.ExitStack() as stack:
+        pool = stack.enter_context(ProcessPoolExecutor(max_workers=args.jobs)) if args.jobs > 1 else None
+        with tqdm(total=len(specs), desc="evaluating", unit="run", file=sys.stderr, disable=args.quiet) as bar:
+            result = study.run_study(args.cases or None, _split(args.robots), _split(args.bases), _split(args.seams),
+                                     _split(args.cameras), jobs=args.jobs, spin_step_deg=args.spin_step_deg,
+                                     relaxed=False, progress=bar.update, torque_model=args.torque_model, pool=pool)
+        if not args.no_relaxed:
+            from . import relaxed
 
-        with tqdm(total=len(relaxed.targets(result)), desc="closest parameters", unit="seam", file=sys.stderr,
-                  disable=args.quiet) as bar:
-            relaxed.add_relaxed(result, jobs=args.jobs, progress=bar.update)
-        study.compare(result.summary)
+            with tqdm(total=len(relaxed.targets(result)), desc="closest parameters", unit="seam", file=sys.stderr,
+                      disable=args.quiet) as bar:
+                relaxed.add_relaxed(result, jobs=args.jobs, progress=bar.update, pool=pool)
+            study.compare(result.summary)
     n_plots = len(report.plot_tasks(result, args.out)) if not args.no_plots else 0
     with tqdm(total=n_plots, desc="plotting", unit="plot", file=sys.stderr, disable=args.quiet or not n_plots) as bar:
         written = report.write_report(result, args.out, jobs=args.jobs, plots=not args.no_plots,

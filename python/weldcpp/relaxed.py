@@ -11,10 +11,10 @@ so they have no "infeasible seam" to relax.
 
 from __future__ import annotations
 
-from concurrent.futures import ProcessPoolExecutor
+from functools import partial
 
 from .closest import closest_feasible
-from .study import KEPT, Study, _fewest_bases, _load, _round
+from .study import KEPT, Study, _fewest_bases, _load, _round, pool_map
 
 WHOLE_SEAM = ("max_cartesian_speed", "feasible_quarters", "postures_per_seam")
 COUNTS = ("feasible_quarters", "postures_per_seam")
@@ -53,18 +53,12 @@ def closest_one(target: tuple, threads: int = 0) -> dict:
     return out
 
 
-def _run(tasks: list[tuple], jobs: int, progress):
-    if jobs > 1 and len(tasks) > 1:
-        with ProcessPoolExecutor(max_workers=jobs) as pool:
-            for x in pool.map(closest_one, tasks, [1] * len(tasks)):
-                yield x
-                if progress:
-                    progress(1)
-    else:
-        for t in tasks:
-            yield closest_one(t)
-            if progress:
-                progress(1)
+def _run(tasks: list[tuple], jobs: int, progress, pool=None):
+    fn = closest_one if jobs <= 1 else partial(closest_one, threads=1)
+    for x in pool_map(fn, tasks, jobs if len(tasks) > 1 else 1, pool):
+        yield x
+        if progress:
+            progress(1)
 
 
 def relax_entry(e: dict, found: dict) -> dict:
@@ -85,11 +79,12 @@ def relax_entry(e: dict, found: dict) -> dict:
             "camera": None, "seam": None}
 
 
-def add_relaxed(study: Study, jobs: int = 1, progress=None) -> list[dict]:
+def add_relaxed(study: Study, jobs: int = 1, progress=None, pool=None) -> list[dict]:
     """Search the closest parameters for :func:`targets` (into study.closest), add the
     relaxed counts to the base entries and summaries of criteria 4 and 5, and say in each
     summary which counts the morphology comparison uses (``compared_on``)."""
-    found = sorted(_run(targets(study), jobs, progress), key=lambda x: (x["case"], x["robot"], x["base"], x["seam"]))
+    found = sorted(_run(targets(study), jobs, progress, pool),
+                   key=lambda x: (x["case"], x["robot"], x["base"], x["seam"]))
     study.closest = found
     by_key = {(x["case"], x["robot"], x["base"], x["seam"]): x for x in found}
     for e in study.bases:

@@ -304,33 +304,47 @@ def _sort_key(r: dict) -> tuple:
     return (r["case"], r["robot"], r["base"], r["seam"], CAMERAS.index(r["camera"]), r.get("posture", ""))
 
 
-def execute(specs: list[RunSpec], jobs: int = 1, progress=None):
-    """Run the specs (in a process pool when jobs > 1), yielding results in spec order."""
+def pool_map(fn, items: list, jobs: int, pool=None, chunksize: int = 1):
+    """fn over items, in order: in this process when jobs <= 1, else in ``pool`` (a
+    ProcessPoolExecutor shared by the study's stages, so that its workers keep the cases and
+    scenes they have loaded) or a pool of its own."""
     if jobs <= 1:
-        for s in specs:
-            yield run_one(s)
-            if progress:
-                progress(1)
-        return
+        yield from map(fn, items)
+    elif pool is not None:
+        yield from pool.map(fn, items, chunksize=chunksize)
+    else:
+        with ProcessPoolExecutor(max_workers=jobs) as own:
+            yield from own.map(fn, items, chunksize=chunksize)
+
+
+def execute(specs: list[RunSpec], jobs: int = 1, progress=None, pool=None):
+    """Run the specs (in worker processes when jobs > 1), yielding results in spec order."""
     # Chunks keep one case per worker for a while (its scene is loaded once per process);
     # each worker evaluates on one thread, the processes share the cores.
-    with ProcessPoolExecutor(max_workers=jobs) as pool:
-        for out in pool.map(partial(run_one, threads=1), specs, chunksize=max(1, len(specs) // (8 * jobs))):
-            yield out
-            if progress:
-                progress(1)
+    fn = run_one if jobs <= 1 else partial(run_one, threads=1)
+    for out in pool_map(fn, specs, jobs, pool, chunksize=max(1, len(specs) // (8 * jobs))):
+        yield out
+        if progress:
+            progress(1)
 
 
 def run_study(cases=None, robots=None, bases=None, seams=None, cameras=None, *, jobs: int = 1,
-              spin_step_deg: float = 10.0, relaxed: bool = True, progress=None, relaxed_progress=None,
+              spin_step_deg: float = 10.0, relaxed: bool = True, progress=None, relaxed_progress=None, pool=None,
               torque_model: str = "static") -> Study:
     """Plan, run and aggregate a study; see :func:`plan` for the arguments. With ``relaxed``
     (the default), also the closest feasible parameters of every failing criterion seam and
     the relaxed counts of criteria 4 and 5 (weldcpp.relaxed). The dynamic-minus-static
-    torques of each (case, robot)'s best posture go into ``dynamics`` (weldcpp.dynamics)."""
+    torques of each (case, robot)'s best posture go into ``dynamics`` (weldcpp.dynamics).
+    With ``jobs`` > 1 every stage runs in one pool of worker processes (``pool``, or one
+    made here)."""
+    if pool is None and jobs > 1:
+        with ProcessPoolExecutor(max_workers=jobs) as own:
+            return run_study(cases, robots, bases, seams, cameras, jobs=jobs, spin_step_deg=spin_step_deg,
+                             relaxed=relaxed, progress=progress, relaxed_progress=relaxed_progress, pool=own,
+                             torque_model=torque_model)
     specs = plan(cases, robots, bases, seams, cameras, spin_step_deg, torque_model)
     records, runs, profiles = [], [], {}
-    for spec, (recs, run, prof) in zip(specs, execute(specs, jobs, progress)):
+    for spec, (recs, run, prof) in zip(specs, execute(specs, jobs, progress, pool)):
         records += recs
         runs.append(run)
         if prof is not None:
@@ -361,7 +375,7 @@ def run_study(cases=None, robots=None, bases=None, seams=None, cameras=None, *, 
     if relaxed:
         from .relaxed import add_relaxed  # it builds on this module
 
-        add_relaxed(study, jobs, relaxed_progress)
+        add_relaxed(study, jobs, relaxed_progress, pool)
     compare(study.summary)
     return study
 

@@ -10,16 +10,14 @@ import pinocchio as pin
 import pytest
 import weldcpp
 from oracles import BASES, CYLINDERS, HOSE, MASSES, frames
-from test_statics import pinocchio_q
+from test_statics import pinocchio_model, pinocchio_q
 from weldcpp import _core
 
 
 @pytest.mark.parametrize("base_name", list(BASES))
 def test_matches_pinocchio_rnea(robot, robot_name, base_name, rng):
-    model = pin.buildModelFromUrdf(str(weldcpp.robots.urdf_path(robot_name)))
-    data = model.createData()
     base = BASES[base_name]
-    model.gravity.linear = base[:3, :3].T @ np.array([0, 0, -9.81])  # gravity seen from the base
+    model, data = pinocchio_model(robot_name, base)
     Q = rng.uniform(-np.pi, np.pi, (1000, 6))
     QD = rng.uniform(-2, 2, (1000, 6))
     QDD = rng.uniform(-10, 10, (1000, 6))

@@ -26,12 +26,17 @@ def pinocchio_q(model, q):
     return x
 
 
+def pinocchio_model(robot_name: str, base: np.ndarray):
+    """Pinocchio's model of a bundled URDF, with gravity as seen from a base at ``base``."""
+    model = pin.buildModelFromUrdf(str(weldcpp.robots.urdf_path(robot_name)))
+    model.gravity.linear = base[:3, :3].T @ np.array([0, 0, -9.81])
+    return model, model.createData()
+
+
 @pytest.mark.parametrize("base_name", list(BASES))
 def test_gravity_matches_pinocchio(robot, robot_name, base_name, rng):
-    model = pin.buildModelFromUrdf(str(weldcpp.robots.urdf_path(robot_name)))
-    data = model.createData()
     base = BASES[base_name]
-    model.gravity.linear = base[:3, :3].T @ np.array([0, 0, -9.81])  # gravity seen from the base
+    model, data = pinocchio_model(robot_name, base)
     for q in rng.uniform(-np.pi, np.pi, (50, 6)):
         expected = pin.computeGeneralizedGravity(model, data, pinocchio_q(model, q))
         np.testing.assert_allclose(robot.gravity_torques(q, base_pose=base), expected, atol=1e-6)

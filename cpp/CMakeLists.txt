@@ -16,6 +16,8 @@ add_library(weldcpp_core
   src/collision_robot.cpp
   src/collision_allowed.cpp
   src/collision_check.cpp
+  src/collision_bounds.cpp
+  src/segment_triangle.cpp
   src/evaluation.cpp
   src/evaluation_free_spin.cpp
   src/seam_check.cpp

@@ -103,7 +103,7 @@ void bind_evaluation(py::module_& m) {
       [](RobotHandle& robot, const Array& poses, const Array& times, const Array& base_pose, SceneHandle* scene,
          const std::optional<std::string>& mount, double margin, double singularity_margin_deg, bool free_spin,
          double spin_step_deg, const std::string& spin_objective, bool all_rules, bool whole_seam, double jump_tol_deg,
-         unsigned threads, const std::string& torque_model) {
+         unsigned threads, const std::string& torque_model, bool reference_collisions) {
         const std::vector<Pose> path = poses_of(poses);
         if (times.ndim() != 1) throw py::value_error("times: expected shape (N,), got " + shape_of(times));
         const std::vector<double> t(times.data(), times.data() + times.shape(0));
@@ -112,6 +112,7 @@ void bind_evaluation(py::module_& m) {
         EvaluationRequest request;
         request.collision.margin = margin;
         request.collision.mount = mount.value_or("");
+        request.collision.reference = reference_collisions;
         request.singularity_margin_deg = singularity_margin_deg;
         request.spin_step_deg = spin_step_deg;
         if (spin_objective == "longest_run")
@@ -151,7 +152,8 @@ void bind_evaluation(py::module_& m) {
       py::kw_only(), py::arg("mount") = py::none(), py::arg("margin") = 0.01, py::arg("singularity_margin_deg") = 6.0,
       py::arg("free_spin") = false, py::arg("spin_step_deg") = 10.0,
       py::arg("spin_objective") = "longest_run", py::arg("all_rules") = true, py::arg("whole_seam") = false,
-      py::arg("jump_tol_deg") = 10.0, py::arg("threads") = 0, py::arg("torque_model") = "static", R"doc(
+      py::arg("jump_tol_deg") = 10.0, py::arg("threads") = 0, py::arg("torque_model") = "static",
+      py::arg("reference_collisions") = false, R"doc(
 Track every IK posture of the first pose along a sampled path and check each sample
 (spec/welding.md: reach, collision, singularity, joint speed, torque).
 
@@ -191,6 +193,9 @@ torque_model : {"static", "dynamic"}
     The torques rule 5 checks: the static holding torques (the paper's rule, the
     default) or the dynamic ones along the path (inverse dynamics with the tracked
     speeds and accelerations). Both are computed and reported either way.
+reference_collisions : bool
+    Tests only: the plain margin check, every pair queried by FCL's distance with no
+    shortcut (the fast path's bounds are checked against it). Slow.
 
 Returns
 -------

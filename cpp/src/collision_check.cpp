@@ -12,6 +12,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "collision_bounds.hpp"
 #include "weldcpp/collision.hpp"
 
 namespace weldcpp {
@@ -127,17 +128,38 @@ struct PairQuery {
     const double bound = request.exact_min_distance ? std::max(margin, result.min_distance) : margin;
     // (A body inside a closed mesh has its box inside the mesh's box: a zero gap.)
     const double gap = box_gap(box_a, box_b);
-    if (gap >= bound) return;
     const bool wholly_inside = inside(a, pa, box_a, b, pb, box_b) || inside(b, pb, box_b, a, pa, box_a);
-    // The verdict alone: grown shapes that do not touch are farther apart than the margin.
-    if (!request.exact_min_distance && !wholly_inside && !inflated_contact(a, pa, b, pb, margin + kInflateSlack))
+    if (request.reference) {
+      double d = distance_below(a, pa, b, pb, std::numeric_limits<double>::max(), gap == 0.0);
+      if (d > 0.0 && wholly_inside) d = -d;
+      if (d < bound) offend(pair, d);
       return;
+    }
+    if (gap >= bound) return;
+    // The verdict alone (collision_bounds.hpp): a robot primitive whose outer capsule clears
+    // the other body by the margin, or grown shapes that do not touch, are farther apart
+    // than the margin; for the verdict only, one whose inner capsule comes within the
+    // margin offends. (`a` is always the robot's shape.)
+    if (!request.exact_min_distance && !wholly_inside) {
+      const double clear_at = margin + kInflateSlack;
+      const double touch_below = request.verdict_only ? margin - kInflateSlack : 0.0;
+      const Bound bound_test = capsule_bound(a, pa, b, pb, clear_at, touch_below);
+      if (bound_test == Bound::kClear) return;
+      if (bound_test == Bound::kTouching) return offend(pair, touch_below);
+      if (!inflated_contact(a, pa, b, pb, clear_at)) return;
+    }
     double d = distance_below(a, pa, b, pb, bound, gap == 0.0);
     if (d > 0.0 && wholly_inside) {
       // Wholly inside: the signed distance is minus the distance to the surface.
       d = -distance_below(a, pa, b, pb, std::numeric_limits<double>::max(), false);
     }
     if (d >= bound) return;
+    offend(pair, d);
+  }
+
+  // Records a pair at distance d (below the bound).
+  void offend(CollisionPair pair, double d) {
+    const double margin = request.margin;
     pair.distance = d;
     if (d < result.min_distance) {
       result.min_distance = d;

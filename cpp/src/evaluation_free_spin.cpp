@@ -137,11 +137,7 @@ std::vector<PostureTrack> evaluate_path_free_spin(const EvaluationContext& ctx, 
   auto feasible = [&](int i, int k, int j) {
     if (!cheap_ok(i, k, j)) return false;
     std::uint8_t& s = dp.state[dp.id(i, k, j)];
-    if (s == kCheapOk) {
-      SampleVerdict v;
-      checker.check_collision(dp.at(i, k)[j].q, v);
-      s = v.feasible() ? kFeasible : kInfeasible;
-    }
+    if (s == kCheapOk) s = checker.collision_free(dp.at(i, k)[j].q) ? kFeasible : kInfeasible;
     return s == kFeasible;
   };
   const Vector6d& vmax = ctx.robot.speed_limits();

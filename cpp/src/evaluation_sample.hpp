@@ -35,9 +35,11 @@ inline int nearest_solution(const IkSolutions& s, const Vector6d& ref, Vector6d&
 class SampleChecker {
  public:
   SampleChecker(const EvaluationContext& ctx, const Pose& base, const EvaluationRequest& request)
-      : ctx_(ctx), base_(base), request_(request), data_(ctx.robot) {
+      : ctx_(ctx), base_(base), request_(request), data_(ctx.robot), verdict_request_(request.collision) {
     if (request.check_collisions && ctx.scene && ctx.collision_model)
       collision_ = std::make_unique<CollisionData>(ctx.robot, *ctx.collision_model);
+    verdict_request_.verdict_only = true;
+    verdict_request_.report = Report::First;
   }
 
   // Rules 3, 5 and 2 at q; the torque is written to tau.
@@ -75,6 +77,14 @@ class SampleChecker {
     finish_track(ctx_.robot, times, track, data_, base_, request_.torque_model);
   }
 
+  // Rule 2 as a yes or no (the free spin's search): the margin check's verdict-only mode,
+  // whose pairs are not reported.
+  bool collision_free(const Vector6d& q) {
+    if (!collision_) return true;
+    weldcpp::check(*ctx_.scene, ctx_.robot, *ctx_.collision_model, *collision_, q, base_, verdict_request_, result_);
+    return result_.ok;
+  }
+
   void check_collision(const Vector6d& q, SampleVerdict& v) {
     if (!collision_) return;
     weldcpp::check(*ctx_.scene, ctx_.robot, *ctx_.collision_model, *collision_, q, base_, request_.collision, result_);
@@ -90,6 +100,7 @@ class SampleChecker {
   const EvaluationRequest& request_;
   RobotData data_;
   std::unique_ptr<CollisionData> collision_;
+  CheckRequest verdict_request_;
   CheckResult result_;
 };
 

@@ -13,5 +13,7 @@ weldcpp_test(test_urdf_errors)
 weldcpp_test(test_no_alloc)
 weldcpp_test(test_ik)
 weldcpp_test(test_collision)
+weldcpp_test(test_segment_triangle)
+target_link_libraries(test_segment_triangle PRIVATE fcl)  # the oracle: FCL capsule-triangle
 weldcpp_test(test_evaluation)
 weldcpp_test(test_dynamics)

@@ -366,7 +366,7 @@ class Scene:
         """
         Names of the objects, in the order they were added.
         """
-def evaluate_path(robot: Robot, poses: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], times: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], base_pose: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], scene: Scene = None, *, mount: str | None = None, margin: typing.SupportsFloat | typing.SupportsIndex = 0.01, singularity_margin_deg: typing.SupportsFloat | typing.SupportsIndex = 6.0, free_spin: bool = False, spin_step_deg: typing.SupportsFloat | typing.SupportsIndex = 10.0, spin_objective: str = 'longest_run', all_rules: bool = True, whole_seam: bool = False, jump_tol_deg: typing.SupportsFloat | typing.SupportsIndex = 10.0, threads: typing.SupportsInt | typing.SupportsIndex = 0, torque_model: str = 'static') -> list:
+def evaluate_path(robot: Robot, poses: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], times: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], base_pose: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], scene: Scene = None, *, mount: str | None = None, margin: typing.SupportsFloat | typing.SupportsIndex = 0.01, singularity_margin_deg: typing.SupportsFloat | typing.SupportsIndex = 6.0, free_spin: bool = False, spin_step_deg: typing.SupportsFloat | typing.SupportsIndex = 10.0, spin_objective: str = 'longest_run', all_rules: bool = True, whole_seam: bool = False, jump_tol_deg: typing.SupportsFloat | typing.SupportsIndex = 10.0, threads: typing.SupportsInt | typing.SupportsIndex = 0, torque_model: str = 'static', reference_collisions: bool = False) -> list:
     """
     Track every IK posture of the first pose along a sampled path and check each sample
     (spec/welding.md: reach, collision, singularity, joint speed, torque).
@@ -407,6 +407,9 @@ def evaluate_path(robot: Robot, poses: typing.Annotated[numpy.typing.ArrayLike, 
         The torques rule 5 checks: the static holding torques (the paper's rule, the
         default) or the dynamic ones along the path (inverse dynamics with the tracked
         speeds and accelerations). Both are computed and reported either way.
+    reference_collisions : bool
+        Tests only: the plain margin check, every pair queried by FCL's distance with no
+        shortcut (the fast path's bounds are checked against it). Slow.
     
     Returns
     -------

@@ -138,6 +138,13 @@ struct CheckRequest {
   // Also compute the exact minimum distance over every checked pair, and its pair (slower:
   // no pair can be skipped for being farther than the margin).
   bool exact_min_distance = false;
+  // Only `ok` matters: an offending pair may be recorded with an upper bound of its
+  // distance (below the margin) instead of FCL's exact distance (the free spin's search
+  // asks this; what it reports is checked again without it).
+  bool verdict_only = false;
+  // The plain path the fast one is tested against: every pair goes to FCL's distance query
+  // with no cut-off, none is skipped by a box, bound or intersection test (slow; tests only).
+  bool reference = false;
   // The scene object the base is mounted on (the base may touch it); "" for none.
   std::string mount;
 };

@@ -1,0 +1,26 @@
+#pragma once
+// Cheap, exact proofs that settle most pairs of the margin check before FCL's queries
+// (issue 11: near a dense mesh FCL 0.7 runs libccd's GJK per triangle, with a heap
+// allocation each). Each robot primitive has two capsules on a principal axis: an outer one
+// that holds it and an inner one that it holds. If the outer capsule is farther than the
+// margin from the other body, so is the primitive; if the inner capsule is closer, so is
+// the primitive. Distances are closed form: segment-triangle at the leaves of the mesh's
+// own BVH (FCL's OBBRSS tree), segment-segment between capsules, a segment's box against a
+// box. What cannot be proven either way goes to FCL, unchanged.
+#include "weldcpp/collision.hpp"
+
+namespace weldcpp {
+
+enum class Bound {
+  kClear,     // every point of the primitive is at least clear_at from the other body
+  kTouching,  // some point of it is closer than touch_below (a point of its inner capsule)
+  kUnknown,   // neither proven: ask FCL
+};
+
+// The primitive `prim` (sphere, box or cylinder) at pose_prim against `other` (a mesh, box,
+// sphere or cylinder) at pose_other. Touching is looked for only when touch_below > 0. Other
+// shapes, and mesh trees deeper than the traversal's stack, give kUnknown.
+Bound capsule_bound(const CollisionShape& prim, const Pose& pose_prim, const CollisionShape& other,
+                    const Pose& pose_other, double clear_at, double touch_below);
+
+}  // namespace weldcpp

@@ -1,0 +1,87 @@
+"""The margin check's fast path (capsule bounds, box gaps, grown-shape tests, the free spin's
+verdict-only queries; cpp/src/collision_bounds.cpp, issue 11) against the plain reference
+path (``reference_collisions=True``: every pair queried by FCL's distance at every sample,
+nothing skipped), on random seams and bases over the five cases' scenes: the same verdicts,
+first failures, pairs and figures.
+
+The random seams are windows of the cases' torch paths moved by a random rigid motion
+(up to 0.06 m and 25 degrees), seen from the case's bases moved by up to 0.15 m along their
+mount: near the workpieces, where the bounds have work to do."""
+
+import math
+
+import numpy as np
+import pytest
+import weldcpp
+from weldcpp import cases
+
+CORE = weldcpp._core
+SEAMS_PER_CASE = 40  # 200 over the five cases
+SAMPLES = 10
+
+
+def _rotation(axis: np.ndarray, angle: float) -> np.ndarray:
+    axis = axis / np.linalg.norm(axis)
+    K = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
+    return np.eye(3) + math.sin(angle) * K + (1 - math.cos(angle)) * K @ K
+
+
+def _random_runs(case, rng):
+    """(robot, base pose, mount, poses, times) for SEAMS_PER_CASE random seams of a case."""
+    robots = {n: weldcpp.robots.load(n) for n in ("puma_like", "ur_like")}
+    paths = [case.path(s) for s in case.seams]
+    for k in range(SEAMS_PER_CASE):
+        path = paths[k % len(paths)]
+        n = len(path.poses)
+        take = min(SAMPLES, n)
+        first = int(rng.integers(0, n - take + 1))
+        idx = np.linspace(first, min(n - 1, first + int(rng.integers(take, 6 * take + 1))), take).round().astype(int)
+        motion = np.eye(4)
+        motion[:3, :3] = _rotation(rng.normal(size=3), rng.uniform(-1, 1) * math.radians(25))
+        motion[:3, 3] = rng.uniform(-0.06, 0.06, 3)
+        # About the window's middle, so that the seam stays near the workpiece.
+        centre = path.poses[idx[len(idx) // 2], :3, 3]
+        to_centre, back = np.eye(4), np.eye(4)
+        to_centre[:3, 3], back[:3, 3] = -centre, centre
+        poses = np.einsum("ij,njk->nik", back @ motion @ to_centre, path.poses[idx])
+        times = np.arange(take) * 0.4  # slow: collisions decide, not speed
+        base = list(case.bases.values())[k % len(case.bases)]
+        shift = np.eye(4)
+        shift[:2, 3] = rng.uniform(-0.15, 0.15, 2)
+        robot = list(robots.values())[k % 2]
+        yield robot, base.pose @ shift, base.mounted_on, poses, times
+
+
+def _same(fast: list, ref: list, where: str):
+    assert [t["label"] for t in fast] == [t["label"] for t in ref], where
+    for a, b in zip(fast, ref):
+        w = f"{where} {a['label']}"
+        np.testing.assert_array_equal(a["rules"], b["rules"], err_msg=w)
+        np.testing.assert_array_equal(a["q"], b["q"], err_msg=w)
+        assert list(a["pair_a"]) == list(b["pair_a"]) and list(a["pair_b"]) == list(b["pair_b"]), w
+        np.testing.assert_allclose(a["pair_distance"], b["pair_distance"], atol=1e-6, rtol=0, err_msg=w)
+        assert a["interval"] == b["interval"] and a["feasible_fraction"] == b["feasible_fraction"], w
+        if a["spin"] is not None:
+            np.testing.assert_array_equal(a["spin"], b["spin"], err_msg=w)
+
+
+@pytest.mark.parametrize("case_id", ["case1", "case2", "case3", "case4", "case5"])
+def test_fast_margin_check_equals_the_reference_path(case_id):
+    case = cases.load_case(next(f for f in cases.bundled() if f.name.startswith(case_id + "_")))
+    scene = case.scene()
+    rng = np.random.default_rng(1100 + int(case_id[-1]))
+    flagged = clear = 0
+    for k, (robot, base, mount, poses, times) in enumerate(_random_runs(case, rng)):
+        common = {"mount": mount, "threads": 1}
+        # Every 4th seam with the free spin (coarse, 45 degrees): its search asks the
+        # verdict-only queries.
+        extra = {"free_spin": True, "spin_step_deg": 45.0} if k % 4 == 0 else {}
+        fast = CORE.evaluate_path(robot, poses, times, base, scene, **common, **extra)
+        ref = CORE.evaluate_path(robot, poses, times, base, scene, **common, **extra, reference_collisions=True)
+        _same(fast, ref, f"{case_id} seam {k}")
+        for t in ref:
+            hit = (t["rules"] & CORE.RULES["collision"]) != 0
+            flagged += int(hit.sum())
+            clear += int((~hit & np.isfinite(t["q"]).all(axis=1)).sum())
+    # The draws must exercise both verdicts.
+    assert flagged > 20 and clear > 20, (flagged, clear)

@@ -104,7 +104,11 @@ Bound versus_mesh(const fcl::BVHModel<fcl::OBBRSSd>& bvh, const Capsule& outer, 
                                                      outer.radius + clear_at))
         continue;
       if (!prove_touching) return Bound::kUnknown;
-      if (segment_triangle_distance2(i0, i1, a, b, c) < inner_reach2) return Bound::kTouching;
+      // Touching: a cylinder's points within touch_below hold the cylinder of the same axis
+      // and a radius that much larger; other shapes' hold their inner capsule so grown.
+      if (outer.cylinder ? triangle_meets_cylinder(a, b, c, p0, p1, outer.radius + touch_below)
+                         : segment_triangle_distance2(i0, i1, a, b, c) < inner_reach2)
+        return Bound::kTouching;
       verdict = Bound::kUnknown;
       continue;
     }

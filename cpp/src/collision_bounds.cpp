@@ -104,9 +104,12 @@ Bound versus_mesh(const fcl::BVHModel<fcl::OBBRSSd>& bvh, const Capsule& outer, 
                                                      outer.radius + clear_at))
         continue;
       if (!prove_touching) return Bound::kUnknown;
-      // Touching: a cylinder's points within touch_below hold the cylinder of the same axis
-      // and a radius that much larger; other shapes' hold their inner capsule so grown.
-      if (outer.cylinder ? triangle_meets_cylinder(a, b, c, p0, p1, outer.radius + touch_below)
+      // Touching: the points within touch_below of a cylinder hold the cylinder grown by as
+      // much in radius, and the one grown by as much in length; those of other shapes hold
+      // their inner capsule so grown. (What is left undecided is a cylinder's rim.)
+      if (outer.cylinder ? triangle_meets_cylinder(a, b, c, p0, p1, outer.radius + touch_below) ||
+                               triangle_meets_cylinder(a, b, c, p0 - touch_below * axis, p1 + touch_below * axis,
+                                                       outer.radius)
                          : segment_triangle_distance2(i0, i1, a, b, c) < inner_reach2)
         return Bound::kTouching;
       verdict = Bound::kUnknown;

@@ -1,0 +1,186 @@
+"""One (case, base): the neighbourhood grid of both robots, the optimum of each, and the
+UR-vs-PUMA verdicts (spec/placement.md). Every placement's seams and cameras are tasks
+(weldcpp.placement.tasks) run through weldcpp.execution, stored in a ResultStore."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .. import robots as _robots
+from ..comparison import CANDIDATE, REFERENCE
+from ..evaluation import _CRITERIA
+from ..execution import client_for, close_client, run_tasks
+from ..study import criterion_seams
+from . import neighbourhood as nb
+from .mount import Mount
+from .optimise import BUDGET, Optimum, cma_optimum, search_bounds
+from .tasks import PlacementTask, _mount, load_case_cached, run_batch, run_task, task_key
+
+
+@dataclass
+class RobotPlacement:
+    """One robot's three figures at one base: ``values[i, j]`` is the criterion at placement
+    (u[i], v[j]); ``reasons[i, j]`` "base" where the placement itself is infeasible."""
+
+    robot: str
+    values: np.ndarray
+    reasons: np.ndarray
+    figures: dict
+    optimum: Optimum | None = None
+    optimum_rechecked: float | None = None
+    optimum_xyz: list | None = None
+
+
+@dataclass
+class PlacementSweep:
+    case: str
+    title: str
+    base: str
+    criterion: str
+    unit: str
+    mount: Mount
+    seams: list[str]
+    cameras: list[str]
+    u: np.ndarray
+    v: np.ndarray
+    robots: dict[str, RobotPlacement]
+    share: dict | None = None
+    verdicts: dict = field(default_factory=dict)
+    stats: list = field(default_factory=list)  # one weldcpp.execution.RunStats per round of tasks
+
+    @property
+    def centre(self) -> tuple[int, int]:
+        return (len(self.u) // 2, len(self.v) // 2)
+
+    @property
+    def evaluated(self) -> int:
+        return sum(s.evaluated for s in self.stats)
+
+    @property
+    def from_store(self) -> int:
+        return sum(s.from_store for s in self.stats)
+
+
+def _reach(robot: str) -> float:
+    """An upper bound of the arm's reach from its base origin: the DH lengths |d| + |a|, the
+    flange-to-contact-tip distance and the longest stick-out the cases allow (0.02 m)."""
+    r = _robots.load(robot, tool="contact_tip")
+    flange = _robots.load(robot, tool="flange")
+    q = np.zeros(6)
+    tip = float(np.linalg.norm((np.linalg.inv(flange.fk(q)) @ r.fk(q))[:3, 3]))
+    dh = r.dh()
+    return float(np.abs(dh[:, 0]).sum() + np.abs(dh[:, 1]).sum() + tip + 0.02)
+
+
+class _Runner:
+    """Rounds of placement tasks on one client and one store; results by placement."""
+
+    def __init__(self, case_file, base, seams, cameras, store, jobs, scheduler, progress, torque_model):
+        self.case_file, self.base, self.seams, self.cameras = case_file, base, seams, cameras
+        self.store, self.progress, self.torque_model = store, progress, torque_model
+        self.jobs, self.scheduler = jobs, scheduler
+        self.client = None if jobs == 0 and not scheduler else client_for(jobs, scheduler)
+        self.stats = []
+        self.criterion = load_case_cached(case_file).criterion.name
+
+    def values(self, robot: str, placements: list[tuple[float, float]]) -> list[tuple[float, str | None]]:
+        tasks = {}
+        where = {}
+        for p in placements:
+            for s in self.seams:
+                for c in self.cameras:
+                    t = PlacementTask(self.case_file, robot, self.base, p[0], p[1], s, c, self.torque_model)
+                    k = task_key(t)
+                    tasks[k] = t
+                    where[k] = (p, s, c)
+        results, stats = run_tasks(tasks, run_batch, store=self.store, jobs=self.jobs, client=self.client,
+                                   progress=self.progress)
+        self.stats.append(stats)
+        per = {p: {} for p in placements}
+        for k, (p, s, c) in where.items():
+            per[p][(s, c)] = results[k]
+        return [nb.placement_value(self.criterion, per[p]) for p in placements]
+
+    def close(self):
+        if self.client is not None:
+            close_client(self.client)
+
+
+def sweep(case_file: str, base: str, robots=(REFERENCE, CANDIDATE), *, seams=None, cameras=("front",),
+          span_m: float = nb.SPAN_M, step_m: float = nb.STEP_M, around_deg: float = nb.AROUND_DEG,
+          optimise=(), budget: int = BUDGET, store=None, jobs: int = 1, scheduler: str | None = None, progress=None,
+          torque_model: str = "static") -> PlacementSweep:
+    """The neighbourhood grid of each robot in ``robots`` at ``base``, the optimum of each
+    robot in ``optimise`` and, with both robots, the UR-vs-PUMA share and verdicts.
+    ``seams`` default: the case's criterion seams (weldcpp.study.criterion_seams)."""
+    case = load_case_cached(case_file)
+    seams = list(seams or criterion_seams(case))
+    mount = _mount(case_file, base, robots[0])
+    u, v = nb.axes(mount.kind, span_m, step_m, around_deg)
+    grid = [(float(a), float(b)) for a in u for b in v]
+    runner = _Runner(case_file, base, seams, list(cameras), store, jobs, scheduler, progress, torque_model)
+    out = PlacementSweep(case.id, case.title, base, case.criterion.name, _CRITERIA[case.criterion.name][1], mount,
+                         seams, list(cameras), u, v, {})
+    try:
+        for robot in robots:
+            vals = runner.values(robot, grid)
+            values = np.array([x for x, _ in vals]).reshape(len(u), len(v))
+            reasons = np.array([r or "" for _, r in vals], dtype=object).reshape(len(u), len(v))
+            out.robots[robot] = RobotPlacement(robot, values, reasons, nb.summary(values, out.centre))
+        for robot in optimise:
+            rp = out.robots[robot]
+            _optimise(out, rp, runner, case, budget)
+    finally:
+        runner.close()
+    out.stats = runner.stats
+    if REFERENCE in out.robots and CANDIDATE in out.robots:
+        _verdicts(out)
+    return out
+
+
+def _optimise(out: PlacementSweep, rp: RobotPlacement, runner: _Runner, case, budget: int) -> None:
+    """CMA-ES from the best grid point (ties: the one nearest the paper's base), then the
+    optimum re-checked by evaluating it afresh in this process, outside the store."""
+    steps = (float(out.u[1] - out.u[0]) if len(out.u) > 1 else nb.STEP_M,
+             float(out.v[1] - out.v[0]) if len(out.v) > 1 else nb.STEP_M)
+    cells = sorted(np.ndindex(rp.values.shape),
+                   key=lambda ij: (-rp.values[ij], (out.u[ij[0]] / steps[0]) ** 2 + (out.v[ij[1]] / steps[1]) ** 2))
+    i, j = cells[0]
+    seed = (float(out.u[i]), float(out.v[j]))
+    points = np.concatenate([case.path(s, camera="front").poses[:, :3, 3] for s in out.seams])
+    bounds = search_bounds(out.mount, points, _reach(rp.robot))
+
+    def values_at(placements):
+        return [x for x, _ in runner.values(rp.robot, placements)]
+
+    rp.optimum = cma_optimum(values_at, seed, float(rp.values[i, j]), bounds, steps, budget)
+    # The re-check at full sampling: the optimum's tasks evaluated again here, every seam
+    # and camera, so the reported value never rests on a stored result alone.
+    res = {(s, c): run_task(PlacementTask(runner.case_file, rp.robot, out.base, rp.optimum.u, rp.optimum.v, s, c,
+                                          runner.torque_model))
+           for s in out.seams for c in out.cameras}
+    rp.optimum_rechecked = nb.placement_value(out.criterion, res)[0]
+    rp.optimum_xyz = [float(x) for x in out.mount.pose(rp.optimum.u, rp.optimum.v)[:3, 3]]
+
+
+def _verdicts(out: PlacementSweep) -> None:
+    ur, puma = out.robots[CANDIDATE], out.robots[REFERENCE]
+    out.share = nb.share(ur.values, puma.values)
+    c = out.centre
+    # The neighbourhood verdict compares the medians; the optimum verdict the optima (where
+    # both robots were optimised).
+    out.verdicts = {"at_base": nb.verdict(ur.values[c], puma.values[c]),
+                    "neighbourhood": nb.verdict(ur.figures["median"], puma.figures["median"])}
+    if ur.optimum is not None and puma.optimum is not None:
+        out.verdicts["optimum"] = nb.verdict(ur.optimum_rechecked, puma.optimum_rechecked)
+    # The case verdict is fragile when one grid step from the paper's base flips it.
+    i, j = c
+    flips = [nb.verdict(ur.values[a, b], puma.values[a, b]) != out.verdicts["at_base"]
+             for a, b in ((i - 1, j), (i + 1, j), (i, j - 1), (i, j + 1))
+             if 0 <= a < len(out.u) and 0 <= b < len(out.v)]
+    out.verdicts["fragile"] = bool(any(flips))
+
+
+__all__ = ["PlacementSweep", "RobotPlacement", "sweep"]

@@ -1,0 +1,117 @@
+"""Placement tasks (spec/placement.md "Scale"): one evaluation of one seam, with one camera,
+by one robot whose base is at one placement on its mount. A task is plain data (it crosses
+to Dask workers by pickle) and its key is a hash of everything its result depends on, so
+that a stored result is reused exactly when it would be recomputed the same."""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from dataclasses import asdict, dataclass
+from functools import cache
+from importlib.metadata import PackageNotFoundError
+from importlib.metadata import version as _version
+from pathlib import Path
+
+from .. import robots
+from ..cases import Case, load_case
+from .mount import base_overlaps, mount_of
+
+try:
+    PACKAGE_VERSION = _version("weldcpp")
+except PackageNotFoundError:  # a source tree that is not installed
+    PACKAGE_VERSION = "source"
+
+
+@dataclass(frozen=True)
+class PlacementTask:
+    """(case, robot, placement, seam, camera) and the evaluation's parameters. ``u``, ``v``:
+    the placement on the base's mount (weldcpp.placement.mount: metres, or metres and degrees
+    around a tube)."""
+
+    case_file: str
+    robot: str
+    base: str
+    u: float
+    v: float
+    seam: str
+    camera: str
+    torque_model: str = "static"
+    spin_step_deg: float = 10.0
+
+
+@cache
+def _file_digest(path: str) -> str:
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+
+
+def _case_digest(case_file: str) -> str:
+    """The case file's contents and the mesh files it names (a changed mesh changes the
+    scene as much as a changed case file)."""
+    case = load_case_cached(case_file)
+    meshes = sorted(str(o.path) for o in case.scene_objects.values() if o.path is not None)
+    return hashlib.sha256("".join([_file_digest(case_file), *map(_file_digest, meshes)]).encode()).hexdigest()
+
+
+def task_key(task: PlacementTask) -> str:
+    """The store key: a SHA-256 of the case file's contents (and meshes), the robot's URDF,
+    the placement, the parameters and the package version; not of the case file's path."""
+    fields = asdict(task)
+    fields.pop("case_file")
+    fields.update(case=_case_digest(task.case_file), robot_file=_file_digest(str(robots.urdf_path(task.robot))),
+                  version=PACKAGE_VERSION, u=round(task.u, 9) + 0.0, v=round(task.v, 9) + 0.0)
+    return hashlib.sha256(json.dumps(fields, sort_keys=True).encode()).hexdigest()
+
+
+@cache
+def load_case_cached(case_file: str) -> Case:
+    # One Case (so one collision scene, evaluation._scene_of) per worker process.
+    return load_case(case_file)
+
+
+@cache
+def _mount(case_file: str, base: str, robot: str):
+    return mount_of(load_case_cached(case_file), base, robot)
+
+
+def run_task(task: PlacementTask) -> dict:
+    """Evaluate one task: {"value", "unit", "reason", "feasible_postures", "best_posture"}.
+    ``reason`` is "base" (value 0, nothing evaluated) when the base leaves its face or
+    overlaps another object within the margin (spec/placement.md), else None."""
+    from ..evaluation import evaluate
+
+    case = load_case_cached(task.case_file)
+    mount = _mount(task.case_file, task.base, task.robot)
+    if not mount.on_face(task.u, task.v):
+        return _infeasible(case, "base", "off the face of " + mount.object)
+    pose = mount.pose(task.u, task.v)
+    hit = base_overlaps(case, task.robot, mount, pose)
+    if hit is not None:
+        return _infeasible(case, "base", f"overlaps {hit}")
+    res = evaluate(case, task.robot, task.base, task.seam, task.camera, base_pose=pose, threads=1,
+                   torque_model=task.torque_model, spin_step_deg=task.spin_step_deg)
+    return {"value": float(res.criterion.value), "unit": res.criterion.unit, "reason": None, "why": None,
+            "feasible_postures": sorted(p.label for p in res.postures if p.feasible),
+            "best_posture": res.best.label if res.best is not None else None}
+
+
+def _infeasible(case: Case, reason: str, why: str) -> dict:
+    from ..evaluation import _CRITERIA
+
+    return {"value": 0.0, "unit": _CRITERIA[case.criterion.name][1], "reason": reason, "why": why,
+            "feasible_postures": [], "best_posture": None}
+
+
+def run_batch(batch: list[tuple[str, PlacementTask]]) -> list[tuple[str, dict, float]]:
+    """Run a batch of (key, task): (key, result, seconds) each. Dask runs batches, not single
+    tasks, so that its per-future overhead stays a small share of the work."""
+    import time
+
+    out = []
+    for key, task in batch:
+        t0 = time.perf_counter()
+        out.append((key, run_task(task), time.perf_counter() - t0))
+    return out
+
+
+__all__ = ["PACKAGE_VERSION", "PlacementTask", "run_batch", "run_task", "task_key"]

@@ -102,6 +102,18 @@ def cmd_study(args: argparse.Namespace) -> int:
                       disable=args.quiet) as bar:
                 relaxed.add_relaxed(result, jobs=args.jobs, progress=bar.update, pool=pool)
             study.compare(result.summary)
+        if args.placement:
+            from .placement.study_section import add_placement
+            from .result_store import FILENAME, ResultStore
+
+            try:
+                store = stack.enter_context(ResultStore(Path(args.out) / FILENAME, fresh=args.fresh))
+            except ValueError as e:  # StoreError: a damaged store, named
+                print(f"weldcpp study: {e}", file=sys.stderr)
+                return 2
+            with tqdm(desc="placements", unit="task", file=sys.stderr, disable=args.quiet) as bar:
+                add_placement(result, jobs=args.jobs, store=store, progress=bar.update,
+                              out_dir=None if args.no_plots else args.out)
     n_plots = len(report.plot_tasks(result, args.out)) if not args.no_plots else 0
     with tqdm(total=n_plots, desc="plotting", unit="plot", file=sys.stderr, disable=args.quiet or not n_plots) as bar:
         written = report.write_report(result, args.out, jobs=args.jobs, plots=not args.no_plots,
@@ -121,6 +133,20 @@ _REASONS = {"reach": "the pose is out of reach or the tracked solution jumped",
 _DYNAMIC_TORQUE = "a dynamic torque (inverse dynamics along the path) over its limit"
 
 
+def _check_run_arguments(args: argparse.Namespace, case) -> None:
+    """--robot, --base, --seam (optional) and --camera of a case: StudyError naming the bad one."""
+    from . import study
+
+    if args.robot not in robots.names():
+        raise study.StudyError(f"unknown robot {args.robot!r}; bundled robots: {', '.join(robots.names())}")
+    if args.base not in case.bases:
+        raise study.StudyError(f"case {case.id}: unknown base {args.base!r}; bases: {', '.join(case.bases)}")
+    if args.seam is not None and args.seam not in case.seams:
+        raise study.StudyError(f"case {case.id}: unknown seam {args.seam!r}; seams: {', '.join(case.seams)}")
+    if args.camera not in study.CAMERAS:
+        raise study.StudyError(f"unknown camera {args.camera!r}; cameras: {', '.join(study.CAMERAS)}")
+
+
 def cmd_check(args: argparse.Namespace) -> int:
     import json
 
@@ -130,14 +156,7 @@ def cmd_check(args: argparse.Namespace) -> int:
     try:
         path = study.resolve_case(args.case)
         case = study._load(str(path))
-        if args.robot not in robots.names():
-            raise study.StudyError(f"unknown robot {args.robot!r}; bundled robots: {', '.join(robots.names())}")
-        if args.base not in case.bases:
-            raise study.StudyError(f"case {case.id}: unknown base {args.base!r}; bases: {', '.join(case.bases)}")
-        if args.seam is not None and args.seam not in case.seams:
-            raise study.StudyError(f"case {case.id}: unknown seam {args.seam!r}; seams: {', '.join(case.seams)}")
-        if args.camera not in study.CAMERAS:
-            raise study.StudyError(f"unknown camera {args.camera!r}; cameras: {', '.join(study.CAMERAS)}")
+        _check_run_arguments(args, case)
     except ValueError as e:
         print(f"weldcpp check: {e}", file=sys.stderr)
         return 2
@@ -208,31 +227,35 @@ def cmd_export(args: argparse.Namespace) -> int:
 
 
 def cmd_place(args: argparse.Namespace) -> int:
-    import numpy as np
+    from tqdm import tqdm
 
-    from . import placement, study
+    from . import study
+    from .comparison import CANDIDATE, REFERENCE
+    from .execution import ExecutionError
+    from .placement import report
+    from .placement.sweep import sweep
+    from .result_store import FILENAME, ResultStore
 
     try:
-        case = study._load(str(study.resolve_case(args.case)))
-        if args.seam not in case.seams:
-            raise ValueError(f"case {case.id}: unknown seam {args.seam!r}; seams: {', '.join(case.seams)}")
-        if args.robot not in robots.names():
-            raise ValueError(f"unknown robot {args.robot!r}; bundled robots: {', '.join(robots.names())}")
-        if not (args.span_m >= 0 and args.step_m > 0):
-            raise ValueError("--span-m must be >= 0 and --step-m > 0")
-        n = round(args.span_m / args.step_m)
-        grid = np.round(np.arange(-n, n + 1) * args.step_m, 12)
-        s = placement.sweep(case, args.robot, args.base, args.seam, args.camera, dx=grid, dy=grid,
-                            dyaw_deg=args.yaw_deg)
-    except ValueError as e:
+        path = str(study.resolve_case(args.case))
+        _check_run_arguments(args, study._load(path))
+        if args.jobs < 0:
+            raise study.StudyError(f"--jobs: expected 0 (in this process) or more workers, got {args.jobs}")
+        others = [r for r in (REFERENCE, CANDIDATE) if r != args.robot]
+        store = ResultStore(Path(args.out) / FILENAME, fresh=args.fresh)
+        with store, tqdm(desc="placements", unit="task", file=sys.stderr, disable=args.quiet) as bar:
+            s = sweep(path, args.base, [args.robot, *others], seams=[args.seam] if args.seam else None,
+                      cameras=[args.camera], span_m=args.span_m, step_m=args.grid_step,
+                      optimise=[args.robot] if args.optimise else [], store=store, jobs=args.jobs,
+                      scheduler=args.scheduler, progress=bar.update)
+    except (ValueError, ExecutionError) as e:  # also StoreError and CaseError
         print(f"weldcpp place: {e}", file=sys.stderr)
         return 2
-    dx, dy, dyaw = s.best_offset
-    print(f"{s.case} {s.robot} seam {s.seam} camera {s.camera}: {s.criterion} from base {s.base} = "
-          f"{s.nominal_value:.4g} {s.unit}; best over {s.values.size} placements = {s.best_value:.4g} at "
-          f"dx = {dx:+.3f} m, dy = {dy:+.3f} m, dyaw = {dyaw:+.1f} deg (in the base frame, along its mount); "
-          f"a one-step move costs at most {s.sensitivity:.4g}")
-    print(s.table())
+    written = report.write_outputs(s, args.out)
+    print("\n".join(report.summary_lines(s)))
+    print(report.table(s, args.robot))
+    print(f"{s.evaluated} tasks evaluated, {s.from_store} from the store ({store.path}); wrote "
+          f"{', '.join(str(p) for p in written)}")
     return 0
 
 
@@ -277,6 +300,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help="skip the closest feasible parameters and the relaxed counts of criteria 4 and 5")
     p.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.add_argument("--placement", action="store_true",
+                   help="add the robustness and best placement section (spec/placement.md; on Dask, resumable)")
+    p.add_argument("--fresh", action="store_true", help="with --placement: discard the stored placement results")
     _torque_model_argument(p)
     p.set_defaults(func=cmd_study)
 
@@ -294,11 +320,20 @@ def build_parser() -> argparse.ArgumentParser:
                    help="also write robot.urdf, scene.json and path.csv of the run (check_seam replays them)")
     p.set_defaults(func=cmd_export)
 
-    p = sub.add_parser("place", help="sweep base placements around a base along its mount: best and sensitivity")
-    _one_run_arguments(p, seam_required=True)
-    p.add_argument("--span-m", type=float, default=0.2, metavar="M", help="offsets up to +-M in x and y (0.2)")
-    p.add_argument("--step-m", type=float, default=0.05, metavar="M", help="grid step (0.05)")
-    p.add_argument("--yaw-deg", type=float, nargs="+", default=[0.0], metavar="DEG", help="turns about base z (0)")
+    p = sub.add_parser("place", help="base placements along a base's mount: neighbourhood, optimum, heat map")
+    _one_run_arguments(p, seam_required=False)
+    p.add_argument("--span-m", type=float, default=0.2, metavar="M",
+                   help="the neighbourhood: +-M around the paper's base (0.2; on a tube along it, +-30 deg around)")
+    p.add_argument("--grid-step", type=float, default=0.05, metavar="M", help="grid step (0.05)")
+    p.add_argument("--optimise", action="store_true", help="also the optimum on the whole mount face (CMA-ES)")
+    p.add_argument("--out", default="placement", metavar="DIR",
+                   help="table, heat map, JSON and the resumable result store (default: placement)")
+    where = p.add_mutually_exclusive_group()
+    where.add_argument("--jobs", type=int, default=1, metavar="N",
+                       help="Dask LocalCluster of N worker processes (default 1; 0: in this process)")
+    where.add_argument("--scheduler", metavar="tcp://HOST:PORT", help="a running Dask scheduler instead")
+    p.add_argument("--fresh", action="store_true", help="discard the stored results and start over")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=cmd_place)
     return parser
 

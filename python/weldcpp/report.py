@@ -111,7 +111,7 @@ def markdown(study: Study, tables: dict[str, list[Table]], plots: list[str]) -> 
              "numbered from 1; the first failure is the one that ends the best posture's longest feasible part. "
              "\"camera kept\" is the best of front and behind, \"free\" the best of all three options."), ""]
     for case, tabs in tables.items():
-        if case == "summary":
+        if case in ("summary", "placement"):
             continue
         title = _load(study.case_paths[case]).title
         crit = next(r["criterion"] for r in data["runs"] if r["case"] == case)
@@ -125,6 +125,12 @@ def markdown(study: Study, tables: dict[str, list[Table]], plots: list[str]) -> 
     lines += ["## Summary", ""]
     for t in tables["summary"]:
         lines += [t.markdown(), ""]
+    if "placement" in tables:  # weldcpp study --placement (spec/placement.md)
+        lines += ["## Robustness and best placement", ""]
+        for t in tables["placement"]:
+            lines += [t.markdown(), ""]
+        maps = [f"placement_{w['case']}_{w['base']}" for w in data["placement"]["sweeps"]]
+        lines += ["Heat maps (both robots, camera kept): " + ", ".join(f"[{m}](plots/{m}.png)" for m in maps), ""]
     return "\n".join(lines).rstrip() + "\n"
 
 

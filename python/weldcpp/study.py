@@ -292,12 +292,16 @@ class Study:
     summary: list[dict]
     closest: list[dict] = field(default_factory=list)  # weldcpp.relaxed: closest parameters per failing seam
     dynamics: list[dict] = field(default_factory=list)  # weldcpp.dynamics: dynamic-minus-static per (case, robot)
+    placement: dict | None = None  # weldcpp.placement.study_section (study --placement only)
     profiles: dict = field(default_factory=dict)  # run key -> profile of its best posture
     case_paths: dict = field(default_factory=dict)  # case id -> case file (not in study.json)
 
     def to_json(self) -> dict:
-        return {"settings": self.settings, "records": self.records, "runs": self.runs, "bases": self.bases,
-                "summary": self.summary, "closest": self.closest, "dynamics": self.dynamics}
+        out = {"settings": self.settings, "records": self.records, "runs": self.runs, "bases": self.bases,
+               "summary": self.summary, "closest": self.closest, "dynamics": self.dynamics}
+        if self.placement is not None:  # only with --placement: the default study.json is unchanged
+            out["placement"] = self.placement
+        return out
 
 
 def _sort_key(r: dict) -> tuple:

@@ -215,4 +215,8 @@ def all_tables(data: dict) -> dict[str, list[Table]]:
         out["summary"].append(dynamics_table(data))
     if data["settings"].get("relaxed"):
         out["summary"].insert(1, closest_table(data))
+    if data.get("placement"):
+        from .placement.study_section import placement_tables
+
+        out["placement"] = placement_tables(data)
     return out

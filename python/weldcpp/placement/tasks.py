@@ -40,8 +40,13 @@ class PlacementTask:
     spin_step_deg: float = 10.0
 
 
-@cache
 def _file_digest(path: str) -> str:
+    st = Path(path).stat()  # a file changed in place is hashed again
+    return _digest(str(path), st.st_mtime_ns, st.st_size)
+
+
+@cache
+def _digest(path: str, mtime_ns: int, size: int) -> str:
     return hashlib.sha256(Path(path).read_bytes()).hexdigest()
 
 
@@ -63,15 +68,24 @@ def task_key(task: PlacementTask) -> str:
     return hashlib.sha256(json.dumps(fields, sort_keys=True).encode()).hexdigest()
 
 
-@cache
 def load_case_cached(case_file: str) -> Case:
-    # One Case (so one collision scene, evaluation._scene_of) per worker process.
+    """One Case (so one collision scene, evaluation._scene_of) per worker process and case
+    file version: a long-lived Dask worker reads a changed case file again."""
+    return _load(str(case_file), _file_digest(case_file))
+
+
+@cache
+def _load(case_file: str, digest: str) -> Case:
     return load_case(case_file)
 
 
-@cache
 def _mount(case_file: str, base: str, robot: str):
-    return mount_of(load_case_cached(case_file), base, robot)
+    return _mount_of(str(case_file), _file_digest(case_file), base, robot)
+
+
+@cache
+def _mount_of(case_file: str, digest: str, base: str, robot: str):
+    return mount_of(_load(case_file, digest), base, robot)
 
 
 def run_task(task: PlacementTask) -> dict:

@@ -62,7 +62,7 @@ def test_a_running_scheduler_and_worker_give_the_serial_results(case_file, seria
             client.wait_for_workers(1, timeout=120)
         out = tmp_path / "out"
         run = subprocess.run([BIN / "weldcpp", "place", case_file, *ARGS, "--scheduler", address, "--out", out],
-                             capture_output=True, text=True, timeout=600)
+                             capture_output=True, text=True, timeout=600, check=False)
         assert run.returncode == 0, run.stderr
         got = json.loads((out / "placement_floorseam_A.json").read_text())
         for robot, rp in serial.robots.items():
@@ -81,6 +81,6 @@ def test_a_running_scheduler_and_worker_give_the_serial_results(case_file, seria
 def test_an_unreachable_scheduler_is_a_clear_error(case_file, tmp_path):
     address = f"tcp://127.0.0.1:{_free_port()}"
     run = subprocess.run([BIN / "weldcpp", "place", case_file, *ARGS, "--scheduler", address, "--out", tmp_path],
-                         capture_output=True, text=True, timeout=300)
+                         capture_output=True, text=True, timeout=300, check=False)
     assert run.returncode == 2
     assert f"--scheduler {address}: cannot connect" in run.stderr

@@ -64,7 +64,7 @@ def test_grid_matches_the_closed_form_reach_region(grid):
 
 
 def test_optimum_is_at_least_the_best_grid_point_and_on_the_face(grid):
-    path, s = grid
+    _, s = grid
     rp = s.robots["puma_like"]
     o = rp.optimum
     assert o.value >= rp.values.max()

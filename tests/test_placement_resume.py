@@ -25,7 +25,7 @@ TASKS = 2 * 13 * 13
 
 def _place(case_file, out, *extra, **kw):
     return subprocess.run([BIN / "weldcpp", "place", case_file, *ARGS, "--out", out, *extra], capture_output=True,
-                          text=True, timeout=900, **kw)
+                          text=True, timeout=900, check=False, **kw)
 
 
 def _stored(out: Path) -> int:

@@ -78,21 +78,27 @@ def add_placement(study, *, jobs: int = 1, scheduler=None, store=None, progress=
                   span_m: float = nb.SPAN_M, step_m: float = nb.STEP_M) -> None:
     """Add ``study.placement`` ({"sweeps", "cases", "verdicts"}) and, with ``out_dir``, the
     heat maps in out_dir/plots/."""
-    sweeps, rows, verdicts = [], [], []
-    for case, case_file in study.case_paths.items():
-        from .tasks import load_case_cached
+    from ..execution import client_for, close_client
+    from .tasks import load_case_cached
 
-        mine = []
-        for base in load_case_cached(case_file).bases:
-            s = sweep(case_file, base, (REFERENCE, CANDIDATE), cameras=KEPT, span_m=span_m, step_m=step_m,
-                      optimise=(REFERENCE, CANDIDATE), store=store, jobs=jobs, scheduler=scheduler, progress=progress)
-            mine.append(s)
-            sweeps.append(record(s))
-            if out_dir is not None:
-                heat_map(s, Path(out_dir) / "plots" / f"placement_{s.case}_{s.base}.png")
-        r, v = case_rows(case, mine)
-        rows += r
-        verdicts.append(v)
+    sweeps, rows, verdicts = [], [], []
+    client = client_for(jobs, scheduler) if jobs > 0 or scheduler else None  # one cluster for every sweep
+    try:
+        for case, case_file in study.case_paths.items():
+            mine = []
+            for base in load_case_cached(case_file).bases:
+                s = sweep(case_file, base, (REFERENCE, CANDIDATE), cameras=KEPT, span_m=span_m, step_m=step_m,
+                          optimise=(REFERENCE, CANDIDATE), store=store, jobs=jobs, client=client, progress=progress)
+                mine.append(s)
+                sweeps.append(record(s))
+                if out_dir is not None:
+                    heat_map(s, Path(out_dir) / "plots" / f"placement_{s.case}_{s.base}.png")
+            r, v = case_rows(case, mine)
+            rows += r
+            verdicts.append(v)
+    finally:
+        if client is not None:
+            close_client(client)
     study.placement = {"sweeps": sweeps, "cases": rows, "verdicts": verdicts}
 
 

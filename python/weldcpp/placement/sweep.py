@@ -77,11 +77,12 @@ def _reach(robot: str) -> float:
 class _Runner:
     """Rounds of placement tasks on one client and one store; results by placement."""
 
-    def __init__(self, case_file, base, seams, cameras, store, jobs, scheduler, progress, torque_model):
+    def __init__(self, case_file, base, seams, cameras, store, jobs, scheduler, progress, torque_model, client=None):
         self.case_file, self.base, self.seams, self.cameras = case_file, base, seams, cameras
         self.store, self.progress, self.torque_model = store, progress, torque_model
         self.jobs, self.scheduler = jobs, scheduler
-        self.client = None if jobs == 0 and not scheduler else client_for(jobs, scheduler)
+        self.own = client is None and (jobs > 0 or bool(scheduler))
+        self.client = client_for(jobs, scheduler) if self.own else client
         self.stats = []
         self.criterion = load_case_cached(case_file).criterion.name
 
@@ -104,23 +105,25 @@ class _Runner:
         return [nb.placement_value(self.criterion, per[p]) for p in placements]
 
     def close(self):
-        if self.client is not None:
+        if self.own:
             close_client(self.client)
 
 
 def sweep(case_file: str, base: str, robots=(REFERENCE, CANDIDATE), *, seams=None, cameras=("front",),
           span_m: float = nb.SPAN_M, step_m: float = nb.STEP_M, around_deg: float = nb.AROUND_DEG,
-          optimise=(), budget: int = BUDGET, store=None, jobs: int = 1, scheduler: str | None = None, progress=None,
-          torque_model: str = "static") -> PlacementSweep:
+          optimise=(), budget: int = BUDGET, store=None, jobs: int = 1, scheduler: str | None = None, client=None,
+          progress=None, torque_model: str = "static") -> PlacementSweep:
     """The neighbourhood grid of each robot in ``robots`` at ``base``, the optimum of each
     robot in ``optimise`` and, with both robots, the UR-vs-PUMA share and verdicts.
-    ``seams`` default: the case's criterion seams (weldcpp.study.criterion_seams)."""
+    ``seams`` default: the case's criterion seams (weldcpp.study.criterion_seams). Tasks run
+    on ``client`` (a dask.distributed Client), else as weldcpp.execution.run_tasks runs them
+    for ``jobs`` and ``scheduler``."""
     case = load_case_cached(case_file)
     seams = list(seams or criterion_seams(case))
     mount = _mount(case_file, base, robots[0])
     u, v = nb.axes(mount.kind, span_m, step_m, around_deg)
     grid = [(float(a), float(b)) for a in u for b in v]
-    runner = _Runner(case_file, base, seams, list(cameras), store, jobs, scheduler, progress, torque_model)
+    runner = _Runner(case_file, base, seams, list(cameras), store, jobs, scheduler, progress, torque_model, client)
     out = PlacementSweep(case.id, case.title, base, case.criterion.name, _CRITERIA[case.criterion.name][1], mount,
                          seams, list(cameras), u, v, {})
     try:

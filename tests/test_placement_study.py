@@ -31,7 +31,7 @@ def test_fragile_cells_by_hand():
 
 
 def test_placement_value_aggregates_as_the_study():
-    r = lambda labels, value=1.0: {"value": value, "reason": None, "feasible_postures": labels}  # noqa: E731
+    r = lambda labels, value=1.0: {"value": value, "reason": None, "feasible_postures": labels}
     tasks = {("1.1", "front"): r(["a"]), ("1.1", "behind"): r(["b"]), ("1.2", "front"): r([], 0.0),
              ("1.2", "behind"): r(["a"])}
     assert nb.placement_value("feasible_quarters", tasks) == (2.0, None)

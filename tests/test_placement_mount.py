@@ -100,3 +100,17 @@ def test_a_base_not_on_its_mount_is_a_clear_error(tmp_path):
     path.write_text(text)
     with pytest.raises(ValueError, match=r"floating.yaml: bases.A: not on a face of its mount 'floor'"):
         mount_of(weldcpp.load_case(path), "A", "puma_like")
+
+
+@pytest.mark.parametrize("extra, message", [
+    (["--grid-step", "0"], "--span-m must be >= 0 and --grid-step > 0 (got 0.2 and 0.0)"),
+    (["--base", "Z"], "case case1: unknown base 'Z'; bases: A"),
+    (["--jobs", "-1"], "--jobs: expected 0 (in this process) or more workers, got -1"),
+])
+def test_bad_place_arguments_are_named(extra, message, tmp_path, capsys):
+    from weldcpp.cli import main
+
+    args = ["place", "case1", "--robot", "ur_like", "--base", "A", "--out", str(tmp_path), "--quiet", *extra]
+    assert main(args) == 2
+    assert message in capsys.readouterr().err
+    assert not any(tmp_path.glob("placement_*"))  # nothing written

@@ -233,6 +233,7 @@ def cmd_place(args: argparse.Namespace) -> int:
     from .comparison import CANDIDATE, REFERENCE
     from .execution import ExecutionError
     from .placement import report
+    from .placement.neighbourhood import axes
     from .placement.sweep import sweep
     from .result_store import FILENAME, ResultStore
 
@@ -241,6 +242,7 @@ def cmd_place(args: argparse.Namespace) -> int:
         _check_run_arguments(args, study._load(path))
         if args.jobs < 0:
             raise study.StudyError(f"--jobs: expected 0 (in this process) or more workers, got {args.jobs}")
+        axes("plane", args.span_m, args.grid_step)  # a bad grid is named before anything is written
         others = [r for r in (REFERENCE, CANDIDATE) if r != args.robot]
         store = ResultStore(Path(args.out) / FILENAME, fresh=args.fresh)
         with store, tqdm(desc="placements", unit="task", file=sys.stderr, disable=args.quiet) as bar:

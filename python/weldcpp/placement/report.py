@@ -107,7 +107,7 @@ def heat_map(s: PlacementSweep, out: str | Path) -> Path:
             ax.add_patch(Rectangle((s.u[i] - hu, s.v[j] - hv), 2 * hu, 2 * hv, fill=False, hatch="///",
                                    edgecolor="white", linewidth=0))
         ax.plot([0], [0], marker="*", markersize=15, color="red", markeredgecolor="black", linestyle="none",
-                label="paper's base")
+                label="paper's base", zorder=4)  # above the optimum where they coincide
         title = f"{name}: median {rp.figures['median']:.3g}"
         if rp.optimum is not None:
             o = rp.optimum
@@ -115,7 +115,7 @@ def heat_map(s: PlacementSweep, out: str | Path) -> Path:
             y = float(np.clip(o.v, s.v[0] - hv, s.v[-1] + hv))
             inside = (x, y) == (o.u, o.v)
             ax.plot([x], [y], marker="P" if inside else ">", markersize=12, color="orange", markeredgecolor="black",
-                    linestyle="none", clip_on=False,
+                    linestyle="none", clip_on=False, zorder=3,
                     label="optimum" if inside else f"optimum (off the grid: {o.u:+.3g} {du}, {o.v:+.3g} {dv})")
             title += f", optimum {rp.optimum_rechecked:.3g}"
         ax.set_title(title, fontsize=10)

@@ -112,8 +112,12 @@ def cmd_study(args: argparse.Namespace) -> int:
                 print(f"weldcpp study: {e}", file=sys.stderr)
                 return 2
             with tqdm(desc="placements", unit="task", file=sys.stderr, disable=args.quiet) as bar:
-                add_placement(result, jobs=args.jobs, store=store, progress=bar.update,
-                              out_dir=None if args.no_plots else args.out)
+                try:
+                    add_placement(result, jobs=args.jobs, scheduler=args.scheduler, store=store, progress=bar.update,
+                                  out_dir=None if args.no_plots else args.out)
+                except ValueError as e:  # ExecutionError: an unreachable --scheduler
+                    print(f"weldcpp study: {e}", file=sys.stderr)
+                    return 2
     n_plots = len(report.plot_tasks(result, args.out)) if not args.no_plots else 0
     with tqdm(total=n_plots, desc="plotting", unit="plot", file=sys.stderr, disable=args.quiet or not n_plots) as bar:
         written = report.write_report(result, args.out, jobs=args.jobs, plots=not args.no_plots,
@@ -305,6 +309,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--placement", action="store_true",
                    help="add the robustness and best placement section (spec/placement.md; on Dask, resumable)")
     p.add_argument("--fresh", action="store_true", help="with --placement: discard the stored placement results")
+    p.add_argument("--scheduler", metavar="tcp://HOST:PORT",
+                   help="with --placement: run the placement tasks on this Dask scheduler (default: --jobs workers)")
     _torque_model_argument(p)
     p.set_defaults(func=cmd_study)
 

@@ -45,3 +45,14 @@ def example(tmp_path_factory):
                    check=True, capture_output=True)
     subprocess.run(["cmake", "--build", build], check=True, capture_output=True)
     return build / "fk_example"
+
+
+@pytest.fixture
+def good():
+    """Case 4's file as data, to be mutated and written elsewhere (the mesh path made absolute)."""
+    import yaml
+
+    case4 = next(p for p in weldcpp.cases.bundled() if p.name.startswith("case4_"))
+    data = yaml.safe_load(case4.read_text())
+    data["scene"]["tube"]["path"] = str(case4.parent / data["scene"]["tube"]["path"])
+    return data

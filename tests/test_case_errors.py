@@ -11,14 +11,6 @@ from weldcpp.cases import CaseError
 CASE4 = next(p for p in weldcpp.cases.bundled() if p.name.startswith("case4_"))
 
 
-@pytest.fixture
-def good():
-    data = yaml.safe_load(CASE4.read_text())
-    # The copy is written elsewhere: point the mesh at the bundled file.
-    data["scene"]["tube"]["path"] = str(CASE4.parent / data["scene"]["tube"]["path"])
-    return data
-
-
 def write(tmp_path, data, name="bad_case.yaml"):
     f = tmp_path / name
     f.write_text(yaml.safe_dump(data, sort_keys=False))

@@ -3,23 +3,45 @@
 Units are in the keys (``_m``, ``_deg``, ``_rad``, ``_cm_min``); unknown keys are errors so
 that a misspelt key cannot silently fall back to a default. Geometry (normals, arcs) is
 checked here by building the seam segments, so that an error names its field.
+
+Every number is finite (issue 16: an infinite box or a NaN pose passed validation) and
+strict: a YAML ``true`` or ``"1.5"`` is not a number. Assumptions taken for the bounds
+below (a welding cell, not a universe): coordinates and sizes within ``MAX_COORD_M``,
+angles of a pose or an arc within one turn, mesh scales within ``MAX_SCALE``, travel
+speeds up to ``MAX_SPEED_CM_MIN``; they keep numbers such as 1e300 out of FCL, Eigen and
+the path sampler.
 """
 
 import math
 from typing import Annotated, Literal, Optional, Union
 
-from pydantic import AfterValidator, BaseModel, ConfigDict, Field, PositiveFloat, model_validator
+from pydantic import AfterValidator, BaseModel, ConfigDict, Field, model_validator
 
 from .seams import Arc, Line
 
-Vec3 = tuple[float, float, float]
+MAX_COORD_M = 1000.0  # |coordinate| and sizes, metres: far beyond any welding cell
+MAX_SCALE = 1000.0  # mesh scale: a file in km read as m is already absurd
+MAX_SPEED_CM_MIN = 10000.0  # 100 m/min, ten times the fastest robot welding
+MAX_CONTOUR_FACTOR = 10.0
+# spec/welding.md "Criteria of the application cases": the criterion of each number.
+CRITERIA = {1: "max_weldable_height", 2: "max_weldable_length", 3: "max_cartesian_speed",
+            4: "feasible_quarters", 5: "postures_per_seam"}
+
+# A finite number (int or float, not bool or string) and its bounded variants.
+Number = Annotated[float, Field(strict=True, allow_inf_nan=False)]
+Coord = Annotated[float, Field(strict=True, allow_inf_nan=False, ge=-MAX_COORD_M, le=MAX_COORD_M)]
+Size = Annotated[float, Field(strict=True, allow_inf_nan=False, gt=0, le=MAX_COORD_M)]
+Degrees = Annotated[float, Field(strict=True, allow_inf_nan=False, ge=-360.0, le=360.0)]
+Radians = Annotated[float, Field(strict=True, allow_inf_nan=False, ge=-2 * math.pi, le=2 * math.pi)]
+Vec3 = tuple[Coord, Coord, Coord]
 # Aliases, not annotations: pydantic evaluates these at run time, also on Python 3.9.
-OptVec3 = Optional[Vec3]
+OptDeg3 = Optional[tuple[Degrees, Degrees, Degrees]]
+OptRad3 = Optional[tuple[Radians, Radians, Radians]]
 OptPair = Optional[tuple[str, str]]
 
 
 class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
 
 class PoseSpec(_Strict):
@@ -27,8 +49,8 @@ class PoseSpec(_Strict):
     (spec/robots.md), the angles in degrees or radians (one of the two)."""
 
     xyz_m: Vec3 = (0.0, 0.0, 0.0)
-    rpy_deg: OptVec3 = None
-    rpy_rad: OptVec3 = None
+    rpy_deg: OptDeg3 = None
+    rpy_rad: OptRad3 = None
 
     @model_validator(mode="after")
     def _one_angle_unit(self):
@@ -52,7 +74,7 @@ class _ObjectSpec(_Strict):
 
 class BoxSpec(_ObjectSpec):
     kind: Literal["box"]
-    size_m: tuple[PositiveFloat, PositiveFloat, PositiveFloat]
+    size_m: tuple[Size, Size, Size]
     pose: PoseSpec = PoseSpec()
 
 
@@ -60,8 +82,8 @@ class CylinderSpec(_ObjectSpec):
     """A solid cylinder along its local z, centred on its pose."""
 
     kind: Literal["cylinder"]
-    radius_m: PositiveFloat
-    length_m: PositiveFloat
+    radius_m: Size
+    length_m: Size
     pose: PoseSpec = PoseSpec()
 
 
@@ -70,7 +92,7 @@ class MeshSpec(_ObjectSpec):
 
     kind: Literal["mesh"]
     path: str
-    scale: PositiveFloat = 1.0
+    scale: Annotated[float, Field(strict=True, allow_inf_nan=False, gt=0, le=MAX_SCALE)] = 1.0
     pose: PoseSpec = PoseSpec()
 
 
@@ -113,7 +135,7 @@ class ArcSpec(_SegmentSpec):
     center_m: Vec3
     axis: Vec3
     start_m: Vec3
-    sweep_deg: float
+    sweep_deg: Degrees  # at most one full turn (a closed circle)
 
     def build(self) -> Arc:
         return Arc(self.center_m, self.axis, self.start_m, math.radians(self.sweep_deg), self.n1, self.n2,
@@ -133,9 +155,9 @@ class SeamSpec(_Strict):
 class Range(_Strict):
     """A welding parameter: its default and the range a study may move it in."""
 
-    default: float
-    min: float
-    max: float
+    default: Number
+    min: Number
+    max: Number
 
     @model_validator(mode="after")
     def _ordered(self):
@@ -161,31 +183,39 @@ class WeldingSpec(_Strict):
     tilt_deg: Annotated[Range, AfterValidator(_within(0, 90, lo_open=True))] = Range(default=45, min=40, max=50)
     drag_deg: Annotated[Range, AfterValidator(_within(-90, 90))] = Range(default=7, min=-10, max=15)
     stick_out_m: Annotated[Range, AfterValidator(_within(0, 1))] = Range(default=0.015, min=0.010, max=0.020)
-    speed_cm_min: Annotated[Range, AfterValidator(_within(0, math.inf, lo_open=True))] = Range(
+    speed_cm_min: Annotated[Range, AfterValidator(_within(0, MAX_SPEED_CM_MIN, lo_open=True))] = Range(
         default=90, min=15, max=90)
     # spec/welding.md: the transition length is a parameter in [0.02, 0.20] m (a very short
     # one would turn the torch almost in place).
     corner_transition_m: Annotated[Range, AfterValidator(_within(0.02, 0.20))] = Range(
         default=0.20, min=0.02, max=0.20)
-    contour_speed_factor: PositiveFloat = 1.15
+    contour_speed_factor: Annotated[float, Field(strict=True, allow_inf_nan=False, gt=0,
+                                                 le=MAX_CONTOUR_FACTOR)] = 1.15
     # spec/welding.md sampling limits: a case may sample finer, never coarser.
-    max_step_m: float = Field(default=0.002, gt=0, le=0.002)
-    max_rotation_deg: float = Field(default=0.5, gt=0, le=0.5)
+    max_step_m: Number = Field(default=0.002, gt=0, le=0.002)
+    max_rotation_deg: Number = Field(default=0.5, gt=0, le=0.5)
 
 
 class CriterionSpec(_Strict):
     """The case's criterion (spec/welding.md, criteria of the application cases)."""
 
-    number: Literal[1, 2, 3, 4, 5]
-    name: str
+    number: int = Field(strict=True, ge=1, le=5)  # strict: YAML's true is not criterion 1
+    name: Literal[tuple(CRITERIA.values())]
     description: str = ""
+
+    @model_validator(mode="after")
+    def _name_of_number(self):
+        if CRITERIA[self.number] != self.name:
+            raise ValueError(f"criterion {self.number} is {CRITERIA[self.number]!r}, not {self.name!r} "
+                             f"(spec/welding.md)")
+        return self
 
 
 class PictureSpec(_Strict):
     """The camera of ``weldcpp show``."""
 
-    elev_deg: float = 25.0
-    azim_deg: float = -60.0
+    elev_deg: Degrees = 25.0
+    azim_deg: Degrees = -60.0
 
 
 class CaseSpec(_Strict):

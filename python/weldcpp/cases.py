@@ -11,13 +11,21 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-import yaml
 from pydantic import ValidationError
 from scipy.spatial.transform import Rotation
 
+from .case_input import (
+    MAX_ERROR_LINES,
+    MAX_VALUE_CHARS,
+    CaseError,
+    bounded,
+    check_mesh_file,
+    read_case_data,
+    short_repr,
+)
 from .case_schema import BoxSpec, CaseSpec, CylinderSpec, MeshSpec, PoseSpec
+from .path import MAX_PATH_SAMPLES, WeldParams, sample_path
 from .path import Path as TorchPath
-from .path import WeldParams, sample_path
 from .seams import Seam
 from .torch import CAMERAS
 
@@ -27,10 +35,6 @@ _SOURCE_CASES = Path(__file__).resolve().parents[2] / "cases"  # a source checko
 # Welding parameters a path may override, checked against the case's ranges.
 _RANGED = ("tilt_deg", "drag_deg", "stick_out_m", "speed_cm_min", "corner_transition_m")
 _BOUNDED = {"max_step_m": 0.002, "max_rotation_deg": 0.5}  # spec/welding.md: finer only
-
-
-class CaseError(ValueError):
-    """A case file that cannot be read or is invalid; the message names the file and field."""
 
 
 def placement(xyz, rpy) -> np.ndarray:
@@ -88,7 +92,8 @@ def _loc(loc) -> str:
 
 def _format(file: Path, err: ValidationError) -> str:
     lines = [f"{file}: invalid case file:"]
-    for e in err.errors():
+    errors = err.errors()
+    for e in errors[:MAX_ERROR_LINES]:
         msg = e["msg"].removeprefix("Value error, ")
         where = _loc(e["loc"])
         if not e["loc"]:  # a check across fields: its message names them
@@ -98,12 +103,14 @@ def _format(file: Path, err: ValidationError) -> str:
         elif e["type"] == "missing":
             lines.append(f"  {where}: missing field")
         else:
-            got = repr(e.get("input"))
-            lines.append(f"  {where}: {msg} (got {got[:77] + '...' if len(got) > 80 else got})")
-    if any(e["loc"][-1:] == ("[key]",) for e in err.errors()):
+            # Bounded: the input may be huge, deep or a YAML alias bomb (issue 16).
+            lines.append(f"  {where}: {bounded(msg, MAX_VALUE_CHARS * 4)} (got {short_repr(e.get('input'))})")
+    if len(errors) > MAX_ERROR_LINES:
+        lines.append(f"  ... and {len(errors) - MAX_ERROR_LINES} more errors")
+    if any(e["loc"][-1:] == ("[key]",) for e in errors):
         # YAML reads an unquoted 1.1 as a number.
         lines.append("  (names of seams, bases and objects are strings: quote them, e.g. \"1.1\":)")
-    return "\n".join(lines)
+    return bounded("\n".join(lines))
 
 
 class Case:
@@ -121,6 +128,17 @@ class Case:
                 self._seams[name] = Seam(name, tuple(seg.build() for seg in s.segments))
             except ValueError as e:
                 raise CaseError(f"{file}: seams.{name}.segments: {e}") from None
+            self._check_samples(name)
+
+    def _check_samples(self, name: str) -> None:
+        """issue 16: a long seam or a tiny max_step_m must fail here, not ask numpy for
+        gigabytes later. The path has at least length / max_step_m samples (the exact
+        count, rotations included, is checked by weldcpp.path.sample_path)."""
+        length, step = self._seams[name].length, self.welding.max_step_m
+        if length / step + 1 > MAX_PATH_SAMPLES:  # no ceil: the ratio may be infinite
+            raise CaseError(f"{self.file}: seams.{name}: {length:.6g} m at welding.max_step_m = {step:g} m needs "
+                            f"more than {MAX_PATH_SAMPLES} path samples (the cap); raise welding.max_step_m "
+                            f"or split the seam")
 
     def _object(self, name: str, o) -> SceneObject:
         pose = _pose(o.pose)
@@ -129,9 +147,7 @@ class Case:
         if isinstance(o, CylinderSpec):
             return SceneObject(name, "cylinder", pose, radius=o.radius_m, length=o.length_m, workpiece=o.workpiece)
         assert isinstance(o, MeshSpec)
-        path = (self.file.parent / o.path).resolve()
-        if not path.is_file():
-            raise CaseError(f"{self.file}: scene.{name}.path: mesh file {o.path!r} does not exist ({path})")
+        path = check_mesh_file(self.file, f"scene.{name}.path", o.path)
         return SceneObject(name, "mesh", pose, path=path, scale=o.scale, workpiece=o.workpiece)
 
     def __repr__(self) -> str:
@@ -185,27 +201,28 @@ class Case:
             elif o.kind == "cylinder":
                 scene.add_cylinder(o.name, o.radius, o.length, o.pose, **kw)
             else:
-                scene.add_mesh(o.name, str(o.path), pose=o.pose, scale=o.scale, **kw)
+                try:
+                    scene.add_mesh(o.name, str(o.path), pose=o.pose, scale=o.scale, **kw)
+                except (ValueError, RuntimeError) as e:  # assimp cannot read it, or no triangles
+                    raise CaseError(bounded(f"{self.file}: scene.{o.name}.path: {e}")) from None
         return scene
 
 
 def load_case(path: str | Path) -> Case:
     """Read and validate a case file; raises :class:`CaseError` naming the file and field."""
-    file = Path(path).resolve()
     try:
-        text = file.read_text()
-    except OSError as e:
-        raise CaseError(f"{file}: cannot read the case file ({e.strerror})") from None
-    try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as e:
-        raise CaseError(f"{file}: not valid YAML: {e}") from None
+        file = Path(path).resolve()
+    except (OSError, RuntimeError, ValueError) as e:  # a symlink loop, a NUL byte
+        raise CaseError(f"{short_repr(str(path))}: cannot read the case file ({e})") from None
+    data = read_case_data(file)  # CaseError naming the file: unreadable, not text, not YAML
     if not isinstance(data, dict):
         raise CaseError(f"{file}: expected a mapping of keys (id, title, scene, ...), got {type(data).__name__}")
     try:
         spec = CaseSpec.model_validate(data)
     except ValidationError as e:
         raise CaseError(_format(file, e)) from None
+    except RecursionError:  # a self-referencing YAML value (&a [*a]) where a list is expected
+        raise CaseError(f"{file}: invalid case file: a value refers to itself (a YAML alias loop)") from None
     return Case(spec, file)
 
 

@@ -17,6 +17,22 @@ from .torch import CAMERAS, poses, torch_frames
 _CORNER_TOL = 1e-9
 _SAFE = 1.0 + 1e-9
 _SAME_S = 1e-12  # metres
+# issue 16: the most samples one seam's path may have, checked before any array is made.
+# 2 million samples are 4 km of seam at the 2 mm step, and about 1 GB of poses, joints and
+# link poses in the engine; a longer seam is a case file error, not a numpy MemoryError.
+MAX_PATH_SAMPLES = 2_000_000
+
+
+class PathTooLongError(ValueError):
+    """A path that would exceed MAX_PATH_SAMPLES; names max_step_m and the seam length."""
+
+
+_HUGE = 10**15  # counts above this are not computed exactly (a tiny step makes the ratio infinite)
+
+
+def _ceil(x: float) -> int:
+    """math.ceil, saturated at _HUGE + 1 (math.ceil of infinity raises)."""
+    return math.ceil(x) if x <= _HUGE else _HUGE + 1
 
 
 @dataclass(frozen=True)
@@ -135,7 +151,7 @@ def sample_path(seam: Seam, params: WeldParams = WeldParams(), camera: str = "fr
     # Break points that rounding makes a hair apart (a window edge on a joint) are one.
     breaks = breaks[np.concatenate([[True], np.diff(breaks) > _SAME_S])]
     breaks[-1] = total
-    s_list = []
+    pieces = []
     for u0, u1 in zip(breaks[:-1], breaks[1:]):
         mid = (u0 + u1) / 2
         win = next((w for w in windows if w[0] <= mid <= w[1]), None)
@@ -147,9 +163,15 @@ def sample_path(seam: Seam, params: WeldParams = WeldParams(), camera: str = "fr
             j = int(np.clip(np.searchsorted(key_s, mid) - 1, 0, len(key_s) - 2))
             angle = _angle(key_R[j], key_R[j + 1]) * (u1 - u0) / (key_s[j + 1] - key_s[j])
         # The factor keeps rounding from landing a step a hair above a limit.
-        n = max(1, math.ceil((u1 - u0) / p.max_step_m * _SAFE), math.ceil(angle / max_rot * _SAFE))
-        s_list.append(np.linspace(u0, u1, n + 1)[:-1])
-    s = np.concatenate(s_list + [[total]])
+        n = max(1, _ceil((u1 - u0) / p.max_step_m * _SAFE), _ceil(angle / max_rot * _SAFE))
+        pieces.append((u0, u1, n))
+    count = sum(n for _, _, n in pieces) + 1
+    if count > MAX_PATH_SAMPLES:
+        shown = str(count) if count <= _HUGE else f"over {_HUGE:.0e}"
+        raise PathTooLongError(f"seam {seam.name}: {shown} path samples ({total:.6g} m at max_step_m = "
+                               f"{p.max_step_m:g} m, max_rotation_deg = {p.max_rotation_deg:g}) exceed the cap "
+                               f"of {MAX_PATH_SAMPLES}; raise max_step_m or split the seam")
+    s = np.concatenate([np.linspace(u0, u1, n + 1)[:-1] for u0, u1, n in pieces] + [[total]])
 
     segment = np.clip(np.searchsorted(starts, s, side="right") - 1, 0, len(lengths) - 1)
     points = np.empty((len(s), 3))

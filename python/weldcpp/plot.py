@@ -12,6 +12,7 @@ import numpy as np
 from matplotlib.figure import Figure
 from mpl_toolkits.mplot3d.art3d import Line3DCollection, Poly3DCollection
 
+from .case_input import CaseError, bounded
 from .cases import Case, SceneObject
 
 _BOX_FACES = [(0, 1, 3, 2), (4, 5, 7, 6), (0, 1, 5, 4), (2, 3, 7, 6), (0, 2, 6, 4), (1, 3, 7, 5)]
@@ -35,16 +36,21 @@ def _mesh_faces(path: Path, scale, pose) -> np.ndarray:
     import trimesh  # only pictures of mesh objects need it
 
     mesh = trimesh.load(path, force="mesh")
+    if len(getattr(mesh, "faces", ())) == 0:
+        raise ValueError("no triangles in the mesh file")
     tri = mesh.vertices[mesh.faces] * scale
     return tri @ pose[:3, :3].T + pose[:3, 3]
 
 
-def _faces(o: SceneObject) -> np.ndarray:
+def _faces(o: SceneObject, case_file: Path) -> np.ndarray:
     if o.kind == "box":
         return _box_faces(o.size, o.pose)
     if o.kind == "cylinder":
         return _cylinder_faces(o.radius, o.length, o.pose)
-    return _mesh_faces(o.path, o.scale, o.pose)
+    try:
+        return _mesh_faces(o.path, o.scale, o.pose)
+    except Exception as e:  # noqa: BLE001 - trimesh raises many types for a file it cannot read
+        raise CaseError(bounded(f"{case_file}: scene.{o.name}.path: cannot read mesh file {o.path}: {e}")) from None
 
 
 def _clip_to(faces: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
@@ -75,7 +81,7 @@ def draw_case(case: Case, out: str | Path, dpi: int = 120, base_colours: dict | 
         mounting = any(b.mounted_on == o.name for b in case.bases.values())
         # Meshes have many facets: their edges would paint them black.
         edges = (0, 0, 0, 0.15) if o.kind == "box" else "none"
-        poly = Poly3DCollection(_clip_to(_faces(o), lo, hi), alpha=0.12 if mounting else 0.35,
+        poly = Poly3DCollection(_clip_to(_faces(o, case.file), lo, hi), alpha=0.12 if mounting else 0.35,
                                 facecolor=colours(i % 10), edgecolor=edges, linewidth=0.3)
         ax.add_collection3d(poly)
         ax.text(*np.clip(o.pose[:3, 3], lo, hi), o.name, fontsize=7, color="dimgray")

@@ -166,7 +166,10 @@ def test_deep_nesting(tmp_path, text):
     f.write_text(text)
     out = run_forked(weldcpp.load_case, f, limit_s=60)
     assert out.kind == "raised" and out.error_type == "CaseError", out
-    assert str(f) in out.message and f"nesting deeper than {case_input.MAX_NESTING} levels" in out.message
+    assert str(f) in out.message
+    # Ours, or libyaml's own limit (1000 levels) where it is reached first while parsing.
+    assert f"nesting deeper than {case_input.MAX_NESTING} levels" in out.message or \
+        "exceeded maximum nesting depth" in out.message
 
 
 def test_a_self_referencing_value(tmp_path, good):

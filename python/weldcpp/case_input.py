@@ -56,28 +56,11 @@ def bounded(message: str, limit: int = MAX_MESSAGE_CHARS) -> str:
     return message if len(message) <= limit else message[:limit - 3] + "..."
 
 
-class _DepthLimitedLoader(yaml.SafeLoader):
-    """PyYAML's safe loader with a nesting limit: its composer recurses once per level,
-    so a deep file would otherwise end in RecursionError (or, with a raised recursion
-    limit, a crash). Aliases are not re-composed, so they do not count."""
-
-    def __init__(self, stream):
-        super().__init__(stream)
-        self._depth = 0
-
-    def compose_node(self, parent, index):
-        self._depth += 1
-        try:
-            if self._depth > MAX_NESTING:
-                mark = self.peek_event().start_mark
-                raise yaml.YAMLError(f"nesting deeper than {MAX_NESTING} levels at line {mark.line + 1}, "
-                                     f"column {mark.column + 1}")
-            return super().compose_node(parent, index)
-        finally:
-            self._depth -= 1
+class _UniqueKeys:
+    """A constructor mixin: a key given twice in one mapping is an error (YAML would
+    silently keep its last value)."""
 
     def construct_mapping(self, node, deep=False):
-        # A key given twice would silently take its last value: an error instead.
         if isinstance(node, yaml.MappingNode):
             seen = set()
             for key_node, _ in node.value:
@@ -89,6 +72,27 @@ class _DepthLimitedLoader(yaml.SafeLoader):
                                              f"(line {mark.line + 1})")
                     seen.add(key)
         return super().construct_mapping(node, deep)
+
+
+# libyaml's loader when PyYAML has it (ten times faster), else PyYAML's own; both safe.
+class _Loader(_UniqueKeys, getattr(yaml, "CSafeLoader", yaml.SafeLoader)):
+    pass
+
+
+def _check_nesting(text: str) -> None:
+    """Refuse nesting deeper than MAX_NESTING from the parser's events, before composing:
+    the composers recurse once per level (RecursionError in PyYAML's, no check at all in
+    libyaml's Cython one). The event parsers themselves keep an explicit stack."""
+    depth = 0
+    for event in yaml.parse(text, Loader=_Loader):
+        if isinstance(event, (yaml.MappingStartEvent, yaml.SequenceStartEvent)):
+            depth += 1
+            if depth > MAX_NESTING:
+                mark = event.start_mark
+                raise yaml.YAMLError(f"nesting deeper than {MAX_NESTING} levels at line {mark.line + 1}, "
+                                     f"column {mark.column + 1}")
+        elif isinstance(event, (yaml.MappingEndEvent, yaml.SequenceEndEvent)):
+            depth -= 1
 
 
 def _read_bytes(file: Path, limit: int, what: str) -> bytes:
@@ -139,7 +143,8 @@ def read_case_data(file: Path):
     """The parsed YAML of a case file (any type: the caller checks it is a mapping)."""
     text = _decode(file, _read_bytes(file, MAX_CASE_FILE_BYTES, "case file"))
     try:
-        return yaml.load(text, Loader=_DepthLimitedLoader)
+        _check_nesting(text)
+        return yaml.load(text, Loader=_Loader)
     except yaml.YAMLError as e:
         raise CaseError(bounded(f"{file}: not valid YAML: {e}")) from None
     except (ValueError, TypeError, OverflowError, RecursionError) as e:

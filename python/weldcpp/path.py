@@ -163,7 +163,8 @@ def sample_path(seam: Seam, params: WeldParams = WeldParams(), camera: str = "fr
             j = int(np.clip(np.searchsorted(key_s, mid) - 1, 0, len(key_s) - 2))
             angle = _angle(key_R[j], key_R[j + 1]) * (u1 - u0) / (key_s[j + 1] - key_s[j])
         # The factor keeps rounding from landing a step a hair above a limit.
-        n = max(1, _ceil((u1 - u0) / p.max_step_m * _SAFE), _ceil(angle / max_rot * _SAFE))
+        # Python floats: a ratio that overflows is inf (no numpy warning), which _ceil saturates.
+        n = max(1, _ceil(float(u1 - u0) / p.max_step_m * _SAFE), _ceil(float(angle) / max_rot * _SAFE))
         pieces.append((u0, u1, n))
     count = sum(n for _, _, n in pieces) + 1
     if count > MAX_PATH_SAMPLES:

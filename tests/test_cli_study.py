@@ -174,22 +174,25 @@ def test_a_failed_write_leaves_the_previous_file(tmp_path, monkeypatch):
 
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGKILL])
 def test_an_interrupted_run_leaves_no_partial_file(tmp_path, sig):
+    # The study writes into a staging folder beside --out (weldcpp.results_dir) and swaps it
+    # in at the end: interrupted while plotting, --out does not appear at all.
     out = tmp_path / "out"
     p = subprocess.Popen(weldcpp_cmd("study", "case3", "--out", str(out), "--quiet"), stdout=subprocess.DEVNULL,
                          stderr=subprocess.PIPE, text=True)
     deadline = time.time() + 120
-    while time.time() < deadline and len(list((out / "plots").glob("*.png"))) < 3:
+    while time.time() < deadline and len(list(tmp_path.glob(".out.staging-*/plots/*.png"))) < 3:
         time.sleep(0.05)
+    staged = list(tmp_path.glob(".out.staging-*/plots/[!.]*.png"))
+    assert staged
     p.send_signal(sig)
     p.communicate(timeout=60)
     assert p.returncode != 0
-    assert not (out / "study.json").exists()  # written last: the study did not finish
-    pngs = list((out / "plots").glob("[!.]*.png"))
-    assert pngs
-    for png in pngs:  # every file that bears its final name is complete
-        assert matplotlib.image.imread(png).ndim == 3
-    if sig == signal.SIGINT:  # a clean interruption also removes its temporary file
-        assert leftovers(out) == []
+    assert not out.exists()  # nothing of the unfinished study under --out
+    if sig == signal.SIGINT:  # a clean interruption also removes its staging folder and lock
+        assert list(tmp_path.iterdir()) == []
+    else:
+        for png in tmp_path.glob(".out.staging-*/plots/[!.]*.png"):  # each file with its final name whole
+            assert matplotlib.image.imread(png).ndim == 3
 
 
 @pytest.mark.parametrize("argv, name", [

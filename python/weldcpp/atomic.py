@@ -10,6 +10,27 @@ import tempfile
 from pathlib import Path
 
 
+def current_umask() -> int:
+    """The process's umask. Linux shows it in /proc (no change needed to read it); elsewhere
+    os.umask must set it to read it, and sets it back at once."""
+    try:
+        with open("/proc/self/status", encoding="ascii") as f:
+            for line in f:
+                if line.startswith("Umask:"):
+                    return int(line.split()[1], 8)
+    except (OSError, ValueError, IndexError):
+        pass
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
+
+
+def created_mode() -> int:
+    """The mode of a file that ``open(path, "w")`` creates: 0666 less the umask. mkstemp
+    makes its files 0600 whatever the umask (issue 16), so the result files get this."""
+    return 0o666 & ~current_umask()
+
+
 @contextlib.contextmanager
 def atomic_path(path: str | Path):
     """Yield a temporary path beside ``path`` (same suffix, so that writers that infer the
@@ -18,8 +39,11 @@ def atomic_path(path: str | Path):
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=f".tmp{path.suffix}")
-    os.close(fd)
     try:
+        try:
+            os.fchmod(fd, created_mode())
+        finally:
+            os.close(fd)
         yield Path(tmp)
         os.replace(tmp, path)
     except BaseException:

@@ -1,14 +1,55 @@
-"""The weldcpp command line."""
+"""The weldcpp command line.
+
+Every user error is one line on stderr and exit code 2 (issue 16): argparse's own errors
+too (:class:`_Parser`), bad numbers (:func:`_finite`, :func:`_positive_int`), empty lists
+and an unusable ``--out``. A failure to write (a full disk) is one line and exit code 1;
+SIGINT and SIGTERM stop the workers, leave ``--out`` as it was, and exit 130 or 143.
+"""
 
 from __future__ import annotations
 
 import argparse
+import math
+import signal
 import sys
 from pathlib import Path
 
 import numpy as np
 
 from . import cases, robots
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse, with its errors on one line (it prints the usage block first)."""
+
+    def error(self, message: str):
+        self.exit(2, f"{self.prog}: {message} (see {self.prog} --help)\n")
+
+
+def _finite(text: str) -> float:
+    """A finite number (argparse type): "inf", "nan" and "1e999" are errors."""
+    try:
+        x = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if not math.isfinite(x):
+        raise argparse.ArgumentTypeError(f"expected a finite number, got {text!r}")
+    return x
+
+
+def _positive_int(text: str) -> int:
+    try:
+        n = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+    if n < 1:
+        raise argparse.ArgumentTypeError(f"expected at least 1, got {n}")
+    return n
+
+
+def _one_line(e: BaseException) -> str:
+    """A message on one line: a multi-line CaseError's lines joined by "; "."""
+    return "; ".join(part.strip() for part in str(e).splitlines() if part.strip())
 
 
 def _summary(name: str) -> str:
@@ -50,66 +91,111 @@ def _find_case(name: str):
 
 
 def cmd_show(args: argparse.Namespace) -> int:
+    from .atomic import atomic_path
     from .plot import draw_case  # matplotlib only when drawing
 
     try:
         case = _find_case(args.case)
     except ValueError as e:
         ids = ", ".join(p.name.split("_")[0] for p in cases.bundled())
-        print(f"weldcpp show: {e}\n(bundled cases: {ids})", file=sys.stderr)
+        print(f"weldcpp show: {_one_line(e)} (bundled cases: {ids})", file=sys.stderr)
         return 2
-    out = args.out or f"{case.id}.png"
-    print(draw_case(case, out))
+    try:
+        out = _picture_path(args.out, case.id)
+        with atomic_path(out) as tmp:  # never a half-written picture
+            draw_case(case, tmp)
+    except ValueError as e:  # a bad --out, or a mesh the picture cannot read
+        print(f"weldcpp show: {_one_line(e)}", file=sys.stderr)
+        return 2
+    except OSError as e:
+        print(f"weldcpp show: cannot write {args.out or out}: {e.strerror or e}", file=sys.stderr)
+        return 1
+    print(out)
     return 0
 
 
-def _split(values):
-    """Names given as separate words or comma-separated (--robots ur_like,puma_like)."""
-    return [x for v in values or () for x in v.split(",") if x] or None
+def _picture_path(out: str | None, case_id: str) -> Path:
+    """``show --out``: a file whose suffix matplotlib writes (FILE.png, .svg, ...), or a
+    folder (an existing one, a name ending in "/", or a name without a suffix) that gets
+    CASE_ID.png; default CASE_ID.png here (issue 16: "--out sub" wrote sub.png)."""
+    from matplotlib.figure import Figure
+
+    if out is None:
+        return Path(f"{case_id}.png")
+    if not out.strip():
+        raise ValueError("--out: expected a file or folder name, got an empty string")
+    path = Path(out)
+    if path.is_dir() or out.endswith(("/", "\\")) or not path.suffix:
+        if path.exists() and not path.is_dir():
+            raise ValueError(f"--out {out}: exists and is not a folder")
+        return path / f"{case_id}.png"
+    formats = Figure().canvas.get_supported_filetypes()
+    if path.suffix.lower().lstrip(".") not in formats:
+        raise ValueError(f"--out {out}: unknown picture format {path.suffix!r}; expected one of "
+                         f"{', '.join('.' + f for f in sorted(formats))}, or a folder")
+    return path
+
+
+def _split(values, flag: str = "a list"):
+    """Names given as separate words or comma-separated (--robots ur_like,puma_like); None
+    when the option is not given; an option given with no name is an error (issue 16:
+    "--robots ," ran both robots)."""
+    if values is None:
+        return None
+    names = [x.strip() for v in values for x in v.split(",") if x.strip()]
+    if not names:
+        raise ValueError(f"{flag}: expected at least one name, got {' '.join(values)!r}")
+    return names
 
 
 def cmd_study(args: argparse.Namespace) -> int:
     import contextlib
     import time
-    from concurrent.futures import ProcessPoolExecutor
 
     from tqdm import tqdm
 
-    from . import report, study
+    from . import report, results_dir, study, workers
 
     t0 = time.perf_counter()
-    try:
-        specs = study.plan(args.cases or None, _split(args.robots), _split(args.bases), _split(args.seams),
-                           _split(args.cameras), args.spin_step_deg, args.torque_model)
-    except ValueError as e:  # StudyError, or a case file that does not validate
-        print(f"weldcpp study: {e}", file=sys.stderr)
-        return 2
-    if args.jobs < 1:
-        print(f"weldcpp study: --jobs must be at least 1, got {args.jobs}", file=sys.stderr)
-        return 2
-    # One pool of workers for the evaluations and the closest-parameter search: they keep
-    # the cases and scenes they have loaded.
     with contextlib.ExitStack() as stack:
-        pool = stack.enter_context(ProcessPoolExecutor(max_workers=args.jobs)) if args.jobs > 1 else None
-        with tqdm(total=len(specs), desc="evaluating", unit="run", file=sys.stderr, disable=args.quiet) as bar:
-            result = study.run_study(args.cases or None, _split(args.robots), _split(args.bases), _split(args.seams),
-                                     _split(args.cameras), jobs=args.jobs, spin_step_deg=args.spin_step_deg,
-                                     relaxed=False, progress=bar.update, torque_model=args.torque_model, pool=pool)
-        if not args.no_relaxed:
-            from . import relaxed
-
-            with tqdm(total=len(relaxed.targets(result)), desc="closest parameters", unit="seam", file=sys.stderr,
+        try:
+            names = [_split(v, f"--{k}") for k, v in (("robots", args.robots), ("bases", args.bases),
+                                                      ("seams", args.seams), ("cameras", args.cameras))]
+            specs = study.plan(args.cases or None, *names, args.spin_step_deg, args.torque_model)
+            jobs, note = workers.cap_jobs(args.jobs, args.force_jobs)
+            # Everything is written into a fresh folder beside --out, swapped in whole at the
+            # end (weldcpp.results_dir): an interrupt or a failure leaves --out as it was.
+            out_dir = stack.enter_context(results_dir.staged_results(args.out))
+        except ValueError as e:  # StudyError, a case file that does not validate, a bad --out
+            print(f"weldcpp study: {_one_line(e)}", file=sys.stderr)
+            return 2
+        if note:
+            print(f"weldcpp study: {note}", file=sys.stderr)
+        # One pool of workers for the evaluations and the closest-parameter search: they keep
+        # the cases and scenes they have loaded; they stop with this process (weldcpp.workers).
+        with contextlib.ExitStack() as pools:  # closed before the plots start their own
+            pool = pools.enter_context(workers.worker_pool(jobs)) if jobs > 1 else None
+            with tqdm(total=len(specs), desc="evaluating", unit="run", file=sys.stderr,
                       disable=args.quiet) as bar:
-                relaxed.add_relaxed(result, jobs=args.jobs, progress=bar.update, pool=pool)
-            study.compare(result.summary)
-    n_plots = len(report.plot_tasks(result, args.out)) if not args.no_plots else 0
-    with tqdm(total=n_plots, desc="plotting", unit="plot", file=sys.stderr, disable=args.quiet or not n_plots) as bar:
-        written = report.write_report(result, args.out, jobs=args.jobs, plots=not args.no_plots,
-                                      progress=bar.update)
+                result = study.run_study(args.cases or None, *names, jobs=jobs, spin_step_deg=args.spin_step_deg,
+                                         relaxed=False, progress=bar.update, torque_model=args.torque_model,
+                                         pool=pool)
+            if not args.no_relaxed:
+                from . import relaxed
+
+                with tqdm(total=len(relaxed.targets(result)), desc="closest parameters", unit="seam",
+                          file=sys.stderr, disable=args.quiet) as bar:
+                    relaxed.add_relaxed(result, jobs=jobs, progress=bar.update, pool=pool)
+                study.compare(result.summary)
+        n_plots = len(report.plot_tasks(result, out_dir)) if not args.no_plots else 0
+        with tqdm(total=n_plots, desc="plotting", unit="plot", file=sys.stderr,
+                  disable=args.quiet or not n_plots) as bar:
+            written = report.write_report(result, out_dir, jobs=jobs, plots=not args.no_plots,
+                                          progress=bar.update)
     print(report.relative_text(result))
     print(f"{len(specs)} runs, {len(result.records)} posture records; {len(written)} files in {args.out}/ "
           f"(study.json, study.md, tables/, plots/)")
-    print(f"total time {time.perf_counter() - t0:.1f} s (--jobs {args.jobs})")
+    print(f"total time {time.perf_counter() - t0:.1f} s (--jobs {jobs})")
     return 0
 
 
@@ -253,14 +339,15 @@ def _torque_model_argument(p: argparse.ArgumentParser) -> None:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="weldcpp", description="Welding-robot morphology and base placement.")
+    parser = _Parser(prog="weldcpp", description="Welding-robot morphology and base placement.")
     sub = parser.add_subparsers(dest="command", required=True)
     p = sub.add_parser("robots", help="summary of the bundled robots")
     p.add_argument("robots", nargs="*", metavar="ROBOT", help=f"default: all ({', '.join(robots.names())})")
     p.set_defaults(func=cmd_robots)
     p = sub.add_parser("show", help="draw a case: workpiece, seams, bases (PNG)")
     p.add_argument("case", metavar="CASE", help="a bundled case id (case1 ... case5) or a case file")
-    p.add_argument("--out", metavar="FILE.png", help="output file (default: CASE_ID.png)")
+    p.add_argument("--out", metavar="FILE.png|DIR",
+                   help="output file, or a folder for CASE_ID.png (default: CASE_ID.png here)")
     p.set_defaults(func=cmd_show)
 
     p = sub.add_parser("study", help="the study: every case, robot, base, seam and camera; tables and plots")
@@ -269,10 +356,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--bases", nargs="+", metavar="BASE", help="only these bases (default: every base)")
     p.add_argument("--seams", nargs="+", metavar="SEAM", help="only these seams (default: every seam)")
     p.add_argument("--cameras", nargs="+", metavar="CAMERA", help="default: front behind free")
-    p.add_argument("--out", default="results", metavar="DIR", help="output directory (default: results)")
-    p.add_argument("--jobs", type=int, default=1, metavar="N", help="worker processes (default: 1)")
-    p.add_argument("--spin-step-deg", type=float, default=10.0, metavar="DEG",
-                   help="free spin resolution (default: 10)")
+    p.add_argument("--out", default="results", metavar="DIR",
+                   help="output directory (default: results), replaced whole when the study is done")
+    p.add_argument("--jobs", type=_positive_int, default=1, metavar="N",
+                   help="worker processes (default: 1; at most the cores available)")
+    p.add_argument("--force-jobs", action="store_true", help="allow --jobs above the cores available")
+    p.add_argument("--spin-step-deg", type=_finite, default=10.0, metavar="DEG",
+                   help="free spin resolution, 0.5 to 180 (default: 10)")
     p.add_argument("--no-relaxed", action="store_true",
                    help="skip the closest feasible parameters and the relaxed counts of criteria 4 and 5")
     p.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
@@ -296,16 +386,36 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("place", help="sweep base placements around a base along its mount: best and sensitivity")
     _one_run_arguments(p, seam_required=True)
-    p.add_argument("--span-m", type=float, default=0.2, metavar="M", help="offsets up to +-M in x and y (0.2)")
-    p.add_argument("--step-m", type=float, default=0.05, metavar="M", help="grid step (0.05)")
-    p.add_argument("--yaw-deg", type=float, nargs="+", default=[0.0], metavar="DEG", help="turns about base z (0)")
+    p.add_argument("--span-m", type=_finite, default=0.2, metavar="M", help="offsets up to +-M in x and y (0.2)")
+    p.add_argument("--step-m", type=_finite, default=0.05, metavar="M", help="grid step (0.05)")
+    p.add_argument("--yaw-deg", type=_finite, nargs="+", default=[0.0], metavar="DEG", help="turns about base z (0)")
     p.set_defaults(func=cmd_place)
     return parser
 
 
+def _terminate(signum, frame):
+    raise KeyboardInterrupt(signum)  # unwinds like Ctrl-C: workers stopped, staging removed
+
+
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
-    return args.func(args)
+    previous = signal.signal(signal.SIGTERM, _terminate)
+    try:
+        return args.func(args)
+    except KeyboardInterrupt as e:
+        signum = e.args[0] if e.args and isinstance(e.args[0], int) else signal.SIGINT
+        print(f"weldcpp {args.command}: stopped by {signal.Signals(signum).name}; nothing was left half-written",
+              file=sys.stderr)
+        return 128 + signum
+    except ValueError as e:  # a user error that a command did not word itself
+        print(f"weldcpp {args.command}: {_one_line(e)}", file=sys.stderr)
+        return 2
+    except OSError as e:  # a full disk, a folder that went away: one line, not a traceback
+        what = f"{e.filename}: " if e.filename else ""
+        print(f"weldcpp {args.command}: {what}{e.strerror or e}", file=sys.stderr)
+        return 1
+    finally:
+        signal.signal(signal.SIGTERM, previous)
 
 
 if __name__ == "__main__":

@@ -7,12 +7,12 @@ from __future__ import annotations
 
 import json
 import math
-from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 from .atomic import atomic_path, write_text
 from .study import CAMERAS, KEPT, Study, _load
 from .tables import Table, all_tables
+from .workers import worker_pool
 
 SPEED_MARGIN_PCT = 80.0  # spec/welding.md criterion 3: 20 % margin on the joint speeds
 
@@ -136,7 +136,7 @@ def write_report(study: Study, out_dir: str | Path, *, jobs: int = 1, plots: boo
     if plots:
         tasks = plot_tasks(study, out_dir)
         if jobs > 1:
-            with ProcessPoolExecutor(max_workers=jobs) as pool:
+            with worker_pool(jobs) as pool:  # stops its workers on an interrupt
                 for p in pool.map(_call, tasks, chunksize=max(1, len(tasks) // (4 * jobs))):
                     written.append(Path(p))
                     if progress:

@@ -21,7 +21,6 @@ from __future__ import annotations
 import itertools
 import math
 import os
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
 from functools import cache, partial
 from pathlib import Path
@@ -32,10 +31,15 @@ from . import robots as _robots
 from .cases import Case, bundled, load_case
 from .comparison import CANDIDATE, REFERENCE, compare, compared_value, relative_pct
 from .evaluation import TORQUE_MODELS, evaluate
+from .workers import worker_pool
 
 CAMERAS = ("front", "behind", "free")
 KEPT = ("front", "behind")
 SINGLE_SEAM = ("max_weldable_height", "max_weldable_length", "max_cartesian_speed")
+# issue 16: the free spin's candidate step. Above 180 deg there is no second candidate (the
+# engine's bound); below 0.5 deg, the path's own rotation limit (spec/welding.md
+# max_rotation_deg), a finer grid only multiplies the work (1e-6 deg would never end).
+SPIN_STEP_RANGE_DEG = (0.5, 180.0)
 DIGITS = 6  # floats in study.json are rounded so that the file reads well and diffs cleanly
 
 
@@ -117,6 +121,9 @@ def plan(cases=None, robots=None, bases=None, seams=None, cameras=None, spin_ste
          torque_model: str = "static") -> list[RunSpec]:
     """Every run of the study, in a fixed order; unknown names raise StudyError. ``bases``
     and ``seams`` filter each case's (a name must exist in at least one selected case)."""
+    lo, hi = SPIN_STEP_RANGE_DEG
+    if not (isinstance(spin_step_deg, (int, float)) and lo <= spin_step_deg <= hi):  # NaN fails too
+        raise StudyError(f"spin_step_deg: expected a step in [{lo:g}, {hi:g}] degrees, got {spin_step_deg!r}")
     if torque_model not in TORQUE_MODELS:
         raise StudyError(f"unknown torque model {torque_model!r}; torque models: {', '.join(TORQUE_MODELS)}")
     files = [resolve_case(c) for c in (cases or list(case_ids()))]
@@ -313,7 +320,7 @@ def pool_map(fn, items: list, jobs: int, pool=None, chunksize: int = 1):
     elif pool is not None:
         yield from pool.map(fn, items, chunksize=chunksize)
     else:
-        with ProcessPoolExecutor(max_workers=jobs) as own:
+        with worker_pool(jobs) as own:  # stops its workers on an interrupt (weldcpp.workers)
             yield from own.map(fn, items, chunksize=chunksize)
 
 
@@ -338,7 +345,7 @@ def run_study(cases=None, robots=None, bases=None, seams=None, cameras=None, *, 
     With ``jobs`` > 1 every stage runs in one pool of worker processes (``pool``, or one
     made here)."""
     if pool is None and jobs > 1:
-        with ProcessPoolExecutor(max_workers=jobs) as own:
+        with worker_pool(jobs) as own:
             return run_study(cases, robots, bases, seams, cameras, jobs=jobs, spin_step_deg=spin_step_deg,
                              relaxed=relaxed, progress=progress, relaxed_progress=relaxed_progress, pool=own,
                              torque_model=torque_model)

@@ -308,3 +308,8 @@ def test_an_unreadable_mesh_names_the_case_file_and_field(tmp_path, good):
 def test_a_nul_byte_in_a_mesh_path(tmp_path, good):
     good["scene"]["tube"]["path"] = "tube\0.stl"
     assert "scene.tube.path: expected a mesh file path, got 'tube\\x00.stl'" in case_error(write(tmp_path, good))
+
+
+def test_a_key_that_is_not_a_string(tmp_path, good):
+    good[0] = good.pop("picture")  # YAML reads an unquoted 0: as a number
+    assert "(top level): key 0 is not a string (quote it)" in case_error(write(tmp_path, good))

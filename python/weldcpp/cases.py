@@ -102,6 +102,8 @@ def _format(file: Path, err: ValidationError) -> str:
             lines.append(f"  {where}: unknown key")
         elif e["type"] == "missing":
             lines.append(f"  {where}: missing field")
+        elif e["type"] == "invalid_key":  # a key YAML read as a number or null; loc ends in the key
+            lines.append(f"  {_loc(e['loc'][:-1])}: key {short_repr(e['loc'][-1])} is not a string (quote it)")
         else:
             # Bounded: the input may be huge, deep or a YAML alias bomb (issue 16).
             lines.append(f"  {where}: {bounded(msg, MAX_VALUE_CHARS * 4)} (got {short_repr(e.get('input'))})")

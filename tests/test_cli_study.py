@@ -44,7 +44,7 @@ def runs(tmp_path_factory):
     base = tmp_path_factory.mktemp("study")
     out1, out2, out3 = base / "jobs1", base / "jobs2", base / "again"
     p1 = run_study(out1, "--jobs", "1")
-    run_study(out2, "--jobs", "2")
+    run_study(out2, "--jobs", "2", "--force-jobs")  # two workers even where --jobs is capped at 1
     run_study(out3, "--jobs", "1", "--no-plots")
     return {"jobs1": out1, "jobs2": out2, "again": out3, "stdout": p1.stdout}
 

@@ -77,7 +77,7 @@ def wait_for(predicate, limit_s=300.0, what="a condition"):
 def test_a_signal_stops_every_worker_and_leaves_out_as_it_was(tmp_path, sig):
     out = tmp_path / "out"
     before = earlier_run(out)
-    p = study(out, *SLOW, "--jobs", "2")
+    p = study(out, *SLOW, "--jobs", "2", "--force-jobs")  # two workers even on one core
     wait_for(lambda: len(children(p.pid)) >= 2, what="two workers")
     workers = children(p.pid)
     time.sleep(1.0)  # let the workers get into their runs
@@ -94,7 +94,7 @@ def test_a_signal_stops_every_worker_and_leaves_out_as_it_was(tmp_path, sig):
 def test_a_killed_study_takes_its_workers_and_the_next_run_cleans_up(tmp_path):
     out = tmp_path / "out"
     before = earlier_run(out)
-    p = study(out, *SLOW, "--jobs", "2")
+    p = study(out, *SLOW, "--jobs", "2", "--force-jobs")  # two workers even on one core
     wait_for(lambda: len(children(p.pid)) >= 2, what="two workers")
     workers = children(p.pid)
     p.kill()  # SIGKILL: no handler runs; the workers must die with the parent (PDEATHSIG)

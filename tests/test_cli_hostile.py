@@ -90,8 +90,8 @@ def test_out_empty_a_file_a_foreign_folder_or_unwritable(tmp_path, capsys):
 def test_other_commands_bad_numbers_are_one_line(capsys):
     one_line_error(["place", "case1", "--robot", "ur_like", "--base", "A", "--seam", "1", "--span-m", "inf"], capsys,
                    "argument --span-m: expected a finite number, got 'inf'")
-    one_line_error(["place", "case1", "--robot", "ur_like", "--base", "A", "--seam", "1", "--step-m", "nan"], capsys,
-                   "argument --step-m")
+    one_line_error(["place", "case1", "--robot", "ur_like", "--base", "A", "--seam", "1", "--grid-step", "nan"], capsys,
+                   "argument --grid-step")
     one_line_error(["study", "--no-such-flag"], capsys, "unrecognized arguments: --no-such-flag")
     one_line_error(["show"], capsys, "the following arguments are required: CASE")
 

@@ -110,9 +110,9 @@ def test_a_killed_study_takes_its_workers_and_the_next_run_cleans_up(tmp_path):
     assert litter(tmp_path, "out") == []
 
 
-def test_sigterm_during_place_is_one_line():
+def test_sigterm_during_place_is_one_line(tmp_path):
     p = subprocess.Popen([sys.executable, "-m", "weldcpp.cli", "place", "case3", "--robot", "ur_like", "--base", "C",
-                          "--seam", "1", "--span-m", "0.4", "--step-m", "0.01"],
+                          "--seam", "1", "--span-m", "0.4", "--grid-step", "0.01", "--out", str(tmp_path / "out"), "--quiet"],
                          stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     time.sleep(3.0)  # inside the sweep (its 81 x 81 placements take minutes)
     p.send_signal(signal.SIGTERM)

@@ -90,6 +90,35 @@ ValueError
           },
           "Names of every link, in the order of link_poses.")
       .def_property_readonly(
+          "collision_geometry",
+          [](const RobotHandle& r) {
+            py::dict out;
+            for (const auto& link : r.model->links()) {
+              py::list shapes;
+              for (const auto& c : link.collisions) {
+                static const char* const kTypes[] = {"box", "cylinder", "sphere", "mesh"};
+                py::dict s;
+                s["type"] = kTypes[static_cast<int>(c.type)];
+                s["size"] = py::make_tuple(c.size.x(), c.size.y(), c.size.z());
+                s["mesh_path"] = c.mesh_path;
+                s["scale"] = py::make_tuple(c.scale.x(), c.scale.y(), c.scale.z());
+                py::array_t<double> origin({4, 4});
+                write_pose(c.origin, origin.mutable_data());
+                s["origin"] = origin;
+                shapes.append(s);
+              }
+              out[py::str(link.name)] = shapes;
+            }
+            return out;
+          },
+          R"doc(
+The URDF's <collision> elements of every link, as urdfdom read them (the shapes the
+collision rule checks): link name -> list of dicts with ``type`` ("box", "cylinder",
+"sphere" or "mesh"), ``size`` (box: edge lengths; cylinder: radius, length along the
+local z; sphere: radius), ``mesh_path`` and ``scale`` (meshes) and ``origin`` (4, 4), the
+shape's pose in the link frame. Links without collision geometry map to [].
+)doc")
+      .def_property_readonly(
           "speed_limits", [](const RobotHandle& r) { return vector_out(r.model->speed_limits()); },
           "Joint speed limits in rad/s, (6,).")
       .def_property_readonly(

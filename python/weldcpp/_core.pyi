@@ -157,6 +157,15 @@ class Robot:
     def base_link(self) -> str:
         ...
     @property
+    def collision_geometry(self) -> dict:
+        """
+        The URDF's <collision> elements of every link, as urdfdom read them (the shapes the
+        collision rule checks): link name -> list of dicts with ``type`` ("box", "cylinder",
+        "sphere" or "mesh"), ``size`` (box: edge lengths; cylinder: radius, length along the
+        local z; sphere: radius), ``mesh_path`` and ``scale`` (meshes) and ``origin`` (4, 4), the
+        shape's pose in the link frame. Links without collision geometry map to [].
+        """
+    @property
     def ik_family(self) -> str:
         """
         The closed-form IK family detected from the URDF's joint axes.

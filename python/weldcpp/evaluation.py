@@ -73,6 +73,10 @@ class PostureResult:
     tau_diff_max_nm: float = 0.0
     tau_diff_max_pct: float = 0.0
     tau_diff_max_joint: int = -1
+    # The engine's per-sample details (weldcpp._core.evaluate_path): speed_joint,
+    # torque_joint, family (N,) and pair_a, pair_b (lists, None where no collision); the
+    # viewer reads them to name a sample's failure without recomputing it.
+    per_sample: dict = field(default_factory=dict)
 
     @property
     def feasible(self) -> bool:
@@ -164,12 +168,13 @@ def _posture(d: dict, s: np.ndarray, ignore: int = 0) -> PostureResult:
         tau_mean_pct=d["tau_mean_pct"], qd_max_pct=d["qd_max_pct"], qd_max_joint=d["qd_max_joint"],
         tau_max_pct=d["tau_max_pct"], tau_max_joint=d["tau_max_joint"],
         first_failure=_first_failure(d, s, ignore), qdd=d["qdd"], tau_dyn=d["tau_dyn"],
-        **{k: d[k] for k in _DYNAMIC_FIGURES})
+        per_sample={k: d[k] for k in _PER_SAMPLE}, **{k: d[k] for k in _DYNAMIC_FIGURES})
 
 
 _DYNAMIC_FIGURES = ("tau_dyn_mean_pct", "tau_dyn_max_pct", "tau_dyn_max_joint", "tau_diff_max_nm", "tau_diff_max_pct",
                     "tau_diff_max_joint")
 TORQUE_MODELS = ("static", "dynamic")
+_PER_SAMPLE = ("speed_joint", "torque_joint", "family", "pair_a", "pair_b")
 
 
 # --- criteria (spec/welding.md "Criteria of the application cases") -------------------

@@ -5,7 +5,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 APT_PACKAGES=(build-essential cmake ninja-build pkg-config libeigen3-dev liborocos-kdl-dev
-  libfcl-dev liburdfdom-dev libassimp-dev libgtest-dev nlohmann-json3-dev)
+  libfcl-dev liburdfdom-dev libassimp-dev libgtest-dev nlohmann-json3-dev
+  chromium chromium-driver)  # the viewer's browser tests (headless Chromium)
 missing=()
 for p in "${APT_PACKAGES[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -102,13 +102,19 @@ def cmd_study(args: argparse.Namespace) -> int:
                       disable=args.quiet) as bar:
                 relaxed.add_relaxed(result, jobs=args.jobs, progress=bar.update, pool=pool)
             study.compare(result.summary)
+    links_3d = None
+    if args.export_3d:  # issue 13: one 3D page per run, linked from study.html
+        from .viewer.export_html import export_study
+
+        with tqdm(total=len(result.runs), desc="3D pages", unit="page", file=sys.stderr, disable=args.quiet) as bar:
+            links_3d = export_study(result, args.out, progress=bar.update)
     n_plots = len(report.plot_tasks(result, args.out)) if not args.no_plots else 0
     with tqdm(total=n_plots, desc="plotting", unit="plot", file=sys.stderr, disable=args.quiet or not n_plots) as bar:
         written = report.write_report(result, args.out, jobs=args.jobs, plots=not args.no_plots,
-                                      progress=bar.update)
+                                      progress=bar.update, links_3d=links_3d)
     print(report.relative_text(result))
     print(f"{len(specs)} runs, {len(result.records)} posture records; {len(written)} files in {args.out}/ "
-          f"(study.json, study.md, tables/, plots/)")
+          f"(study.json, study.md, study.html, tables/, plots/{', 3d/' if args.export_3d else ''})")
     print(f"total time {time.perf_counter() - t0:.1f} s (--jobs {args.jobs})")
     return 0
 
@@ -277,6 +283,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="skip the closest feasible parameters and the relaxed counts of criteria 4 and 5")
     p.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.add_argument("--export-3d", action="store_true",
+                   help="also write one self-contained 3D page per run (3d/*.html), linked from study.html")
     _torque_model_argument(p)
     p.set_defaults(func=cmd_study)
 
@@ -300,6 +308,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--step-m", type=float, default=0.05, metavar="M", help="grid step (0.05)")
     p.add_argument("--yaw-deg", type=float, nargs="+", default=[0.0], metavar="DEG", help="turns about base z (0)")
     p.set_defaults(func=cmd_place)
+
+    from .viewer.command import add_parser as add_view_parser  # issue 13: weldcpp view
+
+    add_view_parser(sub)
     return parser
 
 

@@ -1,0 +1,69 @@
+"""The viewer's colours: one per verdict of a seam sample (green feasible, a red per failing
+rule, spec/welding.md rules 1-5) and one per robot link, so that a user (and the browser
+tests) can tell the bodies apart."""
+
+from __future__ import annotations
+
+from ..evaluation import RULES
+
+# A sample's verdict: "feasible" or the first failing rule in the order weldcpp.evaluation
+# reports a first failure (reach, collision, singularity, speed, torque).
+VERDICTS = ("feasible", *RULES)
+VERDICT_COLOURS = {
+    "feasible": (30, 170, 60),
+    "reach": (120, 0, 0),
+    "collision": (235, 20, 20),
+    "singularity": (200, 0, 150),
+    "speed": (255, 120, 0),
+    "torque": (160, 40, 90),
+}
+VERDICT_TEXT = {
+    "feasible": "feasible",
+    "reach": "out of reach or branch change",
+    "collision": "collision (closer than 0.01 m)",
+    "singularity": "within 6 deg of a singularity",
+    "speed": "joint speed over its limit",
+    "torque": "torque over its limit",
+}
+
+# Per link of the bundled robots (urdf/*.urdf); other links get FALLBACK. The upper arm
+# (link2) is a saturated yellow that nothing else in the scene has: the browser tests look
+# for it on the screenshots.
+LINK_COLOURS = {
+    "base_link": (90, 90, 100),
+    "link1": (70, 110, 200),
+    "link2": (240, 200, 0),
+    "link3": (0, 170, 170),
+    "link4": (120, 80, 200),
+    "link5": (230, 120, 40),
+    "link6": (60, 60, 70),
+    "hose_package": (40, 40, 40),
+    "torch": (180, 110, 50),
+    "nozzle": (200, 170, 120),
+    "camera": (20, 90, 255),
+}
+FALLBACK = (150, 150, 150)
+HIGHLIGHT = (255, 0, 255)  # the two bodies of a collision, at the current sample
+SCENE_COLOUR = (175, 175, 185)
+WORKPIECE_COLOUR = (140, 150, 175)
+
+
+def link_colour(name: str) -> tuple[int, int, int]:
+    return LINK_COLOURS.get(name, FALLBACK)
+
+
+def hex_colour(rgb) -> str:
+    r, g, b = (int(c) for c in rgb)
+    return f"#{r:02x}{g:02x}{b:02x}"
+
+
+def legend_html() -> str:
+    """The seam colours as an HTML list (GUI panel and exported page)."""
+    items = "".join(f'<div><span style="display:inline-block;width:12px;height:12px;margin-right:6px;'
+                    f'background:{hex_colour(VERDICT_COLOURS[v])}"></span>{VERDICT_TEXT[v]}</div>'
+                    for v in VERDICTS)
+    return f'<div style="font-size:12px;line-height:1.5">{items}</div>'
+
+
+__all__ = ["HIGHLIGHT", "LINK_COLOURS", "VERDICTS", "VERDICT_COLOURS", "VERDICT_TEXT", "hex_colour", "legend_html",
+           "link_colour"]

@@ -1,6 +1,6 @@
 """Write a study's outputs into a directory, each file atomically (weldcpp.atomic):
 plots/*.png (joint profiles of the best postures, case pictures with the bases coloured
-by result), tables/*.csv, study.md, and study.json last, so that a study.json on disk means
+by result), tables/*.csv, study.md, study.html (weldcpp.report_html), and study.json last, so that a study.json on disk means
 a finished study."""
 
 from __future__ import annotations
@@ -128,8 +128,10 @@ def markdown(study: Study, tables: dict[str, list[Table]], plots: list[str]) -> 
     return "\n".join(lines).rstrip() + "\n"
 
 
-def write_report(study: Study, out_dir: str | Path, *, jobs: int = 1, plots: bool = True, progress=None) -> list[Path]:
-    """Write every output of ``study`` into ``out_dir``; returns the files written."""
+def write_report(study: Study, out_dir: str | Path, *, jobs: int = 1, plots: bool = True, progress=None,
+                 links_3d: dict[tuple, str] | None = None) -> list[Path]:
+    """Write every output of ``study`` into ``out_dir``; returns the files written.
+    ``links_3d``: run key -> its 3D page relative to ``out_dir`` (study.html links them)."""
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     written = []
@@ -150,8 +152,12 @@ def write_report(study: Study, out_dir: str | Path, *, jobs: int = 1, plots: boo
     for tabs in tables.values():
         for t in tabs:
             written.append(write_text(out_dir / "tables" / f"{t.name}.csv", t.csv()))
-    written.append(write_text(out_dir / "study.md", markdown(study, tables, [str(p) for p in written
-                                                                             if p.suffix == ".png"])))
+    pngs = [p for p in written if p.suffix == ".png"]
+    written.append(write_text(out_dir / "study.md", markdown(study, tables, [str(p) for p in pngs])))
+    from .report_html import document  # issue 13: the same report as one self-contained page
+
+    titles = {c: _load(f).title for c, f in study.case_paths.items()}
+    written.append(write_text(out_dir / "study.html", document(study.to_json(), titles, tables, pngs, links_3d)))
     written.append(write_text(out_dir / "study.json", dumps(study.to_json())))
     return written
 

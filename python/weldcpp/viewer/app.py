@@ -6,6 +6,8 @@ the seam legend."""
 
 from __future__ import annotations
 
+import contextlib
+import io
 import threading
 import time
 
@@ -124,7 +126,8 @@ def start(run: ViewRun, host: str = "127.0.0.1", port: int = 8080, placement: li
     busy) showing ``run``; returns (viewer, the port it serves on)."""
     import viser
 
-    server = viser.ViserServer(host=host, port=port, verbose=False)
+    with contextlib.redirect_stdout(io.StringIO()):  # viser's banner: weldcpp view prints its own line
+        server = viser.ViserServer(host=host, port=port, verbose=False)
     return Viewer(server, run, placement), server.get_port()
 
 
@@ -135,7 +138,8 @@ def serve_forever(viewer: Viewer) -> None:
     except KeyboardInterrupt:
         pass
     finally:
-        viewer.close()
+        with contextlib.redirect_stdout(io.StringIO()):
+            viewer.close()
 
 
 __all__ = ["Viewer", "serve_forever", "start"]

@@ -13,4 +13,5 @@ cmake --install build/cpp --component dev >/dev/null
 (cd build/cpp && ctest --output-on-failure)
 
 export WELDCPP_INSTALL_PREFIX="$PWD/build/install"
-.venv/bin/python -m pytest -q "$@"
+# -rs: a skipped test (e.g. the browser tests on a machine without Chromium) says why in the output.
+.venv/bin/python -m pytest -q -rs "$@"

@@ -12,11 +12,11 @@ from pathlib import Path
 from .tables import Table, _fmt
 
 _CSS = """
-body{font-family:system-ui,sans-serif;margin:24px auto;max-width:1200px;color:#222;padding:0 16px}
-table{border-collapse:collapse;margin:8px 0 4px;font-size:13px}
-th,td{border:1px solid #ccc;padding:3px 6px;text-align:right}th{background:#f0f0f4}
+body{font-family:system-ui,sans-serif;margin:24px;color:#222}
+.wide{overflow-x:auto}table{border-collapse:collapse;margin:8px 0 4px;font-size:12px}
+th,td{border:1px solid #ccc;padding:2px 6px;text-align:right;white-space:nowrap}th{background:#f0f0f4}
 td:first-child,th:first-child{text-align:left}caption{text-align:left;font-weight:bold;padding:4px 0}
-nav ul{margin:4px 0}figure{margin:12px 0}figure img{max-width:100%;border:1px solid #ddd}
+nav ul{margin:4px 0}figure{margin:12px 0}figure img{max-width:min(100%,1100px);border:1px solid #ddd}
 figcaption{font-size:12px;color:#555}.notes{font-size:12px;color:#444;white-space:pre-line}
 """
 
@@ -40,8 +40,8 @@ def table_html(t: Table, links: dict[tuple, str] | None = None, key_of=None) -> 
             cells += f'<td><a href="{html.escape(href)}">view</a></td>' if href else "<td>–</td>"
         body.append(f"<tr>{cells}</tr>")
     notes = "\n".join(t.notes)
-    return (f'<table id="{_id(t.name)}"><caption>{html.escape(t.title)}</caption><thead><tr>{head}</tr></thead>'
-            f'<tbody>{"".join(body)}</tbody></table>' + (f'<div class="notes">{html.escape(notes)}</div>'
+    return (f'<div class="wide"><table id="{_id(t.name)}"><caption>{html.escape(t.title)}</caption><thead><tr>{head}</tr></thead>'
+            f'<tbody>{"".join(body)}</tbody></table></div>' + (f'<div class="notes">{html.escape(notes)}</div>'
                                                          if notes else ""))
 
 

@@ -134,3 +134,27 @@ def test_placement_heat_map_from_a_study(tmp_path):
                      "--export", str(tmp_path / "q.html")]) == 0
     _, messages = decode((tmp_path / "q.html").read_text())
     assert not node_messages(messages, "/placement/cells")
+
+
+def test_the_bodies_of_the_first_failure_are_highlighted(study_json, pages):
+    """Replaying the page's colour updates up to the first failure's sample: the two bodies
+    highlighted are the pair study.json names (a collision), and none where there is none."""
+    from weldcpp.viewer.colours import HIGHLIGHT
+
+    recs = vr.records(study_json)
+    for label, page in pages.items():
+        f = recs[label]["first_failure"]
+        _, messages = decode(page)
+        pts, verdicts = seam_samples(page)
+        s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(pts, axis=0), axis=1))])
+        frame_t = [t for t, _ in node_messages(messages, "/robot/nozzle", "SetPositionMessage")]
+        i = int(np.argmin(np.abs(s - f["s_m"]))) if f else 0
+        colour = {}
+        for t, m in messages:
+            if m["type"] == "SceneNodeUpdateMessage" and "color" in m["updates"] and t <= frame_t[i] + 1e-9:
+                colour[m["name"]] = tuple(m["updates"]["color"])
+        lit = {n.split("/")[2] for n, c in colour.items() if c == HIGHLIGHT}
+        if f and f["rule"] == "collision":
+            assert lit == set(f["pair"]), (label, i, lit, f)
+        elif verdicts[i] != "collision":
+            assert lit == set(), (label, i, lit)

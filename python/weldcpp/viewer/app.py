@@ -62,7 +62,6 @@ class Viewer:
         with self._lock:
             run = build_run(self.run.case, self.robot.value, self.base.value, self.seam.value, self.camera.value)
             choices = posture_choices(run.result)
-            self._choices = choices
             self.posture.options = list(choices)
             self.posture.value = next(iter(choices))
             self._show_run(run)

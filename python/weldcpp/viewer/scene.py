@@ -20,8 +20,9 @@ BASE_AXES_M = 0.12
 
 
 def wxyz(T: np.ndarray) -> np.ndarray:
-    x, y, z, w = Rotation.from_matrix(np.asarray(T)[:3, :3]).as_quat()
-    return np.array([w, x, y, z])
+    """viser's (w, x, y, z) quaternion of a pose (4, 4), or of each of (N, 4, 4) poses."""
+    xyzw = Rotation.from_matrix(np.asarray(T)[..., :3, :3]).as_quat()
+    return np.roll(xyzw, 1, axis=-1)
 
 
 def seam_colours(run: ViewRun) -> np.ndarray:
@@ -63,6 +64,7 @@ class RunScene:
     shapes: dict = field(default_factory=dict)  # link name -> mesh handle
     run: ViewRun | None = None
     _highlighted: tuple = ()
+    _wxyz: dict = field(default_factory=dict)  # link name -> (N, 4) orientations along the run
 
     def draw_case(self, case) -> None:
         self.scene.set_up_direction("+z")
@@ -97,6 +99,7 @@ class RunScene:
                                    precision="float32")
         self.run = run
         self._highlighted = ()
+        self._wxyz = {link: wxyz(run.link_poses[link]) for link in self.links}  # one call per link, not per sample
         self.show_sample(0)
 
     def show_sample(self, i: int) -> None:
@@ -106,7 +109,7 @@ class RunScene:
         for link, frame in self.links.items():
             T = poses[link][i]
             frame.position = T[:3, 3]
-            frame.wxyz = wxyz(T)
+            frame.wxyz = self._wxyz[link][i]
         hit = run.colliding(i)
         if hit != self._highlighted:
             for name in self._highlighted:

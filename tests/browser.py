@@ -7,7 +7,6 @@ from __future__ import annotations
 import base64
 import io
 import shutil
-import time
 
 import numpy as np
 import pytest
@@ -52,20 +51,6 @@ def screenshot(driver) -> np.ndarray:
 def blank(img: np.ndarray) -> bool:
     """One flat colour (or nearly): nothing was drawn."""
     return float(img.reshape(-1, 3).std(axis=0).max()) < 3.0 or len(np.unique(img.reshape(-1, 3), axis=0)) < 20
-
-
-def wait_for_picture(driver, timeout_s: float = 90.0, settle_s: float = 3.0) -> np.ndarray:
-    """Screenshots until the page shows a 3D picture that no longer changes (WebGL in
-    software rendering takes a while); the last one. Bounded by ``timeout_s``."""
-    end = time.monotonic() + timeout_s
-    last = None
-    while time.monotonic() < end:
-        img = screenshot(driver)
-        if not blank(img) and last is not None and np.array_equal(img, last):
-            return img
-        last = img
-        time.sleep(settle_s)
-    return last
 
 
 def hue_mask(img: np.ndarray, rgb, hue_tol_deg: float = 12.0, min_sat: float = 0.45, min_val: float = 0.25):

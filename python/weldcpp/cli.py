@@ -209,14 +209,21 @@ def cmd_study(args: argparse.Namespace) -> int:
                 except ValueError as e:  # ExecutionError: an unreachable --scheduler
                     print(f"weldcpp study: {e}", file=sys.stderr)
                     return 2
+        links_3d = None
+        if args.export_3d:  # issue 13: one 3D page per run, linked from study.html
+            from .viewer.export_html import export_study
+
+            with tqdm(total=len(result.runs), desc="3D pages", unit="page", file=sys.stderr,
+                      disable=args.quiet) as bar:
+                links_3d = export_study(result, out_dir, progress=bar.update)
         n_plots = len(report.plot_tasks(result, out_dir)) if not args.no_plots else 0
         with tqdm(total=n_plots, desc="plotting", unit="plot", file=sys.stderr,
                   disable=args.quiet or not n_plots) as bar:
             written = report.write_report(result, out_dir, jobs=jobs, plots=not args.no_plots,
-                                          progress=bar.update)
+                                          progress=bar.update, links_3d=links_3d)
     print(report.relative_text(result))
     print(f"{len(specs)} runs, {len(result.records)} posture records; {len(written)} files in {args.out}/ "
-          f"(study.json, study.md, tables/, plots/)")
+          f"(study.json, study.md, study.html, tables/, plots/{', 3d/' if args.export_3d else ''})")
     print(f"total time {time.perf_counter() - t0:.1f} s (--jobs {jobs})")
     return 0
 
@@ -407,6 +414,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--fresh", action="store_true", help="with --placement: discard the stored placement results")
     p.add_argument("--scheduler", metavar="tcp://HOST:PORT",
                    help="with --placement: run the placement tasks on this Dask scheduler (default: --jobs workers)")
+    p.add_argument("--export-3d", action="store_true",
+                   help="also write one self-contained 3D page per run (3d/*.html), linked from study.html")
     _torque_model_argument(p)
     p.set_defaults(func=cmd_study)
 
@@ -439,6 +448,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--fresh", action="store_true", help="discard the stored results and start over")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=cmd_place)
+
+    from .viewer.command import add_parser as add_view_parser  # issue 13: weldcpp view
+
+    add_view_parser(sub)
     return parser
 
 

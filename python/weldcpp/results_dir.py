@@ -27,7 +27,7 @@ from pathlib import Path
 from .atomic import current_umask
 
 # What `weldcpp study` writes (weldcpp.report); other commands pass their own names.
-STUDY_OUTPUTS = ("study.json", "study.md", "tables", "plots")
+STUDY_OUTPUTS = ("study.json", "study.md", "study.html", "tables", "plots", "3d")
 _STAGING = ".{}.staging-"  # + a random suffix; beside --out, so that a rename moves it
 _LOCK = ".{}.lock"
 

@@ -28,6 +28,10 @@ def record(s: PlacementSweep) -> dict:
         r = {"values": [[_round(x) for x in row] for row in rp.values],
              "base_infeasible": [[bool(x == "base") for x in row] for row in rp.reasons],
              "fragile_cells": fragile_cells(rp.values).tolist(),
+             # Where each cell's base is in the world, for the viewer's heat map (issue 13).
+             "cells": [{"xyz_m": [_round(x) for x in s.mount.pose(float(u), float(v))[:3, 3]],
+                        "value": _round(rp.values[i][j])}
+                       for i, u in enumerate(s.u) for j, v in enumerate(s.v)],
              **{k: (_round(x) if isinstance(x, float) else x) for k, x in rp.figures.items()}}
         if rp.optimum is not None:
             o = rp.optimum

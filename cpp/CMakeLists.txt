@@ -20,6 +20,7 @@ add_library(weldcpp_core
   src/evaluation_free_spin.cpp
   src/seam_check.cpp
   src/seam_files.cpp
+  src/validate.cpp
 )
 add_library(weldcpp::core ALIAS weldcpp_core)
 set_target_properties(weldcpp_core PROPERTIES EXPORT_NAME core OUTPUT_NAME weldcpp_core)

@@ -13,6 +13,7 @@
 #include <stdexcept>
 
 #include "weldcpp/collision.hpp"
+#include "weldcpp/validate.hpp"
 
 namespace weldcpp {
 namespace {
@@ -175,9 +176,7 @@ CollisionData::CollisionData(const Robot& robot, const RobotCollisionModel& mode
 
 void check(const Scene& scene, const Robot& robot, const RobotCollisionModel& model, CollisionData& data,
            const Vector6d& q, const Pose& base, const CheckRequest& request, CheckResult& result) {
-  if (!(request.margin >= 0.0) || !std::isfinite(request.margin))
-    throw std::invalid_argument("margin: expected a non-negative distance in metres, got " +
-                                std::to_string(request.margin));
+  require_request(request);  // weldcpp/validate.hpp
   if (model.link_count() != robot.links().size() || data.link_poses.size() != robot.links().size())
     throw std::invalid_argument("check: the collision model or workspace was built for another robot");
   const auto& objects = scene.objects();

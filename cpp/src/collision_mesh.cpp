@@ -10,6 +10,7 @@
 #include <string>
 
 #include "weldcpp/collision.hpp"
+#include "weldcpp/validate.hpp"
 
 namespace weldcpp {
 namespace {
@@ -106,6 +107,10 @@ TriangleMesh load_mesh(const std::string& path, const Eigen::Vector3d& scale) {
   for (auto& v : mesh.vertices) {
     if (!v.allFinite()) fail("the mesh has a non-finite vertex");
     v = v.cwiseProduct(scale);
+    // issue 16: checked after scaling too (scale 1e300 overflows FCL's arithmetic).
+    if (!(v.cwiseAbs().maxCoeff() <= kMaxLength))
+      fail("scale: the scaled mesh reaches beyond " + std::to_string(int(kMaxLength)) +
+           " m (expected a scale that keeps coordinates within it)");
   }
   mesh.closed = is_closed(mesh);
   return mesh;

@@ -2,6 +2,7 @@
 #include <stdexcept>
 
 #include "weldcpp/collision.hpp"
+#include "weldcpp/validate.hpp"
 
 namespace weldcpp {
 
@@ -14,7 +15,7 @@ int Scene::object_index(const std::string& name) const {
 int Scene::add(const std::string& name, CollisionShape shape, const Pose& pose, bool workpiece) {
   if (name.empty()) throw std::invalid_argument("name: a scene object needs a non-empty name");
   if (object_index(name) >= 0) throw std::invalid_argument("name: the scene already has an object named '" + name + "'");
-  if (!pose.matrix().allFinite()) throw std::invalid_argument("pose of '" + name + "': expected finite values");
+  require_pose(pose, "pose of '" + name + "'");  // a rigid motion (weldcpp/validate.hpp)
   SceneObject o{name, std::move(shape), pose, workpiece, {}};
   // The world box once (the scene is static); for a mesh, around every vertex (tight).
   if (const TriangleMesh* m = o.shape.triangle_mesh()) {

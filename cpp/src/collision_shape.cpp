@@ -13,15 +13,13 @@
 #include <string>
 
 #include "weldcpp/collision.hpp"
+#include "weldcpp/validate.hpp"
 
 namespace weldcpp {
 namespace {
 
-void require_positive(double v, const char* what) {
-  if (!(v > 0.0) || !std::isfinite(v))
-    throw std::invalid_argument(std::string(what) + ": expected a positive finite length in metres, got " +
-                                std::to_string(v));
-}
+// issue 16: also at most kMaxLength, so that FCL never computes with an overflowing size.
+void require_positive(double v, const char* what) { require_length(v, what); }
 
 template <class Shape>
 Eigen::AlignedBox3d fcl_aabb(const fcl::CollisionGeometry<double>& g, const Pose& pose) {

@@ -9,6 +9,7 @@
 
 #include "evaluation_sample.hpp"
 #include "weldcpp/parallel.hpp"
+#include "weldcpp/validate.hpp"
 
 namespace weldcpp {
 
@@ -217,12 +218,17 @@ void track_posture(const std::vector<IkSolutions>& solutions, size_t seed, int p
 std::vector<PostureTrack> evaluate_path(const EvaluationContext& ctx, const std::vector<Pose>& poses,
                                         const std::vector<double>& times, const Pose& base,
                                         const EvaluationRequest& request) {
-  check_path(poses, times);
+  require_request(request);
+  require_pose(base, "base_pose");
+  require_path(poses, times);
   const size_t n = poses.size();
   const std::vector<Pose> local = in_base_frame(poses, base);
   // IK once per sample, shared by every posture.
   std::vector<IkSolutions> solutions(n);
-  for (size_t i = 0; i < n; ++i) ctx.ik.solve(local[i], solutions[i]);
+  for (size_t i = 0; i < n; ++i) {
+    poll_stop(request.stop);
+    ctx.ik.solve(local[i], solutions[i]);
+  }
 
   const size_t seed = request.whole_seam ? 0 : seed_sample(solutions, local);
   std::vector<PostureTrack> tracks(size_t(solutions[seed].count));

@@ -31,6 +31,7 @@
 #include <limits>
 
 #include "evaluation_sample.hpp"
+#include "weldcpp/validate.hpp"
 
 namespace weldcpp {
 
@@ -90,9 +91,10 @@ struct Dp {
 std::vector<PostureTrack> evaluate_path_free_spin(const EvaluationContext& ctx, const std::vector<Pose>& poses,
                                                   const std::vector<double>& times, const Pose& base,
                                                   const EvaluationRequest& request) {
-  check_path(poses, times);
-  if (!(request.spin_step_deg > 0 && request.spin_step_deg <= 180))
-    throw std::invalid_argument("spin_step_deg: expected a step in (0, 180] degrees");
+  require_request(request);
+  require_pose(base, "base_pose");
+  require_path(poses, times);
+  require_free_spin_size(poses.size(), request.spin_step_deg);
   const bool lowest_ratio = request.spin_objective == SpinObjective::kLowestSpeedRatio;
   const std::vector<Pose> local = in_base_frame(poses, base);
   Dp dp;
@@ -106,10 +108,12 @@ std::vector<PostureTrack> evaluate_path_free_spin(const EvaluationContext& ctx, 
     dp.drift[size_t(i)] = dp.drift[size_t(i) - 1] + std::atan2(M(1, 0), M(0, 0));
   }
   dp.solutions.resize(size_t(dp.n) * dp.spins);
-  for (int i = 0; i < dp.n; ++i)
+  for (int i = 0; i < dp.n; ++i) {
+    poll_stop(request.stop);
     for (int k = 0; k < dp.spins; ++k)
       ctx.ik.solve(local[size_t(i)] * Eigen::AngleAxisd(dp.spin(i, k), Eigen::Vector3d::UnitZ()),
                    dp.solutions[size_t(i) * dp.spins + k]);
+  }
   const size_t states = size_t(dp.n) * dp.spins * 8;
   dp.state.assign(states, 0);
   dp.start.resize(states);

@@ -55,6 +55,7 @@ class SampleChecker {
     check_cheap(q, v, tau, request_.torque_model == TorqueModel::kStatic);
   }
   void check_cheap(const Vector6d& q, SampleVerdict& v, Vector6d& tau, bool static_torque_rule) {
+    poll_stop(request_.stop);  // every checked sample of both evaluations passes here
     const SingularityDistances s = ctx_.ik.singularity(q);
     const double d[3] = {s.shoulder_deg, s.elbow_deg, s.wrist_deg};
     for (int f = 0; f < 3; ++f)

@@ -9,6 +9,7 @@
 
 #include "weldcpp/collision.hpp"
 #include "weldcpp/ik.hpp"
+#include "weldcpp/parallel.hpp"
 
 namespace weldcpp {
 
@@ -73,6 +74,9 @@ struct EvaluationRequest {
   // Threads for the postures of one fixed-spin evaluation (0: one per core). A study that
   // runs evaluations in parallel processes sets 1.
   unsigned threads = 0;
+  // Set from another thread to stop the evaluation early (Ctrl-C in Python): it then
+  // throws Interrupted. Null: runs to the end.
+  StopFlag stop = nullptr;
 };
 
 // One posture followed along the path.
@@ -112,7 +116,8 @@ struct EvaluationContext {
 // frame, `times` their times (s, increasing), the base placed at `base`. The postures are
 // the IK solutions at the first sample; when it is out of reach, at the reachable sample
 // nearest the base, followed from there both ways. Throws std::invalid_argument for
-// mismatched sizes or non-increasing times.
+// mismatched sizes, non-increasing or non-finite times, a pose that is not a rigid motion
+// or a request value out of range (weldcpp/validate.hpp), before any work starts.
 std::vector<PostureTrack> evaluate_path(const EvaluationContext& ctx, const std::vector<Pose>& poses,
                                         const std::vector<double>& times, const Pose& base,
                                         const EvaluationRequest& request);

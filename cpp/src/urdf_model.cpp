@@ -6,7 +6,9 @@
 #include <cmath>
 #include <fstream>
 #include <functional>
+#include <map>
 #include <mutex>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -14,21 +16,28 @@
 #include <kdl/rotationalinertia.hpp>
 
 #include "weldcpp/robot.hpp"
+#include "weldcpp/validate.hpp"
 
 namespace weldcpp {
 namespace {
 
 // urdfdom reports parse errors through console_bridge (and would print them): collect
 // them instead, so that the exception carries them and the library prints nothing.
+// Errors are kept apart: urdfdom logs an error and drops the element it could not parse
+// (a <mass value="nan">, a <box size="nan ...">) yet returns a model (issue 16).
 class CollectingHandler : public console_bridge::OutputHandler {
  public:
   void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
-    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_WARN) {
-      if (!messages.empty()) messages += "; ";
-      messages += text;
-    }
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_WARN) append(messages, text);
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR) append(errors, text);
   }
-  std::string messages;
+  std::string messages, errors;
+
+ private:
+  static void append(std::string& to, const std::string& text) {
+    if (!to.empty()) to += "; ";
+    to += text;
+  }
 };
 
 std::mutex& console_mutex() {
@@ -125,6 +134,72 @@ std::vector<CollisionElement> collisions_of(const urdf::Link& link, const std::s
   return out;
 }
 
+// issue 16: the links and joints must form a tree. urdfdom accepts a link that is the child
+// of two joints (two chains to it) and a loop of joints hung off the tree (joint 1 under
+// link 6): walking up from such a link never reaches the root, and never ends.
+void require_tree(const urdf::ModelInterface& model, const urdf::Link& root,
+                  const std::function<void(const std::string&)>& fail) {
+  std::map<std::string, std::string> parent_joint;  // child link -> its joint
+  for (const auto& [name, joint] : model.joints_) {
+    const auto [it, fresh] = parent_joint.emplace(joint->child_link_name, name);
+    if (!fresh)
+      fail("link '" + joint->child_link_name + "' is the child of two joints ('" + it->second + "' and '" + name +
+           "'): more than one chain leads to it (a kinematic loop); a URDF must be a tree");
+  }
+  std::set<std::string> reached{root.name};
+  std::vector<const urdf::Link*> todo{&root};
+  while (!todo.empty()) {
+    const urdf::Link* l = todo.back();
+    todo.pop_back();
+    for (const auto& c : l->child_links)
+      if (c && reached.insert(c->name).second) todo.push_back(c.get());
+  }
+  if (reached.size() == model.links_.size()) return;
+  std::string lost;
+  for (const auto& kv : model.links_)
+    if (!reached.count(kv.first)) lost += (lost.empty() ? "" : ", ") + kv.first;
+  fail("links not connected to the root link '" + root.name + "' (a kinematic loop of joints?): " + lost);
+}
+
+bool finite(const urdf::Vector3& v, double limit = kMaxLength) {
+  return std::abs(v.x) <= limit && std::abs(v.y) <= limit && std::abs(v.z) <= limit;  // false for NaN
+}
+bool finite(const urdf::Pose& p) {
+  return finite(p.position) && std::isfinite(p.rotation.x) && std::isfinite(p.rotation.y) &&
+         std::isfinite(p.rotation.z) && std::isfinite(p.rotation.w);
+}
+
+// issue 16: every number of the model finite, lengths within kMaxLength. urdfdom reads
+// "inf" and "1e999" as infinities and keeps them; they would come out as NaN poses or
+// torques far from the file.
+void require_finite_numbers(const urdf::ModelInterface& model, const std::function<void(const std::string&)>& fail) {
+  for (const auto& [name, j] : model.joints_) {
+    const std::string at = "joint '" + name + "': ";
+    if (!finite(j->parent_to_joint_origin_transform))
+      fail(at + "<origin> expected finite numbers (xyz within " + std::to_string(int(kMaxLength)) + " m)");
+    if (!finite(j->axis, 1e300)) fail(at + "<axis xyz> expected finite numbers");
+    if (j->limits && !(std::isfinite(j->limits->lower) && std::isfinite(j->limits->upper) &&
+                       std::isfinite(j->limits->velocity) && std::isfinite(j->limits->effort)))
+      fail(at + "<limit> expected finite numbers");
+  }
+  for (const auto& [name, l] : model.links_) {
+    const std::string at = "link '" + name + "': ";
+    if (const auto& in = l->inertial) {
+      const double v[] = {in->mass, in->ixx, in->ixy, in->ixz, in->iyy, in->iyz, in->izz};
+      for (double x : v)
+        if (!std::isfinite(x)) fail(at + "<inertial> expected finite mass and inertia");
+      if (!finite(in->origin)) fail(at + "<inertial><origin> expected finite numbers");
+    }
+    for (const auto& c : l->collision_array) {
+      if (!c) continue;
+      if (!finite(c->origin)) fail(at + "<collision><origin> expected finite numbers");
+      if (c->geometry && c->geometry->type == urdf::Geometry::MESH &&
+          !finite(static_cast<const urdf::Mesh&>(*c->geometry).scale))
+        fail(at + "<mesh scale> expected finite numbers");
+    }
+  }
+}
+
 }  // namespace
 
 struct UrdfConverter {
@@ -138,6 +213,8 @@ Robot UrdfConverter::convert(const urdf::ModelInterface& model, const std::strin
 
   urdf::LinkConstSharedPtr root = model.getRoot();
   if (!root) fail("the URDF has no root link");
+  require_tree(model, *root, fail);
+  require_finite_numbers(model, fail);
   urdf::LinkConstSharedPtr tool_link = model.getLink(tool);
   if (!tool_link) {
     std::string names;
@@ -248,7 +325,7 @@ Robot UrdfConverter::convert(const urdf::ModelInterface& model, const std::strin
 namespace {
 Robot parse(const std::string& xml, const std::string& tool, const std::string& source, const std::string& base_dir) {
   urdf::ModelInterfaceSharedPtr model;
-  std::string messages;
+  std::string messages, errors;
   {
     std::lock_guard<std::mutex> lock(console_mutex());
     CollectingHandler handler;
@@ -262,9 +339,13 @@ Robot parse(const std::string& xml, const std::string& tool, const std::string& 
     }
     console_bridge::useOutputHandler(previous);
     messages = handler.messages;
+    errors = handler.errors;
   }
   if (!model)
     throw std::invalid_argument(source + ": not a valid URDF" + (messages.empty() ? "" : " (" + messages + ")"));
+  // A model with parse errors lacks the elements urdfdom dropped: a mass (wrong torques) or
+  // a collision body (missed collisions). urdfdom's messages name the link and element.
+  if (!errors.empty()) throw std::invalid_argument(source + ": invalid URDF element (urdfdom would drop it): " + errors);
   return UrdfConverter::convert(*model, tool, source, base_dir);
 }
 }  // namespace

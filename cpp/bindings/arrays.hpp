@@ -1,11 +1,17 @@
 #pragma once
-// Shape-checked conversions between numpy arrays and the core's fixed-size types.
+// Checked conversions between numpy arrays and the core's fixed-size types: the Python
+// side of the validation layer (weldcpp/validate.hpp, issue 16). Every array argument is
+// taken as a Python object and converted here, so that each error is a ValueError naming
+// the argument and what was expected, never a TypeError that reprs the whole input, and
+// a complex array is refused instead of losing its imaginary part.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
 #include <string>
+#include <vector>
 
 #include "weldcpp/types.hpp"
+#include "weldcpp/validate.hpp"
 
 namespace weldcpp::bindings {
 
@@ -19,31 +25,69 @@ inline std::string shape_of(const py::array& a) {
   return s + (a.ndim() == 1 ? ",)" : ")");
 }
 
-// (6,) or (N, 6): returns N, or -1 for a single vector. Throws ValueError otherwise.
+// Any array_like of real numbers (bool, integer or float dtypes) as a dense float64 array.
+inline Array as_array(const py::handle& obj, const char* name) {
+  py::array a;
+  if (py::isinstance<py::array>(obj)) {
+    a = py::reinterpret_borrow<py::array>(obj);
+  } else {
+    try {
+      a = py::module_::import("numpy").attr("asarray")(obj);
+    } catch (const py::error_already_set&) {
+      throw py::value_error(std::string(name) + ": expected an array of numbers, got a " +
+                            std::string(py::str(py::type::of(obj).attr("__name__"))) +
+                            " that numpy cannot turn into one (ragged or mixed)");
+    }
+  }
+  const char kind = a.dtype().kind();
+  if (kind != 'b' && kind != 'i' && kind != 'u' && kind != 'f')
+    throw py::value_error(std::string(name) + ": expected real numbers (a float or integer array), got dtype " +
+                          std::string(py::str(a.dtype())));
+  return Array::ensure(a);
+}
+
+// (6,) or (N, 6), N >= 0: returns N, or -1 for a single vector. Throws ValueError otherwise.
 inline py::ssize_t check_joints(const Array& q, const char* name) {
   if (q.ndim() == 1 && q.shape(0) == kDof) return -1;
   if (q.ndim() == 2 && q.shape(1) == kDof) return q.shape(0);
   throw py::value_error(std::string(name) + ": expected shape (6,) or (N, 6), got " + shape_of(q));
 }
 
+// Rows of a (6,) or (N, 6) array: 1 for a single vector, else N (possibly 0).
+inline py::ssize_t rows_of(py::ssize_t n) { return n < 0 ? 1 : n; }
+
 inline Vector6d row(const Array& q, py::ssize_t i) {
   return Eigen::Map<const Vector6d>(q.data() + (i < 0 ? 0 : i * kDof));
 }
 
+// Batch calls check every row before releasing the GIL, so a bad row raises cleanly.
+inline void check_rows(const Array& q, py::ssize_t n, const char* name) {
+  for (py::ssize_t i = 0; i < rows_of(n); ++i)
+    if (!row(q, i).allFinite())
+      throw py::value_error(std::string(name) + ": expected finite joint angles, got NaN or inf in row " +
+                            std::to_string(i));
+}
+
+// A (4, 4) pose: a rigid motion (weldcpp::checked_pose: finite, last row exact, rotation
+// within 1e-9).
 inline Pose to_pose(const Array& m, const char* name) {
   if (m.ndim() != 2 || m.shape(0) != 4 || m.shape(1) != 4)
-    throw py::value_error(std::string(name) + ": expected a (4, 4) pose, got " + shape_of(m));
-  Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>> M(m.data());
-  if (!M.allFinite()) throw py::value_error(std::string(name) + ": expected finite values, got NaN or inf");
-  if ((M.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).norm() > 1e-9)
-    throw py::value_error(std::string(name) + ": the last row must be (0, 0, 0, 1)");
-  const Eigen::Matrix3d R = M.topLeftCorner<3, 3>();
-  if ((R.transpose() * R - Eigen::Matrix3d::Identity()).norm() > 1e-6 || R.determinant() < 0)
-    throw py::value_error(std::string(name) + ": the rotation part is not a rotation matrix");
-  Pose p = Pose::Identity();
-  p.linear() = R;
-  p.translation() = M.topRightCorner<3, 1>();
-  return p;
+    throw py::value_error(std::string(name) + ": expected a (4, 4) pose, got shape " + shape_of(m));
+  return checked_pose(m.data(), name);
+}
+inline Pose to_pose(const py::handle& obj, const char* name) { return to_pose(as_array(obj, name), name); }
+inline Pose pose_or_identity(const py::object& obj, const char* name) {
+  return obj.is_none() ? Pose::Identity() : to_pose(obj, name);
+}
+
+// (N, 4, 4) poses, N >= 0, each a checked pose ("poses[7]: expected a rotation matrix ...").
+inline std::vector<Pose> to_poses(const Array& a, const char* name) {
+  if (a.ndim() != 3 || a.shape(1) != 4 || a.shape(2) != 4)
+    throw py::value_error(std::string(name) + ": expected shape (N, 4, 4), got " + shape_of(a));
+  std::vector<Pose> out(size_t(a.shape(0)));
+  for (py::ssize_t i = 0; i < a.shape(0); ++i)
+    out[size_t(i)] = checked_pose(a.data() + 16 * i, std::string(name) + "[" + std::to_string(i) + "]");
+  return out;
 }
 
 inline void write_pose(const Pose& p, double* out) {

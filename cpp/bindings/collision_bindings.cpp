@@ -4,6 +4,7 @@
 #include <optional>
 
 #include "arrays.hpp"
+#include "released.hpp"
 #include "robot_handle.hpp"
 #include "scene_handle.hpp"
 #include "weldcpp/collision.hpp"
@@ -30,18 +31,15 @@ std::string fspath(const py::object& path) {
   return py::module_::import("os").attr("fspath")(path).cast<std::string>();
 }
 
-Pose pose_or_identity(const std::optional<Array>& pose, const char* name) {
-  return pose ? to_pose(*pose, name) : Pose::Identity();
-}
-
 Eigen::Vector3d scale_of(const py::object& scale) {
-  Array a = py::cast<Array>(scale);
+  Array a = as_array(scale, "scale");
   if (a.ndim() == 0 || (a.ndim() == 1 && a.shape(0) == 1)) return Eigen::Vector3d::Constant(a.data()[0]);
   if (a.ndim() == 1 && a.shape(0) == 3) return Eigen::Vector3d(a.data()[0], a.data()[1], a.data()[2]);
   throw py::value_error("scale: expected a number or 3 numbers (per axis), got shape " + shape_of(a));
 }
 
-Eigen::Vector3d vector3(const Array& a, const char* name) {
+Eigen::Vector3d vector3(const py::object& obj, const char* name) {
+  const Array a = as_array(obj, name);
   if (a.ndim() != 1 || a.shape(0) != 3) throw py::value_error(std::string(name) + ": expected shape (3,), got " + shape_of(a));
   return Eigen::Vector3d(a.data()[0], a.data()[1], a.data()[2]);
 }
@@ -134,8 +132,9 @@ base against the object named by ``mount``, and the nozzle against ``workpiece``
       .def(py::init<>())
       .def(
           "add_mesh",
-          [](SceneHandle& s, const std::string& name, const py::object& path, const std::optional<Array>& pose,
+          [](SceneHandle& s, const std::string& name, const py::object& path, const py::object& pose,
              const py::object& scale, bool workpiece) {
+            s.require_idle("Scene.add_mesh");
             s.scene.add_mesh(name, fspath(path), pose_or_identity(pose, "pose"), scale_of(scale), workpiece);
           },
           py::arg("name"), py::arg("path"), py::arg("pose") = py::none(), py::arg("scale") = 1.0,
@@ -163,20 +162,26 @@ ValueError
 )doc")
       .def(
           "add_box",
-          [](SceneHandle& s, const std::string& name, const Array& size, const Array& pose, bool workpiece) {
+          [](SceneHandle& s, const std::string& name, const py::object& size, const py::object& pose,
+             bool workpiece) {
+            s.require_idle("Scene.add_box");
             s.scene.add_box(name, vector3(size, "size"), to_pose(pose, "pose"), workpiece);
           },
           py::arg("name"), py::arg("size"), py::arg("pose"), py::kw_only(), py::arg("workpiece") = true,
           "Add a box of edge lengths ``size`` (3,), centred at ``pose`` (4, 4) (a slab makes a floor or plate).")
       .def(
           "add_cylinder",
-          [](SceneHandle& s, const std::string& name, double radius, double length, const Array& pose,
-             bool workpiece) { s.scene.add_cylinder(name, radius, length, to_pose(pose, "pose"), workpiece); },
+          [](SceneHandle& s, const std::string& name, double radius, double length, const py::object& pose,
+             bool workpiece) {
+            s.require_idle("Scene.add_cylinder");
+            s.scene.add_cylinder(name, radius, length, to_pose(pose, "pose"), workpiece);
+          },
           py::arg("name"), py::arg("radius"), py::arg("length"), py::arg("pose"), py::kw_only(),
           py::arg("workpiece") = true, "Add a solid cylinder along the local z axis of ``pose``, centred on it.")
       .def(
           "add_sphere",
-          [](SceneHandle& s, const std::string& name, double radius, const Array& pose, bool workpiece) {
+          [](SceneHandle& s, const std::string& name, double radius, const py::object& pose, bool workpiece) {
+            s.require_idle("Scene.add_sphere");
             s.scene.add_sphere(name, radius, to_pose(pose, "pose"), workpiece);
           },
           py::arg("name"), py::arg("radius"), py::arg("pose"), py::kw_only(), py::arg("workpiece") = true,
@@ -193,8 +198,9 @@ ValueError
       .def("__contains__", [](const SceneHandle& s, const std::string& n) { return s.scene.object_index(n) >= 0; })
       .def(
           "check",
-          [](SceneHandle& s, RobotHandle& robot, const Array& q, const std::optional<Array>& base_pose, double margin,
+          [](SceneHandle& s, RobotHandle& robot, const py::object& q_in, const py::object& base_pose, double margin,
              const std::optional<std::string>& mount, const std::string& report, bool exact) {
+            const Array q = as_array(q_in, "q");
             if (check_joints(q, "q") != -1)
               throw py::value_error("q: expected shape (6,), got " + shape_of(q) + " (use check_batch for (N, 6))");
             const CheckRequest request = request_of(margin, mount, report, exact);
@@ -240,41 +246,47 @@ CheckResult
 )doc")
       .def(
           "check_batch",
-          [](SceneHandle& s, RobotHandle& robot, const Array& q, const std::optional<Array>& base_pose, double margin,
+          [](SceneHandle& s, RobotHandle& robot, const py::object& q_in, const py::object& base_pose, double margin,
              const std::optional<std::string>& mount) {
+            const Array q = as_array(q_in, "q");
             const py::ssize_t n = check_joints(q, "q");
             if (n < 0) throw py::value_error("q: expected shape (N, 6), got " + shape_of(q));
-            for (py::ssize_t i = 0; i < n; ++i)
-              if (!row(q, i).allFinite())
-                throw py::value_error("q: expected finite joint angles, got NaN or inf in row " + std::to_string(i));
+            check_rows(q, n, "q");
             // One base for all rows, or one per row.
             std::vector<Pose> bases;
-            if (!base_pose) {
+            if (base_pose.is_none()) {
               bases.push_back(Pose::Identity());
-            } else if (base_pose->ndim() == 3) {
-              if (base_pose->shape(0) != n || base_pose->shape(1) != 4 || base_pose->shape(2) != 4)
-                throw py::value_error("base_pose: expected shape (4, 4) or (N, 4, 4) with N = " + std::to_string(n) +
-                                      ", got " + shape_of(*base_pose));
-              for (py::ssize_t i = 0; i < n; ++i) {
-                Array one = py::cast<Array>((*base_pose)[py::int_(i)]);
-                bases.push_back(to_pose(one, "base_pose"));
-              }
             } else {
-              bases.push_back(to_pose(*base_pose, "base_pose"));
+              const Array b = as_array(base_pose, "base_pose");
+              if (b.ndim() == 3) {
+                if (b.shape(0) != n)
+                  throw py::value_error("base_pose: expected shape (4, 4) or (N, 4, 4) with N = " + std::to_string(n) +
+                                        ", got " + shape_of(b));
+                bases = to_poses(b, "base_pose");
+              } else {
+                bases.push_back(to_pose(b, "base_pose"));
+              }
             }
-            CheckRequest request = request_of(margin, mount, "first", false);
+            const CheckRequest request = request_of(margin, mount, "first", false);
+            require_request(request);
+            if (!request.mount.empty() && s.scene.object_index(request.mount) < 0)
+              throw py::value_error("mount: the scene has no object named '" + request.mount + "'");
             const RobotCollisionModel& model = s.model_for(robot.model);
             py::array_t<bool> out(n);
             bool* o = out.mutable_data();
-            {
-              py::gil_scoped_release release;
-              CollisionData data(*robot.model, model);
-              CheckResult r;
-              for (py::ssize_t i = 0; i < n; ++i) {
-                check(s.scene, *robot.model, model, data, row(q, i), bases[bases.size() == 1 ? 0 : i], request, r);
-                o[i] = r.ok;
-              }
-            }
+            const SceneInUse in_use(&s);
+            run_released(
+                [&](StopFlag stop) {
+                  CollisionData data(*robot.model, model);
+                  CheckResult r;
+                  for (py::ssize_t i = 0; i < n; ++i) {
+                    if ((i & 63) == 0) poll_stop(stop);
+                    check(s.scene, *robot.model, model, data, row(q, i), bases[bases.size() == 1 ? 0 : i], request,
+                          r);
+                    o[i] = r.ok;
+                  }
+                },
+                n >= kLongCallRows / 16);  // a collision query costs ~16 FK calls
             return out;
           },
           py::arg("robot"), py::arg("q"), py::arg("base_pose") = py::none(), py::arg("margin") = 0.01,

@@ -4,6 +4,7 @@
 #include <optional>
 
 #include "arrays.hpp"
+#include "released.hpp"
 #include "robot_handle.hpp"
 #include "scene_handle.hpp"
 #include "weldcpp/evaluation.hpp"
@@ -11,20 +12,6 @@
 namespace weldcpp::bindings {
 
 namespace {
-
-std::vector<Pose> poses_of(const Array& a) {
-  if (a.ndim() != 3 || a.shape(1) != 4 || a.shape(2) != 4)
-    throw py::value_error("poses: expected shape (N, 4, 4), got " + shape_of(a));
-  std::vector<Pose> out(size_t(a.shape(0)));
-  for (py::ssize_t i = 0; i < a.shape(0); ++i) {
-    Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>> M(a.data() + 16 * i);
-    if (!M.allFinite()) throw py::value_error("poses: expected finite values, got NaN or inf in pose " + std::to_string(i));
-    out[size_t(i)] = Pose::Identity();
-    out[size_t(i)].linear() = M.topLeftCorner<3, 3>();
-    out[size_t(i)].translation() = M.topRightCorner<3, 1>();
-  }
-  return out;
-}
 
 py::array_t<double> rows_of(const std::vector<Vector6d>& v) {
   py::array_t<double> out({py::ssize_t(v.size()), py::ssize_t(kDof)});
@@ -100,15 +87,18 @@ void bind_evaluation(py::module_& m) {
 
   m.def(
       "evaluate_path",
-      [](RobotHandle& robot, const Array& poses, const Array& times, const Array& base_pose, SceneHandle* scene,
+      [](RobotHandle& robot, const py::object& poses, const py::object& times_in, const py::object& base_pose,
+         SceneHandle* scene,
          const std::optional<std::string>& mount, double margin, double singularity_margin_deg, bool free_spin,
          double spin_step_deg, const std::string& spin_objective, bool all_rules, bool whole_seam, double jump_tol_deg,
          unsigned threads, const std::string& torque_model) {
-        const std::vector<Pose> path = poses_of(poses);
+        // The validation layer (weldcpp/validate.hpp): every argument is checked here or at
+        // the start of evaluate_path, before the GIL is released and any thread starts.
+        const std::vector<Pose> path = to_poses(as_array(poses, "poses"), "poses");
+        const Array times = as_array(times_in, "times");
         if (times.ndim() != 1) throw py::value_error("times: expected shape (N,), got " + shape_of(times));
         const std::vector<double> t(times.data(), times.data() + times.shape(0));
         const Pose base = to_pose(base_pose, "base_pose");
-        if (!(margin >= 0)) throw py::value_error("margin: expected a distance >= 0 in metres");
         EvaluationRequest request;
         request.collision.margin = margin;
         request.collision.mount = mount.value_or("");
@@ -132,17 +122,23 @@ void bind_evaluation(py::module_& m) {
         request.jump_tol_rad = jump_tol_deg * M_PI / 180.0;
         request.check_collisions = scene != nullptr;
         request.threads = threads;
+        require_request(request);
+        require_path(path, t);
+        if (free_spin) require_free_spin_size(path.size(), spin_step_deg);
         if (scene && !request.collision.mount.empty() && scene->scene.object_index(request.collision.mount) < 0)
           throw py::value_error("mount: no scene object named '" + request.collision.mount + "'");
         const IkSolver& ik = robot.ik();
         const RobotCollisionModel* model = scene ? &scene->model_for(robot.model) : nullptr;
         const EvaluationContext ctx{*robot.model, ik, scene ? &scene->scene : nullptr, model};
         std::vector<PostureTrack> tracks;
-        {
-          py::gil_scoped_release release;
-          tracks = free_spin ? evaluate_path_free_spin(ctx, path, t, base, request)
-                             : evaluate_path(ctx, path, t, base, request);
-        }
+        const SceneInUse in_use(scene);
+        run_released(
+            [&](StopFlag stop) {
+              request.stop = stop;
+              tracks = free_spin ? evaluate_path_free_spin(ctx, path, t, base, request)
+                                 : evaluate_path(ctx, path, t, base, request);
+            },
+            /*long_call=*/true);
         py::list out;
         for (const auto& tr : tracks) out.append(to_dict(tr, ctx.scene, *robot.model));
         return out;

@@ -2,7 +2,7 @@
 #include <pybind11/stl.h>
 
 #include "arrays.hpp"
-#include "weldcpp/parallel.hpp"
+#include "released.hpp"
 #include "robot_handle.hpp"
 
 namespace weldcpp::bindings {
@@ -78,7 +78,7 @@ ndarray, shape (6, 4)
 )doc")
       .def(
           "ik",
-          [](RobotHandle& r, const Array& pose) {
+          [](RobotHandle& r, const py::object& pose) {
             const Pose X = to_pose(pose, "pose");
             IkSolutions s;
             r.ik().solve(X, s);
@@ -99,26 +99,23 @@ IkResult
 )doc")
       .def(
           "ik_batch",
-          [](RobotHandle& r, const Array& poses) {
-            if (poses.ndim() != 3 || poses.shape(1) != 4 || poses.shape(2) != 4)
-              throw py::value_error("poses: expected shape (N, 4, 4), got " + shape_of(poses));
-            const py::ssize_t n = poses.shape(0);
+          [](RobotHandle& r, const py::object& poses_in) {
+            // Every pose checked (a rigid motion) before the GIL is released: the closed
+            // forms assume a rotation, and return "valid" nonsense for anything else.
+            const std::vector<Pose> poses = to_poses(as_array(poses_in, "poses"), "poses");
+            const py::ssize_t n = py::ssize_t(poses.size());
             const IkSolver& solver = r.ik();
             py::array_t<double> q({n, py::ssize_t(8), py::ssize_t(kDof)});
             py::array_t<bool> valid({n, py::ssize_t(8)});
             double* qo = q.mutable_data();
             bool* vo = valid.mutable_data();
-            const double* in = poses.data();
-            {
-              py::gil_scoped_release release;
+            run_released(
+                [&](StopFlag stop) {
               parallel_for(n, [&](py::ssize_t begin, py::ssize_t end) {
                 IkSolutions s;
                 for (py::ssize_t i = begin; i < end; ++i) {
-                  Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>> M(in + 16 * i);
-                  Pose X = Pose::Identity();
-                  X.linear() = M.topLeftCorner<3, 3>();
-                  X.translation() = M.topRightCorner<3, 1>();
-                  solver.solve(X, s);
+                  if ((i & 255) == 0) poll_stop(stop);
+                  solver.solve(poses[size_t(i)], s);
                   std::fill(qo + i * 48, qo + (i + 1) * 48, std::nan(""));
                   std::fill(vo + i * 8, vo + (i + 1) * 8, false);
                   for (int k = 0; k < s.count; ++k) {
@@ -129,7 +126,8 @@ IkResult
                   }
                 }
               });
-            }
+                },
+                n >= kLongCallRows);
             return py::make_tuple(q, valid);
           },
           py::arg("poses"), R"doc(
@@ -147,8 +145,10 @@ valid : ndarray of bool, shape (N, 8)
 )doc")
       .def(
           "singularity",
-          [](RobotHandle& r, const Array& q) -> py::object {
+          [](RobotHandle& r, const py::object& q_in) -> py::object {
+            const Array q = as_array(q_in, "q");
             const py::ssize_t n = check_joints(q, "q");
+            check_rows(q, n, "q");  // a NaN joint has no distance to a singularity
             const IkSolver& solver = r.ik();
             if (n < 0) return singularity_dict(solver.singularity(row(q, -1)));
             py::array_t<double> sh(n), el(n), wr(n);
@@ -172,8 +172,11 @@ between axis 1 and the wrist point seen from the shoulder, in the arm's plane
 )doc")
       .def(
           "is_singular",
-          [](RobotHandle& r, const Array& q, double margin_deg) -> py::object {
+          [](RobotHandle& r, const py::object& q_in, double margin_deg) -> py::object {
+            const Array q = as_array(q_in, "q");
             const py::ssize_t n = check_joints(q, "q");
+            check_rows(q, n, "q");
+            require_range(margin_deg, "margin_deg", 0.0, 90.0, "an angle in degrees");
             const IkSolver& solver = r.ik();
             if (n < 0) return py::bool_(solver.is_singular(row(q, -1), margin_deg));
             py::array_t<bool> out(n);

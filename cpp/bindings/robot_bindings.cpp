@@ -4,7 +4,7 @@
 #include <optional>
 
 #include "arrays.hpp"
-#include "weldcpp/parallel.hpp"
+#include "released.hpp"
 #include "robot_handle.hpp"
 #include "weldcpp/dynamics.hpp"
 
@@ -19,27 +19,30 @@ py::array_t<double> vector_out(const Vector6d& v) {
   return out;
 }
 
-Pose base_or_identity(const std::optional<Array>& base_pose) {
-  return base_pose ? to_pose(*base_pose, "base_pose") : Pose::Identity();
-}
-
-// Runs f(data, i, q_i) for every row of q, with the GIL released.
-// Rows are split over the cores; each thread has its own workspace.
+// Runs f(data, i, q_i) for every row of q (n rows, possibly 0), with the GIL released
+// and, for long batches, Ctrl-C polled (released.hpp). Rows are split over the cores;
+// each thread has its own workspace.
 template <class F>
 void for_each_row(const Robot& robot, const Array& q, py::ssize_t n, F&& f) {
-  py::gil_scoped_release release;
-  parallel_for(n, [&](py::ssize_t begin, py::ssize_t end) {
-    RobotData data(robot);
-    for (py::ssize_t i = begin; i < end; ++i) f(data, i, row(q, i));
-  });
+  run_released(
+      [&](StopFlag stop) {
+        parallel_for(n, [&](py::ssize_t begin, py::ssize_t end) {
+          RobotData data(robot);
+          for (py::ssize_t i = begin; i < end; ++i) {
+            if ((i & 255) == 0) poll_stop(stop);
+            f(data, i, row(q, i));
+          }
+        });
+      },
+      n >= kLongCallRows);
 }
 
-// Batch calls check every row for NaN before releasing the GIL, so a bad row raises cleanly.
-void check_rows(const Array& q, py::ssize_t n, const char* name) {
-  for (py::ssize_t i = 0; i < std::max<py::ssize_t>(n, 1); ++i)
-    if (!row(q, i).allFinite())
-      throw py::value_error(std::string(name) + ": expected finite joint angles, got NaN or inf in row " +
-                            std::to_string(i));
+// The joints argument `name` of a call: (6,) or (N, 6) finite values; sets n (-1 or N).
+Array joints_of(const py::object& obj, const char* name, py::ssize_t& n) {
+  Array q = as_array(obj, name);
+  n = check_joints(q, name);
+  check_rows(q, n, name);
+  return q;
 }
 
 }  // namespace
@@ -101,10 +104,10 @@ ValueError
           "The arm length L_arm in metres that normalises the criteria (spec/robots.md).")
       .def(
           "fk",
-          [](RobotHandle& r, const Array& q, const std::optional<Array>& base_pose) -> py::array_t<double> {
-            const py::ssize_t n = check_joints(q, "q");
-            check_rows(q, n, "q");
-            const Pose base = base_or_identity(base_pose);
+          [](RobotHandle& r, const py::object& q_in, const py::object& base_pose) -> py::array_t<double> {
+            py::ssize_t n = 0;
+            const Array q = joints_of(q_in, "q", n);
+            const Pose base = pose_or_identity(base_pose, "base_pose");
             if (n < 0) {
               py::array_t<double> out({4, 4});
               write_pose(base * fk(*r.model, *r.data, row(q, -1)), out.mutable_data());
@@ -132,13 +135,13 @@ ndarray, shape (4, 4) or (N, 4, 4)
 )doc")
       .def(
           "link_poses",
-          [](RobotHandle& r, const Array& q, const std::optional<Array>& base_pose) {
-            const py::ssize_t n = check_joints(q, "q");
-            check_rows(q, n, "q");
-            const Pose base = base_or_identity(base_pose);
+          [](RobotHandle& r, const py::object& q_in, const py::object& base_pose) {
+            py::ssize_t n = 0;
+            const Array q = joints_of(q_in, "q", n);
+            const Pose base = pose_or_identity(base_pose, "base_pose");
             const auto& links = r.model->links();
             const py::ssize_t L = static_cast<py::ssize_t>(links.size());
-            const py::ssize_t rows = std::max<py::ssize_t>(n, 1);
+            const py::ssize_t rows = rows_of(n);  // 0 for an empty batch
             std::vector<Pose> poses(static_cast<size_t>(rows * L));
             for_each_row(*r.model, q, rows, [&](RobotData& d, py::ssize_t i, const Vector6d& qi) {
               link_poses(*r.model, d, qi, base, poses.data() + i * L);
@@ -163,10 +166,10 @@ dict[str, ndarray]
 )doc")
       .def(
           "jacobian",
-          [](RobotHandle& r, const Array& q) -> py::array_t<double> {
-            const py::ssize_t n = check_joints(q, "q");
-            check_rows(q, n, "q");
-            const py::ssize_t rows = std::max<py::ssize_t>(n, 1);
+          [](RobotHandle& r, const py::object& q_in) -> py::array_t<double> {
+            py::ssize_t n = 0;
+            const Array q = joints_of(q_in, "q", n);
+            const py::ssize_t rows = rows_of(n);  // 0 for an empty batch
             py::array_t<double> out = n < 0 ? py::array_t<double>({6, 6})
                                             : py::array_t<double>({n, py::ssize_t(6), py::ssize_t(6)});
             double* o = out.mutable_data();
@@ -186,10 +189,10 @@ ndarray, shape (6, 6) or (N, 6, 6)
 )doc")
       .def(
           "gravity_torques",
-          [](RobotHandle& r, const Array& q, const std::optional<Array>& base_pose) -> py::array_t<double> {
-            const py::ssize_t n = check_joints(q, "q");
-            check_rows(q, n, "q");
-            const Pose base = base_or_identity(base_pose);
+          [](RobotHandle& r, const py::object& q_in, const py::object& base_pose) -> py::array_t<double> {
+            py::ssize_t n = 0;
+            const Array q = joints_of(q_in, "q", n);
+            const Pose base = pose_or_identity(base_pose, "base_pose");
             if (n < 0) return vector_out(gravity_torques(*r.model, *r.data, row(q, -1), base));
             py::array_t<double> out({n, py::ssize_t(kDof)});
             double* o = out.mutable_data();
@@ -215,19 +218,21 @@ ndarray, shape (6,) or (N, 6)
 )doc")
       .def(
           "inverse_dynamics",
-          [](RobotHandle& r, const Array& q, const Array& qd, const Array& qdd,
-             const std::optional<Array>& base_pose) -> py::array_t<double> {
-            const py::ssize_t n = check_joints(q, "q");
-            auto same_shape = [&](const Array& a, const char* name) {
-              if (check_joints(a, name) != n)
+          [](RobotHandle& r, const py::object& q_in, const py::object& qd_in, const py::object& qdd_in,
+             const py::object& base_pose) -> py::array_t<double> {
+            py::ssize_t n = 0;
+            const Array q = joints_of(q_in, "q", n);
+            auto same_shape = [&](const py::object& obj, const char* name) {
+              py::ssize_t m = 0;
+              const Array a = joints_of(obj, name, m);
+              if (m != n)
                 throw py::value_error(std::string(name) + ": expected the shape of q, " + shape_of(q) + ", got " +
                                       shape_of(a));
-              check_rows(a, n, name);
+              return a;
             };
-            check_rows(q, n, "q");
-            same_shape(qd, "qd");
-            same_shape(qdd, "qdd");
-            const Pose base = base_or_identity(base_pose);
+            const Array qd = same_shape(qd_in, "qd");
+            const Array qdd = same_shape(qdd_in, "qdd");
+            const Pose base = pose_or_identity(base_pose, "base_pose");
             if (n < 0) return vector_out(inverse_dynamics(*r.model, *r.data, row(q, -1), row(qd, -1), row(qdd, -1), base));
             py::array_t<double> out({n, py::ssize_t(kDof)});
             double* o = out.mutable_data();

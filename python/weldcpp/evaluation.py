@@ -5,6 +5,7 @@ posture. The closest welding parameters that work: weldcpp.closest."""
 from __future__ import annotations
 
 import math
+import threading
 from collections import OrderedDict
 from dataclasses import dataclass, field
 from functools import cache
@@ -381,20 +382,24 @@ def _superset(free: list[PostureResult], run) -> list[PostureResult]:
 
 _RECENT: OrderedDict = OrderedDict()  # (id(case), key) -> (case, value), most recent last
 _RECENT_SIZE = 16
+_RECENT_LOCK = threading.Lock()
 
 
 def _recent(case: Case, key: tuple, compute):
     """compute(), remembered for the last _RECENT_SIZE keys of a case (the entry holds the
-    case, so its id cannot be reused while it is remembered)."""
+    case, so its id cannot be reused while it is remembered). Thread-safe (issue 16: Python
+    threads evaluate at once); compute() runs outside the lock."""
     k = (id(case), key)
-    hit = _RECENT.get(k)
-    if hit is not None and hit[0] is case:
-        _RECENT.move_to_end(k)
-        return hit[1]
+    with _RECENT_LOCK:
+        hit = _RECENT.get(k)
+        if hit is not None and hit[0] is case:
+            _RECENT.move_to_end(k)
+            return hit[1]
     value = compute()
-    _RECENT[k] = (case, value)
-    while len(_RECENT) > _RECENT_SIZE:
-        _RECENT.popitem(last=False)
+    with _RECENT_LOCK:
+        _RECENT[k] = (case, value)
+        while len(_RECENT) > _RECENT_SIZE:
+            _RECENT.popitem(last=False)
     return value
 
 

@@ -65,7 +65,7 @@ def test_nan_and_bad_base():
         robot.fk(Q)
     with pytest.raises(ValueError, match=r"base_pose: expected a \(4, 4\) pose"):
         robot.fk(np.zeros(6), base_pose=np.eye(3))
-    with pytest.raises(ValueError, match="base_pose: the rotation part is not a rotation"):
+    with pytest.raises(ValueError, match=r"base_pose: expected a rotation matrix \(orthonormal, det \+1"):
         robot.gravity_torques(np.zeros(6), base_pose=np.diag([1.0, 1.0, -1.0, 1.0]))
     with pytest.raises(ValueError, match="l_arm"):
         robot.l_arm = -1.0

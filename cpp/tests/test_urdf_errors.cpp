@@ -2,18 +2,11 @@
 #include <gtest/gtest.h>
 
 #include "weldcpp/robot.hpp"
+#include "message_of.hpp"
 
 using weldcpp::Robot;
 
 namespace {
-std::string message_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "<no exception>";
-}
 const std::string kUrdf = std::string(WELDCPP_URDF_DIR) + "/ur_like.urdf";
 }  // namespace
 

@@ -4,6 +4,7 @@ forked child (tests/forked.py), so that a regression fails one test instead of k
 runner. Expected values are hand-derived (shapes of empty batches, which argument is
 wrong), never the code's own earlier output."""
 
+import os
 import re
 import threading
 import time
@@ -258,3 +259,27 @@ def test_scene_add_while_check_batch_runs_is_an_error():
     assert refused.startswith("Scene.add_sphere: the scene is being checked in another thread"), refused
     scene.add_sphere("after", 0.1, np.eye(4) + np.eye(4, k=3) * 9)  # allowed again once the check is over
     assert "after" in scene
+
+
+# --- files that are not regular files ---------------------------------------------------
+
+def test_a_fifo_or_device_as_mesh_or_urdf_is_refused_not_a_hang(tmp_path):
+    # Was: opening a FIFO blocks until a writer comes, forever.
+    fifo = tmp_path / "part.stl"
+    os.mkfifo(fifo)
+    raises_in_child(lambda: _core.Scene().add_mesh("m", str(fifo)), "ValueError",
+                    r"part\.stl: the mesh file is not a regular file \(a device, FIFO, socket or folder\)",
+                    timeout_s=20)
+    raises_in_child(lambda: _core.Robot.from_urdf(str(fifo)), "ValueError",
+                    r"part\.stl: the URDF file is not a regular file", timeout_s=20)
+    raises_in_child(lambda: _core.load_mesh("/dev/zero"), "ValueError", r"^/dev/zero: the mesh file is not a regular",
+                    timeout_s=20)
+    raises_in_child(lambda: _core.Scene().add_mesh("m", str(tmp_path)), "ValueError", r"is not a regular file",
+                    timeout_s=20)
+
+
+def test_posture_label_out_of_range():
+    # Was: 1000 wrapped to a uint8 and named a posture.
+    assert _core.posture_name(5) == "S-E+W-"
+    with pytest.raises(ValueError, match=r"^label: expected a posture label in 0..7, got 1000"):
+        _core.posture_name(1000)

@@ -75,6 +75,7 @@ bool is_closed(const TriangleMesh& mesh) {
 TriangleMesh load_mesh(const std::string& path, const Eigen::Vector3d& scale) {
   auto fail = [&](const std::string& what) { throw std::invalid_argument(path + ": " + what); };
   if (!scale.allFinite() || (scale.array() <= 0.0).any()) fail("mesh scale must be positive and finite");
+  require_regular_file(path, "mesh file");  // before opening: a FIFO would block (issue 16)
   {
     std::ifstream probe(path, std::ios::binary);
     if (!probe) fail("cannot open mesh file (missing or unreadable)");

@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "weldcpp/seam_check.hpp"
+#include "weldcpp/validate.hpp"
 
 namespace weldcpp {
 
@@ -145,7 +146,7 @@ void read_check(const std::string& file, const Json& j, EvaluationRequest& r) {
   if (j.contains("margin_m")) r.collision.margin = in("margin_m", 0.0, 1.0);
   if (j.contains("singularity_margin_deg")) r.singularity_margin_deg = in("singularity_margin_deg", 0.0, 90.0);
   if (j.contains("jump_tol_deg")) r.jump_tol_rad = in("jump_tol_deg", 1e-6, 180.0) * M_PI / 180.0;
-  if (j.contains("spin_step_deg")) r.spin_step_deg = in("spin_step_deg", 1e-3, 180.0);
+  if (j.contains("spin_step_deg")) r.spin_step_deg = in("spin_step_deg", kMinSpinStepDeg, 180.0);  // validate.hpp
   if (j.contains("threads")) {
     if (!j["threads"].is_number_unsigned() || j["threads"].get<unsigned>() > 1024)
       fail(file, "check.threads", "expected a whole number in [0, 1024] (0: one per core)");

@@ -355,6 +355,7 @@ Robot Robot::from_urdf_string(const std::string& xml, const std::string& tool, c
 }
 
 Robot Robot::from_urdf_file(const std::string& path, const std::string& tool) {
+  require_regular_file(path, "URDF file");  // before opening: a FIFO would block (issue 16)
   std::ifstream in(path);
   if (!in) throw std::invalid_argument(path + ": cannot open URDF file (missing or unreadable)");
   std::stringstream ss;

@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include <sys/stat.h>
+
 #include "weldcpp/evaluation.hpp"
 
 namespace weldcpp {
@@ -42,6 +44,16 @@ void require_length(double v, const std::string& name) {
 void require_finite(const double* v, long n, const std::string& name) {
   for (long i = 0; i < n; ++i)
     if (!std::isfinite(v[i])) fail(name + "[" + std::to_string(i) + "]", "expected a finite number, got " + number(v[i]));
+}
+
+void require_regular_file(const std::string& path, const std::string& what) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) fail(path, "cannot open " + what + " (missing or unreadable)");
+  if (!S_ISREG(st.st_mode))
+    fail(path, "the " + what + " is not a regular file (a device, FIFO, socket or folder)");
+  if (!(double(st.st_size) <= kMaxFileBytes))
+    fail(path, "the " + what + " is " + number(double(st.st_size)) + " bytes, above the limit of " +
+                   number(kMaxFileBytes));
 }
 
 Pose checked_pose(const double* m, const std::string& name) {

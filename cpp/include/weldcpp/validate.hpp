@@ -33,6 +33,11 @@ constexpr double kMinSpinStepDeg = 0.1;
 // 4e7 states (~4 GB) per call; a longer path or a finer step is refused before allocating.
 constexpr double kMaxSpinStates = 4e7;
 
+// Assumption (issue 16): a mesh or URDF file is at most 1 GiB (the bundled meshes are
+// below 1 MB); larger, or not a regular file (a FIFO blocks forever, /dev/zero never
+// ends), it is refused before it is opened.
+constexpr double kMaxFileBytes = 1024.0 * 1024 * 1024;
+
 // The largest thread count a request may ask for (0: one per core).
 constexpr unsigned kMaxThreads = 1024;
 
@@ -46,6 +51,10 @@ void require_range(double v, const std::string& name, double lo, double hi, cons
 void require_length(double v, const std::string& name);
 // Every value finite; the error names the first bad index ("q[3]").
 void require_finite(const double* v, long n, const std::string& name);
+
+// `path` names a regular file (after symlinks) of at most kMaxFileBytes; `what` says
+// which file it is ("mesh file"). The error starts with the path.
+void require_regular_file(const std::string& path, const std::string& what);
 
 // A row-major 4x4 pose: finite, last row exactly (0, 0, 0, 1), rotation part orthonormal
 // with det +1 within kRotationTolerance, translation within kMaxLength. Returns it as a Pose.

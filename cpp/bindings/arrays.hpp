@@ -8,6 +8,7 @@
 #include <pybind11/pybind11.h>
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "weldcpp/types.hpp"
@@ -18,6 +19,14 @@ namespace weldcpp::bindings {
 namespace py = pybind11;
 // forcecast + c_style: a non-contiguous or integer array is copied into a dense double one.
 using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+// An array argument as the caller passed it: any Python object, converted by as_array
+// inside the call so that every error names the argument. Signatures and the .pyi stub
+// show it as numpy.typing.ArrayLike.
+struct ArrayLike : py::object {
+  ArrayLike() = default;
+  explicit ArrayLike(py::object o) : py::object(std::move(o)) {}
+};
 
 inline std::string shape_of(const py::array& a) {
   std::string s = "(";
@@ -96,3 +105,17 @@ inline void write_pose(const Pose& p, double* out) {
 }
 
 }  // namespace weldcpp::bindings
+
+namespace pybind11::detail {
+template <>
+struct type_caster<weldcpp::bindings::ArrayLike> {
+  PYBIND11_TYPE_CASTER(weldcpp::bindings::ArrayLike, const_name("numpy.typing.ArrayLike"));
+  bool load(handle src, bool) {
+    value = weldcpp::bindings::ArrayLike(reinterpret_borrow<object>(src));
+    return true;
+  }
+  static handle cast(const weldcpp::bindings::ArrayLike& v, return_value_policy, handle) {
+    return v.inc_ref();
+  }
+};
+}  // namespace pybind11::detail

@@ -132,8 +132,8 @@ base against the object named by ``mount``, and the nozzle against ``workpiece``
       .def(py::init<>())
       .def(
           "add_mesh",
-          [](SceneHandle& s, const std::string& name, const py::object& path, const py::object& pose,
-             const py::object& scale, bool workpiece) {
+          [](SceneHandle& s, const std::string& name, const py::object& path, const ArrayLike& pose,
+             const ArrayLike& scale, bool workpiece) {
             s.require_idle("Scene.add_mesh");
             s.scene.add_mesh(name, fspath(path), pose_or_identity(pose, "pose"), scale_of(scale), workpiece);
           },
@@ -162,7 +162,7 @@ ValueError
 )doc")
       .def(
           "add_box",
-          [](SceneHandle& s, const std::string& name, const py::object& size, const py::object& pose,
+          [](SceneHandle& s, const std::string& name, const ArrayLike& size, const ArrayLike& pose,
              bool workpiece) {
             s.require_idle("Scene.add_box");
             s.scene.add_box(name, vector3(size, "size"), to_pose(pose, "pose"), workpiece);
@@ -171,7 +171,7 @@ ValueError
           "Add a box of edge lengths ``size`` (3,), centred at ``pose`` (4, 4) (a slab makes a floor or plate).")
       .def(
           "add_cylinder",
-          [](SceneHandle& s, const std::string& name, double radius, double length, const py::object& pose,
+          [](SceneHandle& s, const std::string& name, double radius, double length, const ArrayLike& pose,
              bool workpiece) {
             s.require_idle("Scene.add_cylinder");
             s.scene.add_cylinder(name, radius, length, to_pose(pose, "pose"), workpiece);
@@ -180,7 +180,7 @@ ValueError
           py::arg("workpiece") = true, "Add a solid cylinder along the local z axis of ``pose``, centred on it.")
       .def(
           "add_sphere",
-          [](SceneHandle& s, const std::string& name, double radius, const py::object& pose, bool workpiece) {
+          [](SceneHandle& s, const std::string& name, double radius, const ArrayLike& pose, bool workpiece) {
             s.require_idle("Scene.add_sphere");
             s.scene.add_sphere(name, radius, to_pose(pose, "pose"), workpiece);
           },
@@ -198,7 +198,7 @@ ValueError
       .def("__contains__", [](const SceneHandle& s, const std::string& n) { return s.scene.object_index(n) >= 0; })
       .def(
           "check",
-          [](SceneHandle& s, RobotHandle& robot, const py::object& q_in, const py::object& base_pose, double margin,
+          [](SceneHandle& s, RobotHandle& robot, const ArrayLike& q_in, const ArrayLike& base_pose, double margin,
              const std::optional<std::string>& mount, const std::string& report, bool exact) {
             const Array q = as_array(q_in, "q");
             if (check_joints(q, "q") != -1)
@@ -246,7 +246,7 @@ CheckResult
 )doc")
       .def(
           "check_batch",
-          [](SceneHandle& s, RobotHandle& robot, const py::object& q_in, const py::object& base_pose, double margin,
+          [](SceneHandle& s, RobotHandle& robot, const ArrayLike& q_in, const ArrayLike& base_pose, double margin,
              const std::optional<std::string>& mount) {
             const Array q = as_array(q_in, "q");
             const py::ssize_t n = check_joints(q, "q");

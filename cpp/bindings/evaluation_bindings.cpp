@@ -87,7 +87,7 @@ void bind_evaluation(py::module_& m) {
 
   m.def(
       "evaluate_path",
-      [](RobotHandle& robot, const py::object& poses, const py::object& times_in, const py::object& base_pose,
+      [](RobotHandle& robot, const ArrayLike& poses, const ArrayLike& times_in, const ArrayLike& base_pose,
          SceneHandle* scene,
          const std::optional<std::string>& mount, double margin, double singularity_margin_deg, bool free_spin,
          double spin_step_deg, const std::string& spin_objective, bool all_rules, bool whole_seam, double jump_tol_deg,

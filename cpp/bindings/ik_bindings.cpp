@@ -37,7 +37,13 @@ py::dict singularity_dict(const SingularityDistances& s) {
 }  // namespace
 
 void bind_ik(py::module_& m) {
-  m.def("posture_name", [](int label) { return posture_name(PostureLabel(label)); }, py::arg("label"),
+  m.def(
+      "posture_name",
+      [](int label) {
+        if (label < 0 || label > 7) throw py::value_error("label: expected a posture label in 0..7, got " + std::to_string(label));
+        return posture_name(PostureLabel(label));
+      },
+      py::arg("label"),
         "Name of a posture label 0..7 (bit 0 shoulder, bit 1 elbow, bit 2 wrist): e.g. 'S+E-W+'.");
 
   py::class_<IkResult>(m, "IkResult", "All IK solutions of one pose.")
@@ -78,7 +84,7 @@ ndarray, shape (6, 4)
 )doc")
       .def(
           "ik",
-          [](RobotHandle& r, const py::object& pose) {
+          [](RobotHandle& r, const ArrayLike& pose) {
             const Pose X = to_pose(pose, "pose");
             IkSolutions s;
             r.ik().solve(X, s);
@@ -99,7 +105,7 @@ IkResult
 )doc")
       .def(
           "ik_batch",
-          [](RobotHandle& r, const py::object& poses_in) {
+          [](RobotHandle& r, const ArrayLike& poses_in) {
             // Every pose checked (a rigid motion) before the GIL is released: the closed
             // forms assume a rotation, and return "valid" nonsense for anything else.
             const std::vector<Pose> poses = to_poses(as_array(poses_in, "poses"), "poses");
@@ -145,7 +151,7 @@ valid : ndarray of bool, shape (N, 8)
 )doc")
       .def(
           "singularity",
-          [](RobotHandle& r, const py::object& q_in) -> py::object {
+          [](RobotHandle& r, const ArrayLike& q_in) -> py::object {
             const Array q = as_array(q_in, "q");
             const py::ssize_t n = check_joints(q, "q");
             check_rows(q, n, "q");  // a NaN joint has no distance to a singularity
@@ -172,7 +178,7 @@ between axis 1 and the wrist point seen from the shoulder, in the arm's plane
 )doc")
       .def(
           "is_singular",
-          [](RobotHandle& r, const py::object& q_in, double margin_deg) -> py::object {
+          [](RobotHandle& r, const ArrayLike& q_in, double margin_deg) -> py::object {
             const Array q = as_array(q_in, "q");
             const py::ssize_t n = check_joints(q, "q");
             check_rows(q, n, "q");

@@ -104,7 +104,7 @@ ValueError
           "The arm length L_arm in metres that normalises the criteria (spec/robots.md).")
       .def(
           "fk",
-          [](RobotHandle& r, const py::object& q_in, const py::object& base_pose) -> py::array_t<double> {
+          [](RobotHandle& r, const ArrayLike& q_in, const ArrayLike& base_pose) -> py::array_t<double> {
             py::ssize_t n = 0;
             const Array q = joints_of(q_in, "q", n);
             const Pose base = pose_or_identity(base_pose, "base_pose");
@@ -135,7 +135,7 @@ ndarray, shape (4, 4) or (N, 4, 4)
 )doc")
       .def(
           "link_poses",
-          [](RobotHandle& r, const py::object& q_in, const py::object& base_pose) {
+          [](RobotHandle& r, const ArrayLike& q_in, const ArrayLike& base_pose) {
             py::ssize_t n = 0;
             const Array q = joints_of(q_in, "q", n);
             const Pose base = pose_or_identity(base_pose, "base_pose");
@@ -166,7 +166,7 @@ dict[str, ndarray]
 )doc")
       .def(
           "jacobian",
-          [](RobotHandle& r, const py::object& q_in) -> py::array_t<double> {
+          [](RobotHandle& r, const ArrayLike& q_in) -> py::array_t<double> {
             py::ssize_t n = 0;
             const Array q = joints_of(q_in, "q", n);
             const py::ssize_t rows = rows_of(n);  // 0 for an empty batch
@@ -189,7 +189,7 @@ ndarray, shape (6, 6) or (N, 6, 6)
 )doc")
       .def(
           "gravity_torques",
-          [](RobotHandle& r, const py::object& q_in, const py::object& base_pose) -> py::array_t<double> {
+          [](RobotHandle& r, const ArrayLike& q_in, const ArrayLike& base_pose) -> py::array_t<double> {
             py::ssize_t n = 0;
             const Array q = joints_of(q_in, "q", n);
             const Pose base = pose_or_identity(base_pose, "base_pose");
@@ -218,8 +218,8 @@ ndarray, shape (6,) or (N, 6)
 )doc")
       .def(
           "inverse_dynamics",
-          [](RobotHandle& r, const py::object& q_in, const py::object& qd_in, const py::object& qdd_in,
-             const py::object& base_pose) -> py::array_t<double> {
+          [](RobotHandle& r, const ArrayLike& q_in, const ArrayLike& qd_in, const ArrayLike& qdd_in,
+             const ArrayLike& base_pose) -> py::array_t<double> {
             py::ssize_t n = 0;
             const Array q = joints_of(q_in, "q", n);
             auto same_shape = [&](const py::object& obj, const char* name) {

@@ -45,7 +45,7 @@ class Robot:
         ndarray, shape (6, 4)
             Rows i = 1..6 of (d, a, alpha, offset), with theta_i = q_i + offset.
         """
-    def fk(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], base_pose: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None = None) -> numpy.typing.NDArray[numpy.float64]:
+    def fk(self, q: numpy.typing.ArrayLike, base_pose: numpy.typing.ArrayLike = None) -> numpy.typing.NDArray[numpy.float64]:
         """
         Pose of the tool frame.
         
@@ -59,7 +59,7 @@ class Robot:
         -------
         ndarray, shape (4, 4) or (N, 4, 4)
         """
-    def gravity_torques(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], base_pose: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None = None) -> numpy.typing.NDArray[numpy.float64]:
+    def gravity_torques(self, q: numpy.typing.ArrayLike, base_pose: numpy.typing.ArrayLike = None) -> numpy.typing.NDArray[numpy.float64]:
         """
         Static holding torques in N·m: the torque each motor applies to hold the arm still under
         gravity (0, 0, -9.81) m/s^2 in the world (spec/robots.md).
@@ -74,7 +74,35 @@ class Robot:
         -------
         ndarray, shape (6,) or (N, 6)
         """
-    def inverse_dynamics(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qdd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], base_pose: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None = None) -> numpy.typing.NDArray[numpy.float64]:
+    def ik(self, pose: numpy.typing.ArrayLike) -> IkResult:
+        """
+        Every closed-form IK solution of a tool pose.
+        
+        Parameters
+        ----------
+        pose : array_like, shape (4, 4)
+            The pose of the tool frame in the base frame.
+        
+        Returns
+        -------
+        IkResult
+            ``.q`` (k, 6), ``.labels`` (k,), ``.singular`` (k,); k = 0 when unreachable.
+        """
+    def ik_batch(self, poses: numpy.typing.ArrayLike) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.bool]]:
+        """
+        IK of many tool poses, with the GIL released.
+        
+        Parameters
+        ----------
+        poses : array_like, shape (N, 4, 4)
+        
+        Returns
+        -------
+        q : ndarray, shape (N, 8, 6)
+            Slot k holds the solution with posture label k (see posture_name), NaN where absent.
+        valid : ndarray of bool, shape (N, 8)
+        """
+    def inverse_dynamics(self, q: numpy.typing.ArrayLike, qd: numpy.typing.ArrayLike, qdd: numpy.typing.ArrayLike, base_pose: numpy.typing.ArrayLike = None) -> numpy.typing.NDArray[numpy.float64]:
         """
         Dynamic joint torques in N·m (inverse dynamics, KDL's recursive Newton-Euler solver): the
         torque each motor applies for the arm at q to move with speeds qd and accelerations qdd
@@ -95,39 +123,11 @@ class Robot:
         -------
         ndarray, shape (6,) or (N, 6)
         """
-    def ik(self, pose: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> IkResult:
-        """
-        Every closed-form IK solution of a tool pose.
-        
-        Parameters
-        ----------
-        pose : array_like, shape (4, 4)
-            The pose of the tool frame in the base frame.
-        
-        Returns
-        -------
-        IkResult
-            ``.q`` (k, 6), ``.labels`` (k,), ``.singular`` (k,); k = 0 when unreachable.
-        """
-    def ik_batch(self, poses: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.bool]]:
-        """
-        IK of many tool poses, with the GIL released.
-        
-        Parameters
-        ----------
-        poses : array_like, shape (N, 4, 4)
-        
-        Returns
-        -------
-        q : ndarray, shape (N, 8, 6)
-            Slot k holds the solution with posture label k (see posture_name), NaN where absent.
-        valid : ndarray of bool, shape (N, 8)
-        """
-    def is_singular(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], margin_deg: typing.SupportsFloat | typing.SupportsIndex = 6.0) -> typing.Any:
+    def is_singular(self, q: numpy.typing.ArrayLike, margin_deg: typing.SupportsFloat | typing.SupportsIndex = 6.0) -> typing.Any:
         """
         True where a configuration is within margin_deg of a singular family (spec: 6 degrees).
         """
-    def jacobian(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
+    def jacobian(self, q: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.float64]:
         """
         Geometric Jacobian at the tool frame's origin, in the base frame.
         
@@ -136,7 +136,7 @@ class Robot:
         ndarray, shape (6, 6) or (N, 6, 6)
             Rows 0-2: linear velocity; rows 3-5: angular velocity.
         """
-    def link_poses(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], base_pose: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None = None) -> dict:
+    def link_poses(self, q: numpy.typing.ArrayLike, base_pose: numpy.typing.ArrayLike = None) -> dict:
         """
         Pose of every link (including the fixed torch, nozzle, camera and tool frames).
         
@@ -146,7 +146,7 @@ class Robot:
             Link name -> (4, 4) pose, or (N, 4, 4) for q of shape (N, 6), in the base frame or,
             with ``base_pose``, in the world.
         """
-    def singularity(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Any:
+    def singularity(self, q: numpy.typing.ArrayLike) -> typing.Any:
         """
         Distance to each singular family in degrees: {'shoulder', 'elbow', 'wrist'} (floats for
         q of shape (6,), arrays for (N, 6)). The shoulder family's equivalent angle is the angle
@@ -281,15 +281,15 @@ class Scene:
         ...
     def __len__(self) -> int:
         ...
-    def add_box(self, name: str, size: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], pose: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], *, workpiece: bool = True) -> None:
+    def add_box(self, name: str, size: numpy.typing.ArrayLike, pose: numpy.typing.ArrayLike, *, workpiece: bool = True) -> None:
         """
         Add a box of edge lengths ``size`` (3,), centred at ``pose`` (4, 4) (a slab makes a floor or plate).
         """
-    def add_cylinder(self, name: str, radius: typing.SupportsFloat | typing.SupportsIndex, length: typing.SupportsFloat | typing.SupportsIndex, pose: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], *, workpiece: bool = True) -> None:
+    def add_cylinder(self, name: str, radius: typing.SupportsFloat | typing.SupportsIndex, length: typing.SupportsFloat | typing.SupportsIndex, pose: numpy.typing.ArrayLike, *, workpiece: bool = True) -> None:
         """
         Add a solid cylinder along the local z axis of ``pose``, centred on it.
         """
-    def add_mesh(self, name: str, path: typing.Any, pose: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None = None, scale: typing.Any = 1.0, *, workpiece: bool = True) -> None:
+    def add_mesh(self, name: str, path: typing.Any, pose: numpy.typing.ArrayLike = None, scale: numpy.typing.ArrayLike = 1.0, *, workpiece: bool = True) -> None:
         """
         Add a mesh file (STL ASCII/binary, OBJ, PLY, glTF/GLB, Collada, ...) loaded with assimp.
         
@@ -312,11 +312,11 @@ class Scene:
         ValueError
             Missing, unreadable, unsupported or corrupt file, no triangles, duplicate name.
         """
-    def add_sphere(self, name: str, radius: typing.SupportsFloat | typing.SupportsIndex, pose: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], *, workpiece: bool = True) -> None:
+    def add_sphere(self, name: str, radius: typing.SupportsFloat | typing.SupportsIndex, pose: numpy.typing.ArrayLike, *, workpiece: bool = True) -> None:
         """
         Add a sphere centred at ``pose``.
         """
-    def check(self, robot: Robot, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], base_pose: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None = None, margin: typing.SupportsFloat | typing.SupportsIndex = 0.01, *, mount: str | None = None, report: str = 'first', exact: bool = False) -> CheckResult:
+    def check(self, robot: Robot, q: numpy.typing.ArrayLike, base_pose: numpy.typing.ArrayLike = None, margin: typing.SupportsFloat | typing.SupportsIndex = 0.01, *, mount: str | None = None, report: str = 'first', exact: bool = False) -> CheckResult:
         """
         Is any body of the robot within ``margin`` of the scene or of another of its bodies?
         
@@ -343,7 +343,7 @@ class Scene:
             ``ok``, ``pairs`` (CollisionPair: ``a``, ``b``, ``distance``), ``min_distance``,
             ``nearest``.
         """
-    def check_batch(self, robot: Robot, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], base_pose: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None = None, margin: typing.SupportsFloat | typing.SupportsIndex = 0.01, *, mount: str | None = None) -> numpy.typing.NDArray[numpy.bool]:
+    def check_batch(self, robot: Robot, q: numpy.typing.ArrayLike, base_pose: numpy.typing.ArrayLike = None, margin: typing.SupportsFloat | typing.SupportsIndex = 0.01, *, mount: str | None = None) -> numpy.typing.NDArray[numpy.bool]:
         """
         Scene.check for many configurations, with the GIL released.
         
@@ -366,7 +366,7 @@ class Scene:
         """
         Names of the objects, in the order they were added.
         """
-def evaluate_path(robot: Robot, poses: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], times: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], base_pose: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], scene: Scene = None, *, mount: str | None = None, margin: typing.SupportsFloat | typing.SupportsIndex = 0.01, singularity_margin_deg: typing.SupportsFloat | typing.SupportsIndex = 6.0, free_spin: bool = False, spin_step_deg: typing.SupportsFloat | typing.SupportsIndex = 10.0, spin_objective: str = 'longest_run', all_rules: bool = True, whole_seam: bool = False, jump_tol_deg: typing.SupportsFloat | typing.SupportsIndex = 10.0, threads: typing.SupportsInt | typing.SupportsIndex = 0, torque_model: str = 'static') -> list:
+def evaluate_path(robot: Robot, poses: numpy.typing.ArrayLike, times: numpy.typing.ArrayLike, base_pose: numpy.typing.ArrayLike, scene: Scene = None, *, mount: str | None = None, margin: typing.SupportsFloat | typing.SupportsIndex = 0.01, singularity_margin_deg: typing.SupportsFloat | typing.SupportsIndex = 6.0, free_spin: bool = False, spin_step_deg: typing.SupportsFloat | typing.SupportsIndex = 10.0, spin_objective: str = 'longest_run', all_rules: bool = True, whole_seam: bool = False, jump_tol_deg: typing.SupportsFloat | typing.SupportsIndex = 10.0, threads: typing.SupportsInt | typing.SupportsIndex = 0, torque_model: str = 'static') -> list:
     """
     Track every IK posture of the first pose along a sampled path and check each sample
     (spec/welding.md: reach, collision, singularity, joint speed, torque).

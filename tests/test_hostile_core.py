@@ -283,3 +283,12 @@ def test_posture_label_out_of_range():
     assert _core.posture_name(5) == "S-E+W-"
     with pytest.raises(ValueError, match=r"^label: expected a posture label in 0..7, got 1000"):
         _core.posture_name(1000)
+
+
+def test_a_mesh_of_degenerate_triangles_is_refused(tmp_path):
+    # Was: loaded, a collision body that nothing can ever touch.
+    mesh = tmp_path / "line.stl"
+    mesh.write_text("solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 2 0 0\n"
+                    "endloop\nendfacet\nendsolid t\n")
+    with pytest.raises(ValueError, match=r"line\.stl: every triangle of the mesh has zero area"):
+        _core.Scene().add_mesh("m", str(mesh))

@@ -113,6 +113,13 @@ TriangleMesh load_mesh(const std::string& path, const Eigen::Vector3d& scale) {
       fail("scale: the scaled mesh reaches beyond " + std::to_string(int(kMaxLength)) +
            " m (expected a scale that keeps coordinates within it)");
   }
+  // issue 16: only degenerate triangles (collinear or repeated vertices) bound nothing, so
+  // nothing could ever collide with the object.
+  const auto& V = mesh.vertices;
+  if (std::none_of(mesh.triangles.begin(), mesh.triangles.end(), [&](const Eigen::Vector3i& t) {
+        return (V[t[1]] - V[t[0]]).cross(V[t[2]] - V[t[0]]).squaredNorm() > 0.0;
+      }))
+    fail("every triangle of the mesh has zero area (collinear or repeated vertices)");
   mesh.closed = is_closed(mesh);
   return mesh;
 }

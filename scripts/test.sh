@@ -11,6 +11,8 @@ cmake -S . -B build/cpp -G Ninja -DCMAKE_BUILD_TYPE=Release -DWELDCPP_BUILD_TEST
 cmake --build build/cpp
 cmake --install build/cpp --component dev >/dev/null
 (cd build/cpp && ctest --output-on-failure)
+# The same suite and a smoke test of the bindings under ASan/UBSan (issue 16).
+bash scripts/asan.sh
 
 export WELDCPP_INSTALL_PREFIX="$PWD/build/install"
 .venv/bin/python -m pytest -q "$@"

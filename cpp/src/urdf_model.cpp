@@ -346,6 +346,18 @@ Robot parse(const std::string& xml, const std::string& tool, const std::string& 
   // A model with parse errors lacks the elements urdfdom dropped: a mass (wrong torques) or
   // a collision body (missed collisions). urdfdom's messages name the link and element.
   if (!errors.empty()) throw std::invalid_argument(source + ": invalid URDF element (urdfdom would drop it): " + errors);
+  // urdfdom's links hold their children by shared_ptr: a loop of joints is a cycle that is
+  // never freed (LeakSanitizer, scripts/asan.sh). Break every link's child lists once the
+  // model is converted or refused; the Robot keeps nothing of it.
+  struct BreakCycles {
+    urdf::ModelInterface& m;
+    ~BreakCycles() {
+      for (auto& kv : m.links_) {
+        kv.second->child_links.clear();
+        kv.second->child_joints.clear();
+      }
+    }
+  } break_cycles{*model};
   return UrdfConverter::convert(*model, tool, source, base_dir);
 }
 }  // namespace

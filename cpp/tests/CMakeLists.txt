@@ -10,7 +10,11 @@ endfunction()
 
 weldcpp_test(test_kinematics)
 weldcpp_test(test_urdf_errors)
-weldcpp_test(test_no_alloc)
+# test_no_alloc interposes malloc, which AddressSanitizer owns (scripts/asan.sh): it runs in
+# the plain build only.
+if(NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize=")
+  weldcpp_test(test_no_alloc)
+endif()
 weldcpp_test(test_ik)
 weldcpp_test(test_collision)
 weldcpp_test(test_evaluation)

@@ -94,8 +94,8 @@ inline std::vector<Pose> to_poses(const Array& a, const char* name) {
   if (a.ndim() != 3 || a.shape(1) != 4 || a.shape(2) != 4)
     throw py::value_error(std::string(name) + ": expected shape (N, 4, 4), got " + shape_of(a));
   std::vector<Pose> out(size_t(a.shape(0)));
-  for (py::ssize_t i = 0; i < a.shape(0); ++i)
-    out[size_t(i)] = checked_pose(a.data() + 16 * i, std::string(name) + "[" + std::to_string(i) + "]");
+  const std::string n = name;
+  for (py::ssize_t i = 0; i < a.shape(0); ++i) out[size_t(i)] = checked_pose(a.data() + 16 * i, n, long(i));
   return out;
 }
 

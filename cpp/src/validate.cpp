@@ -56,32 +56,48 @@ void require_regular_file(const std::string& path, const std::string& what) {
                    number(kMaxFileBytes));
 }
 
-Pose checked_pose(const double* m, const std::string& name) {
-  for (int i = 0; i < 16; ++i)
-    if (!std::isfinite(m[i]))
-      fail(name, "expected finite values, got " + number(m[i]) + " at [" + std::to_string(i / 4) + ", " +
-                     std::to_string(i % 4) + "]");
-  if (m[12] != 0.0 || m[13] != 0.0 || m[14] != 0.0 || m[15] != 1.0)
-    fail(name, "expected the last row to be exactly (0, 0, 0, 1), got (" + number(m[12]) + ", " + number(m[13]) +
-                   ", " + number(m[14]) + ", " + number(m[15]) + ")");
-  Pose p = Pose::Identity();
-  p.linear() = Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(m).topLeftCorner<3, 3>();
-  p.translation() = Eigen::Vector3d(m[3], m[7], m[11]);
-  require_pose(p, name);
-  return p;
+namespace {
+
+// "name" or "name[index]": built only for an error (a batch of poses allocates nothing).
+std::string indexed(const std::string& name, long index) {
+  return index < 0 ? name : name + "[" + std::to_string(index) + "]";
 }
 
-void require_pose(const Pose& pose, const std::string& name) {
+// Why `pose` is not a rigid motion, or "" (short: no allocation when it is one).
+std::string pose_problem(const Pose& pose) {
   const Eigen::Matrix3d R = pose.linear();
-  if (!pose.matrix().allFinite()) fail(name, "expected finite values, got NaN or inf");
+  if (!pose.matrix().allFinite()) return "expected finite values, got NaN or inf";
   const double orth = (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
   const double det = R.determinant();
   if (!(orth <= kRotationTolerance) || !(std::abs(det - 1.0) <= kRotationTolerance))
-    fail(name, "expected a rotation matrix (orthonormal, det +1, within " + number(kRotationTolerance) +
-                   ") in the top-left 3x3, got max |R^T R - I| = " + number(orth) + ", det = " + number(det));
-  if (!(pose.translation().cwiseAbs().maxCoeff() <= kMaxLength))
-    fail(name, "expected a translation within " + number(kMaxLength) + " m, got " +
-                   number(pose.translation().cwiseAbs().maxCoeff()));
+    return "expected a rotation matrix (orthonormal, det +1, within " + number(kRotationTolerance) +
+           ") in the top-left 3x3, got max |R^T R - I| = " + number(orth) + ", det = " + number(det);
+  const double reach = pose.translation().cwiseAbs().maxCoeff();
+  if (!(reach <= kMaxLength))
+    return "expected a translation within " + number(kMaxLength) + " m, got " + number(reach);
+  return {};
+}
+
+}  // namespace
+
+Pose checked_pose(const double* m, const std::string& name, long index) {
+  for (int i = 0; i < 16; ++i)
+    if (!std::isfinite(m[i]))
+      fail(indexed(name, index), "expected finite values, got " + number(m[i]) + " at [" + std::to_string(i / 4) +
+                                     ", " + std::to_string(i % 4) + "]");
+  if (m[12] != 0.0 || m[13] != 0.0 || m[14] != 0.0 || m[15] != 1.0)
+    fail(indexed(name, index), "expected the last row to be exactly (0, 0, 0, 1), got (" + number(m[12]) + ", " +
+                                   number(m[13]) + ", " + number(m[14]) + ", " + number(m[15]) + ")");
+  Pose p = Pose::Identity();
+  p.linear() = Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(m).topLeftCorner<3, 3>();
+  p.translation() = Eigen::Vector3d(m[3], m[7], m[11]);
+  require_pose(p, name, index);
+  return p;
+}
+
+void require_pose(const Pose& pose, const std::string& name, long index) {
+  const std::string problem = pose_problem(pose);
+  if (!problem.empty()) fail(indexed(name, index), problem);
 }
 
 void require_request(const CheckRequest& request) {
@@ -114,7 +130,8 @@ void require_path(const std::vector<Pose>& poses, const std::vector<double>& tim
   if (times.size() != poses.size())
     fail("times", "expected " + std::to_string(poses.size()) + " values (one per pose), got " +
                       std::to_string(times.size()));
-  for (size_t i = 0; i < poses.size(); ++i) require_pose(poses[i], "poses[" + std::to_string(i) + "]");
+  const std::string name = "poses";
+  for (size_t i = 0; i < poses.size(); ++i) require_pose(poses[i], name, long(i));
   require_finite(times.data(), long(times.size()), "times");
   for (size_t i = 1; i < times.size(); ++i)
     if (!(times[i] > times[i - 1]))

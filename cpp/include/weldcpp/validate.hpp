@@ -58,9 +58,10 @@ void require_regular_file(const std::string& path, const std::string& what);
 
 // A row-major 4x4 pose: finite, last row exactly (0, 0, 0, 1), rotation part orthonormal
 // with det +1 within kRotationTolerance, translation within kMaxLength. Returns it as a Pose.
-Pose checked_pose(const double* row_major_4x4, const std::string& name);
+// With index >= 0 the error names "name[index]" (one pose of a batch).
+Pose checked_pose(const double* row_major_4x4, const std::string& name, long index = -1);
 // The same checks on a Pose a C++ caller built (its last row is exact by construction).
-void require_pose(const Pose& pose, const std::string& name);
+void require_pose(const Pose& pose, const std::string& name, long index = -1);
 
 // A collision request: margin finite in [0, kMaxLength] metres.
 void require_request(const CheckRequest& request);

@@ -56,7 +56,7 @@ def as_float(a):
     arr = np.asarray(a) if not isinstance(a, list) or _regular(a) else None
     if arr is None or arr.dtype.kind not in REAL_KINDS:
         return None
-    return np.ascontiguousarray(arr, dtype=np.float64)
+    return np.array(arr, dtype=np.float64, order="C")  # keeps 0-d (ascontiguousarray makes it 1-d)
 
 
 def _regular(a) -> bool:
@@ -68,7 +68,7 @@ def _regular(a) -> bool:
         return False
 
 
-def joints_error(a, name: str, batch_only: bool = False, single_only: bool = False):
+def joints_error(a, name: str, batch_only: bool = False, single_only: bool = False, bound: float = np.inf):
     q = as_float(a)
     if q is None:
         return name
@@ -76,7 +76,7 @@ def joints_error(a, name: str, batch_only: bool = False, single_only: bool = Fal
     batch = q.ndim == 2 and q.shape[1] == 6
     if (single and batch_only) or (batch and single_only) or not (single or batch):
         return name
-    return None if np.isfinite(q).all() else name
+    return None if np.isfinite(q).all() and (np.abs(q) <= bound).all() else name
 
 
 def pose_problem(m: np.ndarray) -> bool:
@@ -225,7 +225,8 @@ def test_inverse_dynamics_arrays(data, robot):
     r = ROBOTS[robot]
     out = run_forked(lambda: r.inverse_dynamics(args["q"], args["qd"], args["qdd"]), TIME_LIMIT_S)
     dense = as_float(args[which])
-    bad = joints_error(args[which], which)
+    # Speeds and accelerations within 1e6 rad/s (rad/s^2): beyond, RNE's products overflow.
+    bad = joints_error(args[which], which, bound=np.inf if which == "q" else 1e6)
     if bad is None and dense.shape != (n, 6):
         bad = "qd" if which == "q" else which  # qd and qdd must have the shape of q (checked after q)
     value = check_outcome(out, bad)
@@ -298,12 +299,14 @@ def test_check_batch_arrays(data, robot_rng):
         bad = "base_pose" if b is None else (
             pose_error(base, "base_pose", batch=True) if b.ndim == 3 and b.shape[0] == n
             else pose_error(base, "base_pose", batch=False))
+    if bad is None and per_row and which == "q" and len(as_float(q)) != n:
+        bad = "base_pose"  # one base per row of q, checked after q
     out = run_forked(lambda: SCENE.check_batch(r, q, base), TIME_LIMIT_S)
     value = check_outcome(out, bad)
     if value is not None:
         # The oracle: Scene.check row by row (the single call shares no batch code).
         dq, db = as_float(q), as_float(base)
-        expect = [bool(SCENE.check(r, dq[i], db if db.ndim == 2 else db[i])) for i in range(n)]
+        expect = [bool(SCENE.check(r, dq[i], db if db.ndim == 2 else db[i])) for i in range(len(dq))]
         assert value.tolist() == expect
 
 

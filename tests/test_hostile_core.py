@@ -292,3 +292,12 @@ def test_a_mesh_of_degenerate_triangles_is_refused(tmp_path):
                     "endloop\nendfacet\nendsolid t\n")
     with pytest.raises(ValueError, match=r"line\.stl: every triangle of the mesh has zero area"):
         _core.Scene().add_mesh("m", str(mesh))
+
+
+def test_inverse_dynamics_rates_out_of_range():
+    # Found by test_array_properties: qd = 1e300 (finite) gave NaN torques.
+    robot = weldcpp.robots.load("puma_like")
+    qd = np.zeros(6)
+    qd[0] = 1e300
+    with pytest.raises(ValueError, match=r"^qd: expected a joint rate \(rad/s, rad/s\^2\) in \[-1e\+06, 1e\+06\], got 1e\+300"):
+        robot.inverse_dynamics(Q, qd, np.zeros(6))

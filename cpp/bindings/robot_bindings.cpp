@@ -1,6 +1,7 @@
 // Python bindings of Robot: kinematics (fk, link_poses, jacobian), statics and dynamics.
 #include <pybind11/stl.h>
 
+#include <cmath>
 #include <optional>
 
 #include "arrays.hpp"
@@ -228,6 +229,8 @@ ndarray, shape (6,) or (N, 6)
               if (m != n)
                 throw py::value_error(std::string(name) + ": expected the shape of q, " + shape_of(q) + ", got " +
                                       shape_of(a));
+              for (py::ssize_t i = 0; i < a.size(); ++i)  // validate.hpp: kMaxJointRate
+                require_range(a.data()[i], name, -kMaxJointRate, kMaxJointRate, "a joint rate (rad/s, rad/s^2)");
               return a;
             };
             const Array qd = same_shape(qd_in, "qd");

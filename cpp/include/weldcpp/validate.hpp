@@ -38,6 +38,10 @@ constexpr double kMaxSpinStates = 4e7;
 // ends), it is refused before it is opened.
 constexpr double kMaxFileBytes = 1024.0 * 1024 * 1024;
 
+// Assumption (issue 16): joint speeds and accelerations given to inverse_dynamics are at
+// most 1e6 rad/s (rad/s^2): the RNE's products of 1e300 overflow to NaN torques.
+constexpr double kMaxJointRate = 1e6;
+
 // The largest thread count a request may ask for (0: one per core).
 constexpr unsigned kMaxThreads = 1024;
 

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "weldcpp/collision.hpp"
+#include "weldcpp/validate.hpp"
 
 namespace weldcpp {
 namespace {
@@ -74,6 +75,7 @@ bool is_closed(const TriangleMesh& mesh) {
 TriangleMesh load_mesh(const std::string& path, const Eigen::Vector3d& scale) {
   auto fail = [&](const std::string& what) { throw std::invalid_argument(path + ": " + what); };
   if (!scale.allFinite() || (scale.array() <= 0.0).any()) fail("mesh scale must be positive and finite");
+  require_regular_file(path, "mesh file");  // before opening: a FIFO would block (issue 16)
   {
     std::ifstream probe(path, std::ios::binary);
     if (!probe) fail("cannot open mesh file (missing or unreadable)");
@@ -106,7 +108,18 @@ TriangleMesh load_mesh(const std::string& path, const Eigen::Vector3d& scale) {
   for (auto& v : mesh.vertices) {
     if (!v.allFinite()) fail("the mesh has a non-finite vertex");
     v = v.cwiseProduct(scale);
+    // issue 16: checked after scaling too (scale 1e300 overflows FCL's arithmetic).
+    if (!(v.cwiseAbs().maxCoeff() <= kMaxLength))
+      fail("scale: the scaled mesh reaches beyond " + std::to_string(int(kMaxLength)) +
+           " m (expected a scale that keeps coordinates within it)");
   }
+  // issue 16: only degenerate triangles (collinear or repeated vertices) bound nothing, so
+  // nothing could ever collide with the object.
+  const auto& V = mesh.vertices;
+  if (std::none_of(mesh.triangles.begin(), mesh.triangles.end(), [&](const Eigen::Vector3i& t) {
+        return (V[t[1]] - V[t[0]]).cross(V[t[2]] - V[t[0]]).squaredNorm() > 0.0;
+      }))
+    fail("every triangle of the mesh has zero area (collinear or repeated vertices)");
   mesh.closed = is_closed(mesh);
   return mesh;
 }

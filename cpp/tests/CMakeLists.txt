@@ -10,10 +10,15 @@ endfunction()
 
 weldcpp_test(test_kinematics)
 weldcpp_test(test_urdf_errors)
-weldcpp_test(test_no_alloc)
+# test_no_alloc interposes malloc, which AddressSanitizer owns (scripts/asan.sh): it runs in
+# the plain build only.
+if(NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize=")
+  weldcpp_test(test_no_alloc)
+endif()
 weldcpp_test(test_ik)
 weldcpp_test(test_collision)
 weldcpp_test(test_segment_triangle)
 target_link_libraries(test_segment_triangle PRIVATE fcl)  # the oracle: FCL capsule-triangle
 weldcpp_test(test_evaluation)
 weldcpp_test(test_dynamics)
+weldcpp_test(test_hostile_input)

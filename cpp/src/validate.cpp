@@ -101,7 +101,11 @@ void require_pose(const Pose& pose, const std::string& name, long index) {
 }
 
 void require_request(const CheckRequest& request) {
-  require_range(request.margin, "margin", 0.0, kMaxLength, "a distance in metres");
+  // check() calls this per sample and must not allocate (cpp/tests/test_no_alloc.cpp): the
+  // message's strings are built only when the margin is out of range.
+  const double m = request.margin;
+  if (std::isfinite(m) && m >= 0.0 && m <= kMaxLength) return;
+  require_range(m, "margin", 0.0, kMaxLength, "a distance in metres");
 }
 
 void require_request(const EvaluationRequest& request) {

@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import cases, robots
+from . import cases, interrupts, robots
 
 
 class _Parser(argparse.ArgumentParser):
@@ -456,12 +456,14 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _terminate(signum, frame):
+    interrupts.request(signum)  # kept, should this raise land where Python ignores it
     raise KeyboardInterrupt(signum)  # unwinds like Ctrl-C: workers stopped, staging removed
 
 
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
-    previous = signal.signal(signal.SIGTERM, _terminate)
+    previous = {sig: signal.signal(sig, _terminate) for sig in (signal.SIGTERM, signal.SIGINT)}
+    interrupts.clear()
     try:
         return args.func(args)
     except KeyboardInterrupt as e:
@@ -477,7 +479,9 @@ def main(argv: list[str] | None = None) -> int:
         print(f"weldcpp {args.command}: {what}{e.strerror or e}", file=sys.stderr)
         return 1
     finally:
-        signal.signal(signal.SIGTERM, previous)
+        interrupts.clear()
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
 
 
 if __name__ == "__main__":

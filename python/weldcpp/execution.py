@@ -16,6 +16,8 @@ import math
 import time
 from dataclasses import dataclass
 
+from . import interrupts
+
 # Batches per worker when the batch size is left to run_tasks: enough for the load to even
 # out between workers, few enough for Dask's overhead per batch to vanish.
 BATCHES_PER_WORKER = 6
@@ -93,6 +95,7 @@ def run_tasks(tasks: dict, run_batch, *, store=None, jobs: int = 1, scheduler: s
         progress(len(results))
 
     def done(out):
+        interrupts.check()  # a SIGTERM whose KeyboardInterrupt was swallowed stops here
         if store is not None:
             store.put_many((k, r) for k, r, _ in out)
         for k, r, sec in out:

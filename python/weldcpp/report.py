@@ -9,6 +9,7 @@ import json
 import math
 from pathlib import Path
 
+from . import interrupts
 from .atomic import atomic_path, write_text
 from .study import CAMERAS, KEPT, Study, _load
 from .tables import Table, all_tables
@@ -146,11 +147,13 @@ def write_report(study: Study, out_dir: str | Path, *, jobs: int = 1, plots: boo
         if jobs > 1:
             with worker_pool(jobs) as pool:  # stops its workers on an interrupt
                 for p in pool.map(_call, tasks, chunksize=max(1, len(tasks) // (4 * jobs))):
+                    interrupts.check()  # a stop whose KeyboardInterrupt was swallowed
                     written.append(Path(p))
                     if progress:
                         progress(1)
         else:
             for t in tasks:
+                interrupts.check()
                 written.append(Path(_call(t)))
                 if progress:
                     progress(1)

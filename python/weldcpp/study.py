@@ -27,6 +27,7 @@ from pathlib import Path
 
 import numpy as np
 
+from . import interrupts
 from . import robots as _robots
 from .cases import Case, bundled, load_case
 from .comparison import CANDIDATE, REFERENCE, compare, compared_value, relative_pct
@@ -320,12 +321,18 @@ def pool_map(fn, items: list, jobs: int, pool=None, chunksize: int = 1):
     ProcessPoolExecutor shared by the study's stages, so that its workers keep the cases and
     scenes they have loaded) or a pool of its own."""
     if jobs <= 1:
-        yield from map(fn, items)
+        results = map(fn, items)
     elif pool is not None:
-        yield from pool.map(fn, items, chunksize=chunksize)
+        results = pool.map(fn, items, chunksize=chunksize)
     else:
         with worker_pool(jobs) as own:  # stops its workers on an interrupt (weldcpp.workers)
-            yield from own.map(fn, items, chunksize=chunksize)
+            for out in own.map(fn, items, chunksize=chunksize):
+                interrupts.check()  # a stop whose KeyboardInterrupt was swallowed
+                yield out
+        return
+    for out in results:
+        interrupts.check()  # a stop whose KeyboardInterrupt was swallowed (weldcpp.interrupts)
+        yield out
 
 
 def execute(specs: list[RunSpec], jobs: int = 1, progress=None, pool=None):

@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 import weldcpp
 from weldcpp import cases
+from weldcpp.evaluation import _SPIN_OBJECTIVE
 
 CORE = weldcpp._core
 SEAMS_PER_CASE = 40  # 200 over the five cases
@@ -85,3 +86,34 @@ def test_fast_margin_check_equals_the_reference_path(case_id):
             clear += int((~hit & np.isfinite(t["q"]).all(axis=1)).sum())
     # The draws must exercise both verdicts.
     assert flagged > 20 and clear > 20, (flagged, clear)
+
+
+def test_pruned_free_spin_search_equals_the_plain_dp():
+    """The free spin's bound-and-prune passes (cpp/src/evaluation_free_spin.cpp: starts only
+    up to n-1-lb, lb halved until a run of length >= lb is found) against the plain DP of the
+    reference path, which admits every start in one pass. The cases' own seams, where the
+    longest runs are whole, partial (cases 1 and 2: seams longer than the reach) or absent
+    (labels that collide at every spin), so every branch of the passes is taken."""
+    whole = partial = none = 0
+    for f in cases.bundled():
+        case = cases.load_case(f)
+        scene = case.scene()
+        objective = _SPIN_OBJECTIVE.get(case.criterion.name, "longest_run")
+        for k, robot_name in enumerate(("puma_like", "ur_like")):
+            robot = weldcpp.robots.load(robot_name)
+            for b, base in enumerate(case.bases.values()):
+                seam = case.seams[(k + b) % len(case.seams)]
+                path = case.path(seam, "free")
+                idx = np.linspace(0, len(path.poses) - 1, min(40, len(path.poses))).round().astype(int)
+                poses, times = path.contact_tips[idx], path.times[idx]
+                common = {"mount": base.mounted_on, "threads": 1, "free_spin": True, "spin_step_deg": 30.0,
+                          "spin_objective": objective}
+                fast = CORE.evaluate_path(robot, poses, times, base.pose, scene, **common)
+                ref = CORE.evaluate_path(robot, poses, times, base.pose, scene, **common, reference_collisions=True)
+                _same(fast, ref, f"{case.id} {robot_name} {base.name} {seam}")
+                for t in ref:
+                    ok = t["rules"] == 0
+                    whole += int(ok.all())
+                    partial += int(ok.any() and not ok.all())
+                    none += int(not ok.any())
+    assert whole > 5 and partial > 5 and none > 5, (whole, partial, none)

@@ -8,7 +8,6 @@ the next task boundary without running the remaining tasks."""
 import signal
 
 import pytest
-
 from weldcpp import execution, interrupts, study
 
 
@@ -38,11 +37,9 @@ def test_pool_map_stops_after_a_swallowed_stop():
         interrupts.request(signal.SIGINT)
         return x
 
-    seen = []
+    results = study.pool_map(fn, list(range(5)), jobs=1)
     with pytest.raises(KeyboardInterrupt):
-        for x in study.pool_map(fn, list(range(5)), jobs=1):
-            seen.append(x)
-    assert seen == []  # the first result is not handed on once the stop is known
+        next(results)  # the first result is not handed on once the stop is known
 
 
 def test_without_a_request_nothing_stops():

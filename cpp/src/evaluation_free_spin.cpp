@@ -46,7 +46,7 @@ struct Dp {
   double step = 0;
   std::vector<double> drift;
   std::vector<IkSolutions> solutions;  // [sample * spins + spin]
-  std::vector<std::uint8_t> state;     // memo of rules 2, 3, 5 (see the lazy checks below)
+  std::vector<std::uint8_t> state;     // memo of rules 2, 3, 5 (see feasible below)
   // Per state [(sample * spins + spin) * 8 + solution], the best run ending there: its
   // first sample (earlier is longer, hence better), its peak step speed ratio (lowest
   // objective only), then its joint motion.
@@ -123,25 +123,15 @@ std::vector<PostureTrack> evaluate_path_free_spin(const EvaluationContext& ctx, 
   dp.q.resize(states);
 
   SampleChecker checker(ctx, base, request);
-  // The DP needs a yes or no per state: rules 3 and 5 first (microseconds), the collision
-  // query (the costly one) only where they hold. (Checking collisions lazily, only on the
-  // best run of an optimistic pass, was tried: on the cases' seams the best runs keep
-  // meeting new colliding states, and it costs more passes than it saves.)
-  enum : std::uint8_t { kUnknown = 0, kFeasible = 1, kInfeasible = 2, kCheapOk = 3 };
-  auto cheap_ok = [&](int i, int k, int j) {
-    std::uint8_t& s = dp.state[dp.id(i, k, j)];
-    if (s == kUnknown) {
-      SampleVerdict v;
-      Vector6d tau;
-      checker.check_cheap(dp.at(i, k)[j].q, v, tau, /*static_torque_rule=*/true);  // see TorqueModel
-      s = v.feasible() ? kCheapOk : kInfeasible;
-    }
-    return s != kInfeasible;
-  };
+  // The DP needs a yes or no per state, memoised (SampleChecker::search_feasible: the
+  // singularity rule, then the collision query, then the static torques). (Checking
+  // collisions lazily, only on the best run of an optimistic pass, was tried: on the cases'
+  // seams the best runs keep meeting new colliding states, and it costs more passes than it
+  // saves.)
+  enum : std::uint8_t { kUnknown = 0, kFeasible = 1, kInfeasible = 2 };
   auto feasible = [&](int i, int k, int j) {
-    if (!cheap_ok(i, k, j)) return false;
     std::uint8_t& s = dp.state[dp.id(i, k, j)];
-    if (s == kCheapOk) s = checker.collision_free(dp.at(i, k)[j].q) ? kFeasible : kInfeasible;
+    if (s == kUnknown) s = checker.search_feasible(dp.at(i, k)[j].q) ? kFeasible : kInfeasible;
     return s == kFeasible;
   };
   const Vector6d& vmax = ctx.robot.speed_limits();
@@ -163,10 +153,6 @@ std::vector<PostureTrack> evaluate_path_free_spin(const EvaluationContext& ctx, 
             break;
           }
     if (first < 0) continue;
-    std::fill(dp.start.begin(), dp.start.end(), never);
-    std::fill(dp.peak.begin(), dp.peak.end(), kInf);
-    std::fill(dp.cost.begin(), dp.cost.end(), kInf);
-    std::fill(dp.back.begin(), dp.back.end(), -1);
     // Runs start at any feasible state of this label and grow by the transitions the
     // objective allows; the best run over all states wins.
     int best_i = -1, best_s = 0;
@@ -178,50 +164,76 @@ std::vector<PostureTrack> evaluate_path_free_spin(const EvaluationContext& ctx, 
       if (dp.peak[id] != dp.peak[b]) return dp.peak[id] < dp.peak[b];
       return dp.cost[id] < dp.cost[b];
     };
-    for (int i = 0; i < dp.n; ++i) {
-      bool alive = false;  // a run reaches sample i (whole_seam: a run from the first sample)
-      for (int k = 0; k < dp.spins; ++k) {
-        const IkSolutions& sol = dp.at(i, k);
-        for (int j = 0; j < sol.count; ++j) {
-          const size_t id = dp.id(i, k, j);
-          const bool may_start = !request.whole_seam || i == 0;
-          if (may_start && sol[j].label == label && dp.better(id, i, 0.0, 0.0) && feasible(i, k, j)) {
-            dp.start[id] = i;
-            dp.peak[id] = dp.cost[id] = 0.0;
-            dp.back[id] = -1;
-            dp.q[id] = sol[j].q;
-          }
-          if (dp.start[id] == never) continue;
-          alive = true;
-          if (beats_best(i, id)) {
-            best_i = i;
-            best_s = k * 8 + j;
-          }
-          if (i + 1 == dp.n) continue;
-          const double dt = times[size_t(i) + 1] - times[size_t(i)];
-          const int count = dp.next_spins(i, k, next);
-          for (int c = 0; c < count; ++c) {
-            const int k2 = next[size_t(c)];
-            Vector6d q2 = Vector6d::Zero();
-            double jump;
-            const int j2 = nearest_solution(dp.at(i + 1, k2), dp.q[id], q2, jump);
-            if (j2 < 0 || jump > request.jump_tol_rad) continue;  // rule 1 on this step
-            const Vector6d dq = q2 - dp.q[id];
-            const double ratio = (dq.cwiseAbs() / dt).cwiseQuotient(vmax).maxCoeff();
-            if (!lowest_ratio && ratio >= 1.0) continue;  // rule 4 on this step
-            const double p = lowest_ratio ? std::max(dp.peak[id], ratio) : 0.0;
-            const size_t to = dp.id(i + 1, k2, j2);
-            const double cst = dp.cost[id] + dq.norm();
-            if (!dp.better(to, dp.start[id], p, cst) || !feasible(i + 1, k2, j2)) continue;
-            dp.start[to] = dp.start[id];
-            dp.peak[to] = p;
-            dp.cost[to] = cst;
-            dp.back[to] = k * 8 + j;
-            dp.q[to] = q2;
+    // One pass of the DP whose runs start no later than sample last_start.
+    auto pass = [&](int last_start) {
+      std::fill(dp.start.begin(), dp.start.end(), never);
+      std::fill(dp.peak.begin(), dp.peak.end(), kInf);
+      std::fill(dp.cost.begin(), dp.cost.end(), kInf);
+      std::fill(dp.back.begin(), dp.back.end(), -1);
+      best_i = -1;
+      best_s = 0;
+      for (int i = 0; i < dp.n; ++i) {
+        bool alive = false;  // a run reaches sample i (whole_seam: a run from the first sample)
+        for (int k = 0; k < dp.spins; ++k) {
+          const IkSolutions& sol = dp.at(i, k);
+          for (int j = 0; j < sol.count; ++j) {
+            const size_t id = dp.id(i, k, j);
+            const bool may_start = request.whole_seam ? i == 0 : i <= last_start;
+            if (may_start && sol[j].label == label && dp.better(id, i, 0.0, 0.0) && feasible(i, k, j)) {
+              dp.start[id] = i;
+              dp.peak[id] = dp.cost[id] = 0.0;
+              dp.back[id] = -1;
+              dp.q[id] = sol[j].q;
+            }
+            if (dp.start[id] == never) continue;
+            alive = true;
+            if (beats_best(i, id)) {
+              best_i = i;
+              best_s = k * 8 + j;
+            }
+            if (i + 1 == dp.n) continue;
+            const double dt = times[size_t(i) + 1] - times[size_t(i)];
+            const int count = dp.next_spins(i, k, next);
+            for (int c = 0; c < count; ++c) {
+              const int k2 = next[size_t(c)];
+              Vector6d q2 = Vector6d::Zero();
+              double jump;
+              const int j2 = nearest_solution(dp.at(i + 1, k2), dp.q[id], q2, jump);
+              if (j2 < 0 || jump > request.jump_tol_rad) continue;  // rule 1 on this step
+              const Vector6d dq = q2 - dp.q[id];
+              const double ratio = (dq.cwiseAbs() / dt).cwiseQuotient(vmax).maxCoeff();
+              if (!lowest_ratio && ratio >= 1.0) continue;  // rule 4 on this step
+              const double p = lowest_ratio ? std::max(dp.peak[id], ratio) : 0.0;
+              const size_t to = dp.id(i + 1, k2, j2);
+              const double cst = dp.cost[id] + dq.norm();
+              if (!dp.better(to, dp.start[id], p, cst) || !feasible(i + 1, k2, j2)) continue;
+              dp.start[to] = dp.start[id];
+              dp.peak[to] = p;
+              dp.cost[to] = cst;
+              dp.back[to] = k * 8 + j;
+              dp.q[to] = q2;
+            }
           }
         }
+        if ((request.whole_seam || i >= last_start) && !alive) break;  // no run gets further
       }
-      if (request.whole_seam && !alive) break;  // no run from the first sample gets further
+    };
+    // Bound and prune (issue 11). Most states of a spin grid collide with the workpiece, and
+    // the plain DP checks every one of them as a possible start. But the best run is the
+    // longest: with a run of length L known to exist, a run starting after sample n-1-L
+    // cannot be the best. So a pass admits only the starts up to n-1-lb for a guessed lb;
+    // if it finds a run of length >= lb, every run that could beat it was admitted, and its
+    // result is the plain DP's, ties included (a pruned run starts later, so it is worse
+    // at every state it shares with an admitted run and never displaces one). Otherwise
+    // the found length (a real run) or half the guess is the next lb. The first guess is
+    // the whole seam; states checked once stay memoised across the passes. The reference
+    // path (CheckRequest::reference, for the tests) runs the plain DP: one pass, lb = 0.
+    int lb = request.whole_seam || request.collision.reference ? 0 : dp.n - 1;
+    while (true) {
+      pass(dp.n - 1 - lb);
+      const int found = best_i < 0 ? -1 : best_i - dp.start[dp.id(best_i, best_s / 8, best_s % 8)];
+      if (lb == 0 || found >= lb) break;
+      lb = std::max(found, lb / 2);
     }
 
     PostureTrack tr;

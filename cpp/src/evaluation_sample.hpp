@@ -51,12 +51,8 @@ class SampleChecker {
 
   // Rules 3 and 5 (microseconds), then rule 2 (the collision query, the costly one). Rule 5
   // is judged here on the static torques, unless the request's torque model is dynamic:
-  // then finish() judges it on the path's dynamic torques (static_torque_rule forces the
-  // static rule, for the free spin's search).
+  // then finish() judges it on the path's dynamic torques.
   void check_cheap(const Vector6d& q, SampleVerdict& v, Vector6d& tau) {
-    check_cheap(q, v, tau, request_.torque_model == TorqueModel::kStatic);
-  }
-  void check_cheap(const Vector6d& q, SampleVerdict& v, Vector6d& tau, bool static_torque_rule) {
     poll_stop(request_.stop);  // every checked sample of both evaluations passes here
     const SingularityDistances s = ctx_.ik.singularity(q);
     const double d[3] = {s.shoulder_deg, s.elbow_deg, s.wrist_deg};
@@ -64,7 +60,7 @@ class SampleChecker {
       if (d[f] < request_.singularity_margin_deg && (v.family < 0 || d[f] < d[v.family])) v.family = std::int8_t(f);
     if (v.family >= 0) v.rules |= kRuleSingular;
     tau = gravity_torques(ctx_.robot, data_, q, base_);
-    if (!static_torque_rule) return;
+    if (request_.torque_model != TorqueModel::kStatic) return;
     const Vector6d ratio = tau.cwiseAbs().cwiseQuotient(ctx_.robot.torque_limits());
     int worst;
     if (ratio.maxCoeff(&worst) >= 1.0) {
@@ -76,6 +72,20 @@ class SampleChecker {
   // finish_track with this checker's workspace, base and torque model.
   void finish(const std::vector<double>& times, PostureTrack& track) {
     finish_track(ctx_.robot, times, track, data_, base_, request_.torque_model);
+  }
+
+  // Rules 3, 2 and 5 as a yes or no, for the free spin's search; rule 5 on the static
+  // torques (see TorqueModel). Cheapest first: the singularity distances (closed form),
+  // then the collision query, then the gravity torques (KDL's RNE), which most states of a
+  // spin grid never reach because they collide.
+  bool search_feasible(const Vector6d& q) {
+    poll_stop(request_.stop);
+    const SingularityDistances s = ctx_.ik.singularity(q);
+    const double m = request_.singularity_margin_deg;
+    if (s.shoulder_deg < m || s.elbow_deg < m || s.wrist_deg < m) return false;
+    if (!collision_free(q)) return false;
+    const Vector6d tau = gravity_torques(ctx_.robot, data_, q, base_);
+    return tau.cwiseAbs().cwiseQuotient(ctx_.robot.torque_limits()).maxCoeff() < 1.0;
   }
 
   // Rule 2 as a yes or no (the free spin's search): the margin check's verdict-only mode,

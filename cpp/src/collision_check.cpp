@@ -222,17 +222,47 @@ void check(const Scene& scene, const Robot& robot, const RobotCollisionModel& mo
   }
 
   PairQuery query{request, result};
+  auto scene_pair = [&](size_t s, size_t o) {
+    query.run(shapes[s].shape, data.shape_poses[s], data.shape_aabbs[s], objects[o].shape, objects[o].pose,
+              objects[o].aabb, CollisionPair{shapes[s].link, -1, int(o)});
+  };
+  auto self_pair = [&](size_t a, size_t b) {
+    query.run(shapes[a].shape, data.shape_poses[a], data.shape_aabbs[a], shapes[b].shape, data.shape_poses[b],
+              data.shape_aabbs[b], CollisionPair{shapes[a].link, shapes[b].link, -1});
+  };
+  // Verdict only: the last witness first (CollisionData::witness), when it is still a pair
+  // the loops below would ask (the scene or the model may differ from the last call's); a
+  // witness that no longer offends is skipped there.
+  const auto& self_pairs = model.self_pairs();
+  CollisionData::Witness& w = data.witness;
+  bool witness_asked = false;
+  if (request.verdict_only && w.shape >= 0) {
+    const size_t a = size_t(w.shape), b = size_t(w.other);
+    if (!w.self && a < shapes.size() && b < objects.size() &&
+        !allowed_scene_collision(shapes[a], objects[b], int(b) == mount)) {
+      scene_pair(a, b);
+      witness_asked = true;
+    } else if (w.self && b < self_pairs.size() && self_pairs[b].first == int(a)) {
+      self_pair(size_t(self_pairs[b].first), size_t(self_pairs[b].second));
+      witness_asked = true;
+    }
+    if (query.done) return;
+  }
+  auto is_witness = [&](bool self, size_t a, size_t b) {
+    return witness_asked && w.self == self && size_t(w.shape) == a && size_t(w.other) == b;
+  };
   // Robot against the scene, then robot against itself.
   for (size_t s = 0; s < shapes.size() && !query.done; ++s)
     for (size_t o = 0; o < objects.size() && !query.done; ++o) {
-      if (allowed_scene_collision(shapes[s], objects[o], int(o) == mount)) continue;
-      query.run(shapes[s].shape, data.shape_poses[s], data.shape_aabbs[s], objects[o].shape, objects[o].pose,
-                objects[o].aabb, CollisionPair{shapes[s].link, -1, int(o)});
+      if (allowed_scene_collision(shapes[s], objects[o], int(o) == mount) || is_witness(false, s, o)) continue;
+      scene_pair(s, o);
+      if (query.done) w = {int(s), int(o), false};
     }
-  for (const auto& [a, b] : model.self_pairs()) {
-    if (query.done) break;
-    query.run(shapes[a].shape, data.shape_poses[a], data.shape_aabbs[a], shapes[b].shape, data.shape_poses[b],
-              data.shape_aabbs[b], CollisionPair{shapes[a].link, shapes[b].link, -1});
+  for (size_t k = 0; k < self_pairs.size() && !query.done; ++k) {
+    const auto [a, b] = self_pairs[k];
+    if (is_witness(true, size_t(a), k)) continue;
+    self_pair(size_t(a), size_t(b));
+    if (query.done) w = {a, int(k), true};  // (other: the index in model.self_pairs())
   }
 }
 

@@ -174,3 +174,67 @@ TEST(Collision, UnknownMountAndBadMarginThrow) {
 }
 
 }  // namespace
+
+// CollisionData::witness (the last verdict-only offender, asked first next time) changes
+// only the order of the pairs: one workspace carried through a sequence of scenes and bases
+// gives, at every step, the verdict of a fresh workspace. The sequence makes the witness
+// stale on purpose: the offending object moves away, another object offends, the scene
+// loses the object the witness names, and the witness's object becomes the allowed mount.
+TEST(Collision, VerdictOnlyWitnessNeverChangesTheVerdict) {
+  const Robot robot = Robot::from_urdf_string(probe_urdf("<sphere radius='0.05'/>"));
+  RobotCollisionModel model(robot);
+  CheckRequest verdict;
+  verdict.verdict_only = true;
+  Scene two;  // object 0 at the origin, object 1 at x = 1
+  two.add_box("near", Eigen::Vector3d(0.1, 0.1, 0.1), at(0, 0, 0));
+  two.add_box("far", Eigen::Vector3d(0.1, 0.1, 0.1), at(1, 0, 0));
+  Scene far_only;  // one object, at x = 1
+  far_only.add_box("far", Eigen::Vector3d(0.1, 0.1, 0.1), at(1, 0, 0));
+  Scene none;
+  struct Step {
+    const Scene* scene;
+    Pose base;
+    bool ok;
+  };
+  const std::vector<Step> steps = {
+      {&two, at(0, 0, 0.09), false},      // object 0 offends: the witness
+      {&two, at(0, 0, 0.5), true},        // the witness is asked first, clears; so does the rest
+      {&two, at(1, 0, 0.09), false},      // object 1 offends after the witness cleared
+      {&far_only, at(0, 0, 0.5), true},   // the witness (object 1) is out of this scene's range
+      {&two, at(0, 0, 0.09), false},
+      {&none, at(0, 0, 0.09), true},      // no objects at all
+      {&far_only, at(1, 0, 0.09), false},
+  };
+  weldcpp::CollisionData carried(robot, model);
+  for (size_t k = 0; k < steps.size(); ++k) {
+    CheckResult r;
+    weldcpp::check(*steps[k].scene, robot, model, carried, Vector6d::Zero(), steps[k].base, verdict, r);
+    EXPECT_EQ(r.ok, steps[k].ok) << "step " << k;
+    EXPECT_EQ(r.ok, run(*steps[k].scene, robot, steps[k].base, verdict).ok) << "step " << k;
+  }
+}
+
+// A witness on the base's own link against the object it is then mounted on must not be
+// asked: the mount is an allowed contact for the base (collision_allowed.cpp).
+TEST(Collision, VerdictOnlyWitnessRespectsTheMount) {
+  std::string urdf = probe_urdf("<sphere radius='0.05'/>");
+  // The sphere on the base link instead of link6.
+  urdf.replace(urdf.find("<link name='base_link'/>"), std::string("<link name='base_link'/>").size(),
+               "<link name='base_link'><collision><geometry><sphere radius='0.05'/></geometry></collision></link>");
+  urdf.replace(urdf.find("<link name='link6'><collision><geometry><sphere radius='0.05'/></geometry></collision></link>"),
+               std::string("<link name='link6'><collision><geometry><sphere radius='0.05'/></geometry></collision></link>").size(),
+               "<link name='link6'/>");
+  const Robot robot = Robot::from_urdf_string(urdf);
+  RobotCollisionModel model(robot);
+  Scene scene;
+  scene.add_box("floor", Eigen::Vector3d(2, 2, 0.1), at(0, 0, -0.05));
+  CheckRequest verdict;
+  verdict.verdict_only = true;
+  weldcpp::CollisionData carried(robot, model);
+  CheckResult r;
+  weldcpp::check(scene, robot, model, carried, Vector6d::Zero(), at(0, 0, 0.05), verdict, r);
+  ASSERT_FALSE(r.ok);  // the floor is not the mount yet: the base touching it offends
+  verdict.mount = "floor";
+  weldcpp::check(scene, robot, model, carried, Vector6d::Zero(), at(0, 0, 0.05), verdict, r);
+  EXPECT_TRUE(r.ok);
+}

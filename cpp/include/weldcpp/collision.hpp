@@ -179,6 +179,15 @@ class CollisionData {
   std::vector<Pose> link_poses;
   std::vector<Pose> shape_poses;
   std::vector<Eigen::AlignedBox3d> shape_aabbs;
+  // The pair that last proved a verdict-only query colliding (robot shape and scene object,
+  // or robot shape and the index of its pair in RobotCollisionModel::self_pairs(); -1:
+  // none). Consecutive queries of a search are near each other in
+  // joint space, so that pair is asked first: only the order of the pairs changes, never
+  // the verdict (issue 11, temporal coherence).
+  struct Witness {
+    int shape = -1, other = -1;
+    bool self = false;
+  } witness;
 };
 
 // Is anything of the robot at joint angles q, with its base at `base` in the world, within

@@ -26,6 +26,7 @@
 // Step speeds are forward differences between consecutive samples; the reported speeds
 // (finish_track) are central differences, a weighted mean of the two adjacent steps, so a
 // run the DP keeps under the limit is under it in the report too.
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
@@ -137,22 +138,28 @@ std::vector<PostureTrack> evaluate_path_free_spin(const EvaluationContext& ctx, 
   const Vector6d& vmax = ctx.robot.speed_limits();
   const int never = std::numeric_limits<int>::max();
 
+  // The states of each label, in (sample, spin, solution) order: a pass visits only these
+  // (as possible starts) and the states its runs reach, not the whole grid, and resets only
+  // what it touched.
+  std::array<std::vector<size_t>, 8> label_states;
+  for (int i = 0; i < dp.n; ++i)
+    for (int k = 0; k < dp.spins; ++k)
+      for (int j = 0; j < dp.at(i, k).count; ++j) label_states[dp.at(i, k)[j].label].push_back(dp.id(i, k, j));
+  std::fill(dp.start.begin(), dp.start.end(), never);
+  std::fill(dp.peak.begin(), dp.peak.end(), kInf);
+  std::fill(dp.cost.begin(), dp.cost.end(), kInf);
+  std::fill(dp.back.begin(), dp.back.end(), -1);
+  std::vector<size_t> touched, reached, reached_next, order;
+
   std::vector<PostureTrack> tracks;
   std::array<int, 6> next{};
   for (PostureLabel label = 0; label < 8; ++label) {
+    const std::vector<size_t>& mine = label_states[label];
+    if (mine.empty()) continue;
     // The label's first appearance (any spin): where the posture is followed from when it
     // has no feasible run at all.
-    int first = -1, first_k = 0, first_j = 0;
-    for (int i = 0; i < dp.n && first < 0; ++i)
-      for (int k = 0; k < dp.spins && first < 0; ++k)
-        for (int j = 0; j < dp.at(i, k).count; ++j)
-          if (dp.at(i, k)[j].label == label) {
-            first = i;
-            first_k = k;
-            first_j = j;
-            break;
-          }
-    if (first < 0) continue;
+    const int first = int(mine.front() / 8 / size_t(dp.spins)), first_k = int(mine.front() / 8 % size_t(dp.spins)),
+              first_j = int(mine.front() % 8);
     // Runs start at any feasible state of this label and grow by the transitions the
     // objective allows; the best run over all states wins.
     int best_i = -1, best_s = 0;
@@ -164,57 +171,73 @@ std::vector<PostureTrack> evaluate_path_free_spin(const EvaluationContext& ctx, 
       if (dp.peak[id] != dp.peak[b]) return dp.peak[id] < dp.peak[b];
       return dp.cost[id] < dp.cost[b];
     };
-    // One pass of the DP whose runs start no later than sample last_start.
+    // One pass of the DP whose runs start no later than sample last_start. At each sample it
+    // visits, in (spin, solution) order as the plain loop over every state would, the
+    // label's states (possible starts) and the states reached from the previous sample; the
+    // plain loop does nothing at the others.
     auto pass = [&](int last_start) {
-      std::fill(dp.start.begin(), dp.start.end(), never);
-      std::fill(dp.peak.begin(), dp.peak.end(), kInf);
-      std::fill(dp.cost.begin(), dp.cost.end(), kInf);
-      std::fill(dp.back.begin(), dp.back.end(), -1);
+      for (const size_t id : touched) {
+        dp.start[id] = never;
+        dp.peak[id] = dp.cost[id] = kInf;
+        dp.back[id] = -1;
+      }
+      touched.clear();
+      reached.clear();
       best_i = -1;
       best_s = 0;
+      size_t cursor = 0;  // into mine
       for (int i = 0; i < dp.n; ++i) {
+        order.assign(reached.begin(), reached.end());
+        const bool may_start = request.whole_seam ? i == 0 : i <= last_start;
+        const size_t end_of_i = size_t(i + 1) * size_t(dp.spins) * 8;
+        for (; cursor < mine.size() && mine[cursor] < end_of_i; ++cursor)
+          if (may_start && dp.start[mine[cursor]] == never) order.push_back(mine[cursor]);
+        std::sort(order.begin(), order.end());
+        reached_next.clear();
         bool alive = false;  // a run reaches sample i (whole_seam: a run from the first sample)
-        for (int k = 0; k < dp.spins; ++k) {
-          const IkSolutions& sol = dp.at(i, k);
-          for (int j = 0; j < sol.count; ++j) {
-            const size_t id = dp.id(i, k, j);
-            const bool may_start = request.whole_seam ? i == 0 : i <= last_start;
-            if (may_start && sol[j].label == label && dp.better(id, i, 0.0, 0.0) && feasible(i, k, j)) {
-              dp.start[id] = i;
-              dp.peak[id] = dp.cost[id] = 0.0;
-              dp.back[id] = -1;
-              dp.q[id] = sol[j].q;
+        for (const size_t id : order) {
+          const int k = int(id / 8 % size_t(dp.spins)), j = int(id % 8);
+          if (dp.start[id] == never) {  // a start of this label (order holds no other unreached state)
+            if (!feasible(i, k, j)) continue;
+            dp.start[id] = i;
+            dp.peak[id] = dp.cost[id] = 0.0;
+            dp.back[id] = -1;
+            dp.q[id] = dp.at(i, k)[j].q;
+            touched.push_back(id);
+          }
+          alive = true;
+          if (beats_best(i, id)) {
+            best_i = i;
+            best_s = k * 8 + j;
+          }
+          if (i + 1 == dp.n) continue;
+          const double dt = times[size_t(i) + 1] - times[size_t(i)];
+          const int count = dp.next_spins(i, k, next);
+          for (int c = 0; c < count; ++c) {
+            const int k2 = next[size_t(c)];
+            Vector6d q2 = Vector6d::Zero();
+            double jump;
+            const int j2 = nearest_solution(dp.at(i + 1, k2), dp.q[id], q2, jump);
+            if (j2 < 0 || jump > request.jump_tol_rad) continue;  // rule 1 on this step
+            const Vector6d dq = q2 - dp.q[id];
+            const double ratio = (dq.cwiseAbs() / dt).cwiseQuotient(vmax).maxCoeff();
+            if (!lowest_ratio && ratio >= 1.0) continue;  // rule 4 on this step
+            const double p = lowest_ratio ? std::max(dp.peak[id], ratio) : 0.0;
+            const size_t to = dp.id(i + 1, k2, j2);
+            const double cst = dp.cost[id] + dq.norm();
+            if (!dp.better(to, dp.start[id], p, cst) || !feasible(i + 1, k2, j2)) continue;
+            if (dp.start[to] == never) {
+              reached_next.push_back(to);
+              touched.push_back(to);
             }
-            if (dp.start[id] == never) continue;
-            alive = true;
-            if (beats_best(i, id)) {
-              best_i = i;
-              best_s = k * 8 + j;
-            }
-            if (i + 1 == dp.n) continue;
-            const double dt = times[size_t(i) + 1] - times[size_t(i)];
-            const int count = dp.next_spins(i, k, next);
-            for (int c = 0; c < count; ++c) {
-              const int k2 = next[size_t(c)];
-              Vector6d q2 = Vector6d::Zero();
-              double jump;
-              const int j2 = nearest_solution(dp.at(i + 1, k2), dp.q[id], q2, jump);
-              if (j2 < 0 || jump > request.jump_tol_rad) continue;  // rule 1 on this step
-              const Vector6d dq = q2 - dp.q[id];
-              const double ratio = (dq.cwiseAbs() / dt).cwiseQuotient(vmax).maxCoeff();
-              if (!lowest_ratio && ratio >= 1.0) continue;  // rule 4 on this step
-              const double p = lowest_ratio ? std::max(dp.peak[id], ratio) : 0.0;
-              const size_t to = dp.id(i + 1, k2, j2);
-              const double cst = dp.cost[id] + dq.norm();
-              if (!dp.better(to, dp.start[id], p, cst) || !feasible(i + 1, k2, j2)) continue;
-              dp.start[to] = dp.start[id];
-              dp.peak[to] = p;
-              dp.cost[to] = cst;
-              dp.back[to] = k * 8 + j;
-              dp.q[to] = q2;
-            }
+            dp.start[to] = dp.start[id];
+            dp.peak[to] = p;
+            dp.cost[to] = cst;
+            dp.back[to] = k * 8 + j;
+            dp.q[to] = q2;
           }
         }
+        reached.swap(reached_next);
         if ((request.whole_seam || i >= last_start) && !alive) break;  // no run gets further
       }
     };

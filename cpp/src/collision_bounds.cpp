@@ -65,6 +65,112 @@ bool capsules(const fcl::CollisionGeometryd& g, Capsule& outer, Capsule& inner) 
   }
 }
 
+// A primitive seen from the other body's frame, for separating axes: its centre, its axes
+// (columns) and its shape's extents.
+struct Placed {
+  Eigen::Vector3d centre;
+  Eigen::Matrix3d axes;
+  int type = 0;  // fcl::GEOM_SPHERE, GEOM_CYLINDER or GEOM_BOX
+  double radius = 0.0, half_length = 0.0;
+  Eigen::Vector3d half = Eigen::Vector3d::Zero();
+};
+
+bool placed(const fcl::CollisionGeometryd& g, const Pose& pose, Placed& out) {
+  out.centre = pose.translation();
+  out.axes = pose.linear();
+  out.type = g.getNodeType();
+  switch (out.type) {
+    case fcl::GEOM_SPHERE: out.radius = static_cast<const fcl::Sphered&>(g).radius; return true;
+    case fcl::GEOM_CYLINDER: {
+      const auto& c = static_cast<const fcl::Cylinderd&>(g);
+      out.radius = c.radius;
+      out.half_length = 0.5 * c.lz;
+      return true;
+    }
+    case fcl::GEOM_BOX: out.half = 0.5 * static_cast<const fcl::Boxd&>(g).side; return true;
+    default: return false;
+  }
+}
+
+// Half the width of the primitive's projection on the unit vector u (its support).
+double half_width(const Placed& p, const Eigen::Vector3d& u) {
+  switch (p.type) {
+    case fcl::GEOM_SPHERE: return p.radius;
+    case fcl::GEOM_CYLINDER: {
+      const double along = std::abs(u.dot(p.axes.col(2)));
+      return p.half_length * along + p.radius * std::sqrt(std::max(0.0, 1.0 - along * along));
+    }
+    default: return (p.axes.transpose() * u).cwiseAbs().dot(p.half);
+  }
+}
+
+// The point of the primitive nearest to x (x itself when inside).
+Eigen::Vector3d nearest_point(const Placed& p, const Eigen::Vector3d& x) {
+  const Eigen::Vector3d local = p.axes.transpose() * (x - p.centre);
+  Eigen::Vector3d near = local;
+  switch (p.type) {
+    case fcl::GEOM_SPHERE: {
+      const double n = local.norm();
+      if (n > p.radius) near = local * (p.radius / n);
+      break;
+    }
+    case fcl::GEOM_CYLINDER: {
+      near.z() = std::clamp(local.z(), -p.half_length, p.half_length);
+      const double rho = local.head<2>().norm();
+      if (rho > p.radius) near.head<2>() *= p.radius / rho;
+      break;
+    }
+    default: near = local.cwiseMax(-p.half).cwiseMin(p.half);
+  }
+  return p.centre + p.axes * near;
+}
+
+// Touching, for the verdict only: alternating projections between the two convex bodies,
+// from the nearest point of b's core segment to a's. Each step gives a point x of a and a
+// point y of b, so |x - y| bounds their distance from above, and the bound only decreases
+// (it converges to the distance). A few steps prove most pairs in contact or within the
+// margin, which the inner capsules miss (a cylinder's flat end against another's side).
+bool touching(const Placed& a, const Placed& b, Eigen::Vector3d y, double touch_below) {
+  for (int step = 0; step < 4; ++step) {
+    const Eigen::Vector3d x = nearest_point(a, y);
+    y = nearest_point(b, x);
+    if ((x - y).squaredNorm() < touch_below * touch_below) return true;
+  }
+  return false;
+}
+
+// Separating axes: two convex bodies whose projections on a unit vector are `clear_at`
+// apart are at least that far apart (the projection shortens every distance). Tried: the
+// axes of both bodies, their cross products (the 15 axes of the box-box test), and the
+// direction between the nearest points of their core segments (exact for side by side
+// cylinders). It clears what capsules cannot, for two cylinders end to end or a cylinder
+// beside a box: before it, such self pairs went to libccd's GJK (issue 11 profile).
+bool separated(const Placed& a, const Placed& b, const Eigen::Vector3d& core_a0, const Eigen::Vector3d& core_a1,
+               const Eigen::Vector3d& core_b0, const Eigen::Vector3d& core_b1, double clear_at) {
+  const Eigen::Vector3d d = b.centre - a.centre;
+  auto apart = [&](const Eigen::Vector3d& axis) {
+    const double n2 = axis.squaredNorm();
+    if (n2 < 1e-12) return false;
+    const Eigen::Vector3d u = axis / std::sqrt(n2);
+    return std::abs(u.dot(d)) - half_width(a, u) - half_width(b, u) >= clear_at;
+  };
+  Eigen::Vector3d pa, pb;
+  closest_points_segment_segment(core_a0, core_a1, core_b0, core_b1, pa, pb);
+  if (apart(pb - pa)) return true;
+  // A sphere's or cylinder's own axes: z only (a sphere has none that help).
+  const int na = a.type == fcl::GEOM_BOX ? 3 : a.type == fcl::GEOM_CYLINDER ? 1 : 0;
+  const int nb = b.type == fcl::GEOM_BOX ? 3 : b.type == fcl::GEOM_CYLINDER ? 1 : 0;
+  auto axis_of = [](const Placed& p, int n, int i) { return p.axes.col(n == 1 ? 2 : i); };
+  for (int i = 0; i < na; ++i)
+    if (apart(axis_of(a, na, i))) return true;
+  for (int j = 0; j < nb; ++j)
+    if (apart(axis_of(b, nb, j))) return true;
+  for (int i = 0; i < na; ++i)
+    for (int j = 0; j < nb; ++j)
+      if (apart(axis_of(a, na, i).cross(axis_of(b, nb, j)))) return true;
+  return false;
+}
+
 // Deep enough for any BVH of a few million triangles built by FCL's median split; a deeper
 // tree only makes the bound give up (false), never answer wrong.
 constexpr int kStackDepth = 96;
@@ -138,6 +244,10 @@ Bound capsule_bound(const CollisionShape& prim, const Pose& pose_prim, const Col
   const auto& g = other.geometry();
   if (other.is_mesh())
     return versus_mesh(static_cast<const fcl::BVHModel<fcl::OBBRSSd>&>(g), outer, inner, clear_at, touch_below);
+  // Primitive against primitive: the outer capsule against the other's box or outer
+  // capsule clears; the inner ones prove touching (verdict only); separating axes clear
+  // what the capsules could not.
+  Capsule other_outer, other_inner;
   if (g.getNodeType() == fcl::GEOM_BOX) {
     // Outer: the gap between the segment's box and the box bounds the segment's distance
     // from below. Inner: a point's distance to a box is exact; the inner segment's ends and
@@ -146,21 +256,32 @@ Bound capsule_bound(const CollisionShape& prim, const Pose& pose_prim, const Col
     const Eigen::Vector3d gap =
         (outer.p0.cwiseMin(outer.p1) - half).cwiseMax(-half - outer.p0.cwiseMax(outer.p1)).cwiseMax(0.0);
     if (gap.norm() >= outer.radius + clear_at) return Bound::kClear;
-    if (!prove_touching) return Bound::kUnknown;
-    auto point_gap = [&](const Eigen::Vector3d& p) { return (p.cwiseAbs() - half).cwiseMax(0.0).norm(); };
-    const double d = std::min({point_gap(inner.p0), point_gap(inner.p1), point_gap(0.5 * (inner.p0 + inner.p1))});
-    return d < inner.radius + touch_below ? Bound::kTouching : Bound::kUnknown;
+    if (prove_touching) {
+      auto point_gap = [&](const Eigen::Vector3d& p) { return (p.cwiseAbs() - half).cwiseMax(0.0).norm(); };
+      const double d = std::min({point_gap(inner.p0), point_gap(inner.p1), point_gap(0.5 * (inner.p0 + inner.p1))});
+      if (d < inner.radius + touch_below) return Bound::kTouching;
+    }
+    other_outer.p0 = other_outer.p1 = Eigen::Vector3d::Zero();  // a box's core, for the axes: its centre
+  } else {
+    if (!capsules(g, other_outer, other_inner)) return Bound::kUnknown;
+    const double reach = outer.radius + other_outer.radius + clear_at;
+    if (segment_segment_distance2(outer.p0, outer.p1, other_outer.p0, other_outer.p1) >= reach * reach)
+      return Bound::kClear;
+    if (prove_touching) {
+      const double inner_reach = inner.radius + other_inner.radius + touch_below;
+      if (segment_segment_distance2(inner.p0, inner.p1, other_inner.p0, other_inner.p1) < inner_reach * inner_reach)
+        return Bound::kTouching;
+    }
   }
-  Capsule other_outer, other_inner;
-  if (!capsules(g, other_outer, other_inner)) return Bound::kUnknown;
-  const double reach = outer.radius + other_outer.radius + clear_at;
-  if (segment_segment_distance2(outer.p0, outer.p1, other_outer.p0, other_outer.p1) >= reach * reach)
-    return Bound::kClear;
-  if (!prove_touching) return Bound::kUnknown;
-  const double inner_reach = inner.radius + other_inner.radius + touch_below;
-  return segment_segment_distance2(inner.p0, inner.p1, other_inner.p0, other_inner.p1) < inner_reach * inner_reach
-             ? Bound::kTouching
-             : Bound::kUnknown;
+  Placed a, b;
+  if (!placed(prim.geometry(), to_other, a) || !placed(g, Pose::Identity(), b)) return Bound::kUnknown;
+  if (separated(a, b, outer.p0, outer.p1, other_outer.p0, other_outer.p1, clear_at)) return Bound::kClear;
+  if (prove_touching) {
+    Eigen::Vector3d on_a, on_b;
+    closest_points_segment_segment(outer.p0, outer.p1, other_outer.p0, other_outer.p1, on_a, on_b);
+    if (touching(a, b, on_b, touch_below)) return Bound::kTouching;
+  }
+  return Bound::kUnknown;
 }
 
 }  // namespace weldcpp

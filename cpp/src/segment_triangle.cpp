@@ -52,14 +52,18 @@ double point_triangle_distance2(const Eigen::Vector3d& p, const Eigen::Vector3d&
   return (a + ab * (vb * denom) + ac * (vc * denom) - p).squaredNorm();
 }
 
-double segment_segment_distance2(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1, const Eigen::Vector3d& q0,
-                                 const Eigen::Vector3d& q1) {
+void closest_points_segment_segment(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1, const Eigen::Vector3d& q0,
+                                    const Eigen::Vector3d& q1, Eigen::Vector3d& on_p, Eigen::Vector3d& on_q) {
   // Ericson 5.1.9, with his guards for point-like segments.
   const Eigen::Vector3d d1 = p1 - p0, d2 = q1 - q0, r = p0 - q0;
   const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
   constexpr double kTiny = 1e-30;
   double s = 0.0, t = 0.0;
-  if (a <= kTiny && e <= kTiny) return r.squaredNorm();
+  if (a <= kTiny && e <= kTiny) {
+    on_p = p0;
+    on_q = q0;
+    return;
+  }
   if (a <= kTiny) {
     t = clamp01(f / e);
   } else {
@@ -79,7 +83,15 @@ double segment_segment_distance2(const Eigen::Vector3d& p0, const Eigen::Vector3
       }
     }
   }
-  return (p0 + d1 * s - (q0 + d2 * t)).squaredNorm();
+  on_p = p0 + d1 * s;
+  on_q = q0 + d2 * t;
+}
+
+double segment_segment_distance2(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1, const Eigen::Vector3d& q0,
+                                 const Eigen::Vector3d& q1) {
+  Eigen::Vector3d on_p, on_q;
+  closest_points_segment_segment(p0, p1, q0, q1, on_p, on_q);
+  return (on_p - on_q).squaredNorm();
 }
 
 double segment_triangle_distance2(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1, const Eigen::Vector3d& a,

@@ -1,7 +1,7 @@
 #pragma once
 // Closed-form distances between a segment and a triangle (Ericson, Real-Time Collision
 // Detection, 5.1.5 and 5.1.9), the exact leaf test of the capsule bound in
-// collision_mesh_margin.cpp. No allocation, no iteration: unlike libccd's GJK, which FCL
+// collision_bounds.cpp. No allocation, no iteration: unlike libccd's GJK, which FCL
 // 0.7 runs per triangle with a heap-allocated triangle object.
 #include <Eigen/Core>
 
@@ -10,6 +10,10 @@ namespace weldcpp {
 // Squared distance from point p to triangle abc (degenerate triangles included).
 double point_triangle_distance2(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                                 const Eigen::Vector3d& c);
+
+// The closest points of segments p0p1 and q0q1 (either may be a point): on_p, on_q.
+void closest_points_segment_segment(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1, const Eigen::Vector3d& q0,
+                                    const Eigen::Vector3d& q1, Eigen::Vector3d& on_p, Eigen::Vector3d& on_q);
 
 // Squared distance between segments p0p1 and q0q1 (either may be a point).
 double segment_segment_distance2(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1, const Eigen::Vector3d& q0,

@@ -19,6 +19,8 @@ weldcpp_test(test_ik)
 weldcpp_test(test_collision)
 weldcpp_test(test_segment_triangle)
 target_link_libraries(test_segment_triangle PRIVATE fcl)  # the oracle: FCL capsule-triangle
+weldcpp_test(test_collision_bounds)
+target_link_libraries(test_collision_bounds PRIVATE fcl)  # the oracle: FCL's distance
 weldcpp_test(test_evaluation)
 weldcpp_test(test_dynamics)
 weldcpp_test(test_hostile_input)

@@ -1,0 +1,80 @@
+// The bounds in front of FCL (cpp/src/collision_bounds.cpp) between two primitives, against
+// FCL's own distance (libccd's GJK at a 1e-9 tolerance): a pair the bounds call clear is at
+// least clear_at apart, one they call touching is closer than touch_below. Random spheres,
+// cylinders and boxes in random poses near each other, many of them end to end or side by
+// side, where the capsules alone cannot decide and the separating axes must.
+#include <gtest/gtest.h>
+
+#include <fcl/narrowphase/distance.h>
+
+#include <cmath>
+#include <random>
+
+#include "../src/collision_bounds.hpp"
+
+namespace {
+
+using weldcpp::Bound;
+using weldcpp::CollisionShape;
+using weldcpp::Pose;
+
+double fcl_distance(const CollisionShape& a, const Pose& pa, const CollisionShape& b, const Pose& pb) {
+  fcl::DistanceRequestd request(false, false, 0.0, 0.0, 1e-9, fcl::GST_LIBCCD);
+  fcl::DistanceResultd result;
+  fcl::distance(&a.geometry(), pa, &b.geometry(), pb, request, result);
+  return result.min_distance;
+}
+
+CollisionShape random_shape(std::mt19937& rng) {
+  std::uniform_real_distribution<double> size(0.02, 0.3);
+  switch (rng() % 3) {
+    case 0: return CollisionShape::sphere(size(rng) / 2);
+    case 1: return CollisionShape::cylinder(size(rng) / 3, size(rng) * 2);
+    default: return CollisionShape::box(Eigen::Vector3d(size(rng), size(rng), size(rng)));
+  }
+}
+
+Pose random_pose(std::mt19937& rng, double spread) {
+  std::normal_distribution<double> n(0.0, 1.0);
+  std::uniform_real_distribution<double> u(-spread, spread);
+  Pose p = Pose::Identity();
+  p.linear() = Eigen::Quaterniond(n(rng), n(rng), n(rng), n(rng)).normalized().toRotationMatrix();
+  // One in three nearly aligned with the identity: end-to-end and side-by-side pairs.
+  if (rng() % 3 == 0) p.linear() = Eigen::AngleAxisd(0.05 * n(rng), Eigen::Vector3d::UnitX()).toRotationMatrix();
+  p.translation() << u(rng), u(rng), u(rng);
+  return p;
+}
+
+TEST(CollisionBounds, PrimitivePairsAgreeWithFcl) {
+  std::mt19937 rng(11);
+  const double clear_at = 0.01 + 1e-6, touch_below = 0.01 - 1e-6;
+  int clear = 0, touching = 0, unknown = 0, clear_near = 0;
+  for (int k = 0; k < 20000; ++k) {
+    const CollisionShape a = random_shape(rng), b = random_shape(rng);
+    const Pose pa = random_pose(rng, 0.3), pb = random_pose(rng, 0.3);
+    const Bound verdict = weldcpp::capsule_bound(a, pa, b, pb, clear_at, touch_below);
+    const double d = fcl_distance(a, pa, b, pb);
+    if (verdict == Bound::kClear) {
+      ASSERT_GE(d, clear_at - 1e-7) << "pair " << k;
+      ++clear;
+      clear_near += d < 0.05;
+    } else if (verdict == Bound::kTouching) {
+      ASSERT_LT(d, touch_below + 1e-7) << "pair " << k;
+      ++touching;
+    } else {
+      ++unknown;
+    }
+  }
+  // The draws exercise every answer, and clear pairs close to the margin (the separating
+  // axes' work: capsules cannot clear a pair a few centimetres apart end to end).
+  EXPECT_GT(clear, 2000);
+  EXPECT_GT(clear_near, 500);
+  EXPECT_GT(unknown, 20);
+  // Capsules alone: 17012 clear, 1762 touching, 1226 undecided. The separating axes clear
+  // 718 more, the alternating projections prove 421 more touching.
+  EXPECT_GT(touching, 2000);
+  EXPECT_LT(unknown, 200);
+  std::printf("clear %d (of which within 5 cm: %d), touching %d, unknown %d\n", clear, clear_near, touching, unknown);
+}
+
+}  // namespace

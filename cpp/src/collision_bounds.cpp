@@ -8,6 +8,7 @@
 #include <fcl/math/bv/OBBRSS.h>
 
 #include <algorithm>
+#include <limits>
 
 #include "segment_triangle.hpp"
 
@@ -104,6 +105,12 @@ double half_width(const Placed& p, const Eigen::Vector3d& u) {
   }
 }
 
+// Alternating projections (below) stop after this many steps, or once a step shortens the
+// squared gap by less than 2 %: they converge linearly, fast unless the bodies meet at a
+// grazing angle.
+constexpr int kProjectionSteps = 12;
+constexpr double kProjectionStall = 0.98;
+
 // The point of the primitive nearest to x (x itself when inside).
 Eigen::Vector3d nearest_point(const Placed& p, const Eigen::Vector3d& x) {
   const Eigen::Vector3d local = p.axes.transpose() * (x - p.centre);
@@ -131,10 +138,14 @@ Eigen::Vector3d nearest_point(const Placed& p, const Eigen::Vector3d& x) {
 // (it converges to the distance). A few steps prove most pairs in contact or within the
 // margin, which the inner capsules miss (a cylinder's flat end against another's side).
 bool touching(const Placed& a, const Placed& b, Eigen::Vector3d y, double touch_below) {
-  for (int step = 0; step < 4; ++step) {
+  double last = std::numeric_limits<double>::infinity();
+  for (int step = 0; step < kProjectionSteps; ++step) {
     const Eigen::Vector3d x = nearest_point(a, y);
     y = nearest_point(b, x);
-    if ((x - y).squaredNorm() < touch_below * touch_below) return true;
+    const double d2 = (x - y).squaredNorm();
+    if (d2 < touch_below * touch_below) return true;
+    if (d2 > kProjectionStall * last) return false;  // converged above touch_below
+    last = d2;
   }
   return false;
 }
@@ -171,13 +182,49 @@ bool separated(const Placed& a, const Placed& b, const Eigen::Vector3d& core_a0,
   return false;
 }
 
+// Against one triangle abc of a mesh: alternating projections between the primitive and
+// the triangle (as in touching above) give a point x of the primitive and y of the
+// triangle, |x - y| bounding the distance from above; the separating axes of a convex body
+// and a triangle (its normal, the body's axes, their cross products with the edges, and
+// y - x) bound it from below. Returns kClear, kTouching (only when touch_below > 0) or
+// kUnknown.
+Bound versus_triangle(const Placed& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
+                      double clear_at, double touch_below) {
+  Eigen::Vector3d y = closest_point_on_triangle(p.centre, a, b, c), x = p.centre;
+  double last = std::numeric_limits<double>::infinity();
+  for (int step = 0; step < kProjectionSteps; ++step) {
+    x = nearest_point(p, y);
+    y = closest_point_on_triangle(x, a, b, c);
+    const double d2 = (x - y).squaredNorm();
+    if (d2 < touch_below * touch_below) return Bound::kTouching;
+    if (d2 > kProjectionStall * last) break;
+    last = d2;
+  }
+  auto apart = [&](const Eigen::Vector3d& axis) {
+    const double n2 = axis.squaredNorm();
+    if (n2 < 1e-12) return false;
+    const Eigen::Vector3d u = axis / std::sqrt(n2);
+    const double centre = u.dot(p.centre), w = half_width(p, u);
+    const double ta = u.dot(a), tb = u.dot(b), tc = u.dot(c);
+    const double lo = std::min({ta, tb, tc}), hi = std::max({ta, tb, tc});
+    return std::max(lo - (centre + w), (centre - w) - hi) >= clear_at;
+  };
+  if (apart(y - x) || apart((b - a).cross(c - a))) return Bound::kClear;
+  const int n = p.type == fcl::GEOM_BOX ? 3 : p.type == fcl::GEOM_CYLINDER ? 1 : 0;
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector3d e = p.axes.col(n == 1 ? 2 : i);
+    if (apart(e) || apart(e.cross(b - a)) || apart(e.cross(c - b)) || apart(e.cross(a - c))) return Bound::kClear;
+  }
+  return Bound::kUnknown;
+}
+
 // Deep enough for any BVH of a few million triangles built by FCL's median split; a deeper
 // tree only makes the bound give up (false), never answer wrong.
 constexpr int kStackDepth = 96;
 
 // Capsules already in the mesh's frame, against its BVH.
-Bound versus_mesh(const fcl::BVHModel<fcl::OBBRSSd>& bvh, const Capsule& outer, const Capsule& inner,
-                  double clear_at, double touch_below) {
+Bound versus_mesh(const fcl::BVHModel<fcl::OBBRSSd>& bvh, const Placed& prim, const Capsule& outer,
+                  const Capsule& inner, double clear_at, double touch_below) {
   const Eigen::Vector3d &p0 = outer.p0, &p1 = outer.p1, &i0 = inner.p0, &i1 = inner.p1;
   const bool prove_touching = touch_below > 0.0;
   const Eigen::Vector3d axis = outer.cylinder ? (p1 - p0).normalized() : Eigen::Vector3d::Zero();
@@ -209,15 +256,20 @@ Bound versus_mesh(const fcl::BVHModel<fcl::OBBRSSd>& bvh, const Capsule& outer, 
       if (outer.cylinder && !triangle_meets_cylinder(a, b, c, p0 - clear_at * axis, p1 + clear_at * axis,
                                                      outer.radius + clear_at))
         continue;
-      if (!prove_touching) return Bound::kUnknown;
       // Touching: the points within touch_below of a cylinder hold the cylinder grown by as
       // much in radius, and the one grown by as much in length; those of other shapes hold
-      // their inner capsule so grown. (What is left undecided is a cylinder's rim.)
-      if (outer.cylinder ? triangle_meets_cylinder(a, b, c, p0, p1, outer.radius + touch_below) ||
-                               triangle_meets_cylinder(a, b, c, p0 - touch_below * axis, p1 + touch_below * axis,
-                                                       outer.radius)
-                         : segment_triangle_distance2(i0, i1, a, b, c) < inner_reach2)
+      // their inner capsule so grown.
+      if (prove_touching &&
+          (outer.cylinder ? triangle_meets_cylinder(a, b, c, p0, p1, outer.radius + touch_below) ||
+                                triangle_meets_cylinder(a, b, c, p0 - touch_below * axis, p1 + touch_below * axis,
+                                                        outer.radius)
+                          : segment_triangle_distance2(i0, i1, a, b, c) < inner_reach2))
         return Bound::kTouching;
+      // What is left (a cylinder's rim, a box's edges and corners): the triangle alone.
+      const Bound leaf = versus_triangle(prim, a, b, c, clear_at, touch_below);
+      if (leaf == Bound::kClear) continue;
+      if (leaf == Bound::kTouching) return Bound::kTouching;
+      if (!prove_touching) return Bound::kUnknown;
       verdict = Bound::kUnknown;
       continue;
     }
@@ -242,8 +294,12 @@ Bound capsule_bound(const CollisionShape& prim, const Pose& pose_prim, const Col
   }
   const bool prove_touching = touch_below > 0.0;
   const auto& g = other.geometry();
-  if (other.is_mesh())
-    return versus_mesh(static_cast<const fcl::BVHModel<fcl::OBBRSSd>&>(g), outer, inner, clear_at, touch_below);
+  if (other.is_mesh()) {
+    Placed placed_prim;
+    placed(prim.geometry(), to_other, placed_prim);
+    return versus_mesh(static_cast<const fcl::BVHModel<fcl::OBBRSSd>&>(g), placed_prim, outer, inner, clear_at,
+                       touch_below);
+  }
   // Primitive against primitive: the outer capsule against the other's box or outer
   // capsule clears; the inner ones prove touching (verdict only); separating axes clear
   // what the capsules could not.

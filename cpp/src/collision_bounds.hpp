@@ -6,7 +6,10 @@
 // margin from the other body, so is the primitive; if the inner capsule is closer, so is
 // the primitive. Distances are closed form: segment-triangle at the leaves of the mesh's
 // own BVH (FCL's OBBRSS tree), segment-segment between capsules, a segment's box against a
-// box. What cannot be proven either way goes to FCL, unchanged.
+// box. Where capsules are too loose (a cylinder's rim, a box's corners, two cylinders end
+// to end), separating axes bound the distance from below and alternating projections
+// between the two convex sets (primitive and primitive, or primitive and triangle) bound
+// it from above. What cannot be proven either way goes to FCL, unchanged.
 #include "weldcpp/collision.hpp"
 
 namespace weldcpp {

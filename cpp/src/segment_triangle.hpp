@@ -7,6 +7,10 @@
 
 namespace weldcpp {
 
+// The point of triangle abc nearest to p (degenerate triangles included).
+Eigen::Vector3d closest_point_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                         const Eigen::Vector3d& c);
+
 // Squared distance from point p to triangle abc (degenerate triangles included).
 double point_triangle_distance2(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                                 const Eigen::Vector3d& c);

@@ -71,10 +71,49 @@ TEST(CollisionBounds, PrimitivePairsAgreeWithFcl) {
   EXPECT_GT(clear_near, 500);
   EXPECT_GT(unknown, 20);
   // Capsules alone: 17012 clear, 1762 touching, 1226 undecided. The separating axes clear
-  // 718 more, the alternating projections prove 421 more touching.
+  // 718 more, the alternating projections prove 463 more touching.
   EXPECT_GT(touching, 2000);
   EXPECT_LT(unknown, 200);
   std::printf("clear %d (of which within 5 cm: %d), touching %d, unknown %d\n", clear, clear_near, touching, unknown);
+}
+
+// A primitive against a small open mesh (a fan of random triangles around a point): the
+// leaves' tests (segment-triangle, the grown cylinders, and for what they leave, the
+// alternating projections and separating axes of versus_triangle) against FCL's
+// mesh-primitive distance.
+TEST(CollisionBounds, PrimitiveAgainstMeshAgreesWithFcl) {
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<double> u(-0.15, 0.15);
+  const double clear_at = 0.01 + 1e-6, touch_below = 0.01 - 1e-6;
+  int clear = 0, touching = 0, unknown = 0;
+  for (int k = 0; k < 3000; ++k) {
+    auto mesh = std::make_shared<weldcpp::TriangleMesh>();
+    mesh->vertices.emplace_back(0, 0, 0);
+    for (int v = 0; v < 6; ++v) mesh->vertices.emplace_back(u(rng), u(rng), 0.3 * u(rng));
+    for (int t = 1; t <= 5; ++t) mesh->triangles.emplace_back(0, t, t + 1);
+    const CollisionShape m = CollisionShape::mesh(mesh), a = random_shape(rng);
+    const Pose pa = random_pose(rng, 0.3);
+    for (const double touch : {0.0, touch_below}) {  // the full check and the verdict only
+      const Bound verdict = weldcpp::capsule_bound(a, pa, m, Pose::Identity(), clear_at, touch);
+      const double d = fcl_distance(a, pa, m, Pose::Identity());
+      if (verdict == Bound::kClear) {
+        ASSERT_GE(d, clear_at - 1e-7) << "pair " << k;
+        ++clear;
+      } else if (verdict == Bound::kTouching) {
+        ASSERT_GT(touch, 0.0) << "pair " << k;
+        ASSERT_LT(d, touch_below + 1e-7) << "pair " << k;
+        ++touching;
+      } else {
+        ++unknown;
+      }
+    }
+  }
+  EXPECT_GT(clear, 1000);
+  EXPECT_GT(touching, 200);
+  EXPECT_GT(unknown, 20);
+  // Without versus_triangle: 5176 clear, 279 touching, 545 undecided.
+  EXPECT_LT(unknown, 400);
+  std::printf("mesh: clear %d, touching %d, unknown %d\n", clear, touching, unknown);
 }
 
 }  // namespace

@@ -45,26 +45,37 @@ Pose random_pose(std::mt19937& rng, double spread) {
   return p;
 }
 
-TEST(CollisionBounds, PrimitivePairsAgreeWithFcl) {
-  std::mt19937 rng(11);
-  const double clear_at = 0.01 + 1e-6, touch_below = 0.01 - 1e-6;
+// The answers of the bounds, each checked against FCL's distance d as it is counted.
+struct Tally {
+  double clear_at, touch_below;
   int clear = 0, touching = 0, unknown = 0, clear_near = 0;
-  for (int k = 0; k < 20000; ++k) {
-    const CollisionShape a = random_shape(rng), b = random_shape(rng);
-    const Pose pa = random_pose(rng, 0.3), pb = random_pose(rng, 0.3);
-    const Bound verdict = weldcpp::capsule_bound(a, pa, b, pb, clear_at, touch_below);
-    const double d = fcl_distance(a, pa, b, pb);
+
+  // Non-fatal checks (gtest's ASSERT cannot return a value): the pair's number in the message.
+  void add(Bound verdict, double d, double touch, int k) {
     if (verdict == Bound::kClear) {
-      ASSERT_GE(d, clear_at - 1e-7) << "pair " << k;
+      EXPECT_GE(d, clear_at - 1e-7) << "pair " << k;
       ++clear;
       clear_near += d < 0.05;
     } else if (verdict == Bound::kTouching) {
-      ASSERT_LT(d, touch_below + 1e-7) << "pair " << k;
+      EXPECT_GT(touch, 0.0) << "pair " << k;  // touching is proven only when asked
+      EXPECT_LT(d, touch_below + 1e-7) << "pair " << k;
       ++touching;
     } else {
       ++unknown;
     }
   }
+};
+
+TEST(CollisionBounds, PrimitivePairsAgreeWithFcl) {
+  std::mt19937 rng(11);
+  const double clear_at = 0.01 + 1e-6, touch_below = 0.01 - 1e-6;
+  Tally t{clear_at, touch_below};
+  for (int k = 0; k < 20000; ++k) {
+    const CollisionShape a = random_shape(rng), b = random_shape(rng);
+    const Pose pa = random_pose(rng, 0.3), pb = random_pose(rng, 0.3);
+    t.add(weldcpp::capsule_bound(a, pa, b, pb, clear_at, touch_below), fcl_distance(a, pa, b, pb), touch_below, k);
+  }
+  const int clear = t.clear, touching = t.touching, unknown = t.unknown, clear_near = t.clear_near;
   // The draws exercise every answer, and clear pairs close to the margin (the separating
   // axes' work: capsules cannot clear a pair a few centimetres apart end to end).
   EXPECT_GT(clear, 2000);
@@ -85,7 +96,7 @@ TEST(CollisionBounds, PrimitiveAgainstMeshAgreesWithFcl) {
   std::mt19937 rng(12);
   std::uniform_real_distribution<double> u(-0.15, 0.15);
   const double clear_at = 0.01 + 1e-6, touch_below = 0.01 - 1e-6;
-  int clear = 0, touching = 0, unknown = 0;
+  Tally t{clear_at, touch_below};
   for (int k = 0; k < 3000; ++k) {
     auto mesh = std::make_shared<weldcpp::TriangleMesh>();
     mesh->vertices.emplace_back(0, 0, 0);
@@ -93,21 +104,11 @@ TEST(CollisionBounds, PrimitiveAgainstMeshAgreesWithFcl) {
     for (int t = 1; t <= 5; ++t) mesh->triangles.emplace_back(0, t, t + 1);
     const CollisionShape m = CollisionShape::mesh(mesh), a = random_shape(rng);
     const Pose pa = random_pose(rng, 0.3);
-    for (const double touch : {0.0, touch_below}) {  // the full check and the verdict only
-      const Bound verdict = weldcpp::capsule_bound(a, pa, m, Pose::Identity(), clear_at, touch);
-      const double d = fcl_distance(a, pa, m, Pose::Identity());
-      if (verdict == Bound::kClear) {
-        ASSERT_GE(d, clear_at - 1e-7) << "pair " << k;
-        ++clear;
-      } else if (verdict == Bound::kTouching) {
-        ASSERT_GT(touch, 0.0) << "pair " << k;
-        ASSERT_LT(d, touch_below + 1e-7) << "pair " << k;
-        ++touching;
-      } else {
-        ++unknown;
-      }
-    }
+    for (const double touch : {0.0, touch_below})  // the full check and the verdict only
+      t.add(weldcpp::capsule_bound(a, pa, m, Pose::Identity(), clear_at, touch), fcl_distance(a, pa, m, Pose::Identity()),
+            touch, k);
   }
+  const int clear = t.clear, touching = t.touching, unknown = t.unknown;
   EXPECT_GT(clear, 1000);
   EXPECT_GT(touching, 200);
   EXPECT_GT(unknown, 20);

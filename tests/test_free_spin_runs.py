@@ -19,10 +19,13 @@ runs are whole, partial (starting late, ending early) or absent, and each kind i
 so that the comparison cannot pass vacuously. reference_collisions=True (the plain DP, no
 bound-and-prune) must give the same tracks.
 
-Two disagreements with the DP are kept as strict xfails, not matched by the oracle:
-lowest_speed_ratio does not always find the least joint motion among the runs of the
-lowest peak (test_lowest_speed_ratio_ties_then_least_motion), and the reported interval is
-not always the DP's run (test_reported_interval_is_the_dp_run).
+This oracle found two disagreements with the DP. The reported interval was not always the
+DP's run (test_reported_interval_is_the_dp_run: the samples followed outside the run
+flagged its ends by their speed differences, and the following went on past a jump onto
+another posture); evaluation_free_spin.cpp was fixed (the run is a piece of its own, a
+jump ends the following). lowest_speed_ratio does not always find the least joint motion
+among the runs of the lowest peak: a known limit of the DP, kept as a strict xfail
+(test_lowest_speed_ratio_ties_then_least_motion).
 
 The comparison was checked to fail (each oracle change reverted): with runs starting at
 the first sample only, test_dp_runs_are_brute_force_optima fails on both objectives (140
@@ -385,13 +388,6 @@ def stretch(ok: np.ndarray):
     return best
 
 
-@pytest.mark.xfail(strict=True, raises=AssertionError, reason=(
-    "DISAGREEMENT: the reported interval is not the DP's run. finish_track judges speed by "
-    "differences with the samples followed outside the run, so an end of the run can be "
-    "flagged (the interval is shorter, or None for a one-sample run); and the following "
-    "outside the run goes on past a flagged jump onto another posture, whose samples can be "
-    "feasible (the interval is longer than the best run, or exists for a label with no "
-    "feasible state)"))
 @pytest.mark.parametrize("objective", OBJECTIVES)
 def test_reported_interval_is_the_dp_run(objective):
     """The track's feasible interval is the DP's run: its length is the brute force's best

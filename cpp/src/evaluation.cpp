@@ -52,16 +52,17 @@ size_t seed_sample(const std::vector<IkSolutions>& solutions, const std::vector<
 }  // namespace evaluation_detail
 
 void finish_track(const Robot& robot, const std::vector<double>& t, PostureTrack& track, RobotData& data,
-                  const Pose& base, TorqueModel torque_model) {
+                  const Pose& base, TorqueModel torque_model, const std::vector<int>* pieces) {
   const size_t n = track.q.size();
   const Vector6d nan = Vector6d::Constant(std::numeric_limits<double>::quiet_NaN());
   auto ok = [&](size_t i) { return track.q[i].allFinite(); };
+  auto joined = [&](size_t i, size_t j) { return !pieces || (*pieces)[i] == (*pieces)[j]; };
   track.qd.assign(n, nan);
   // spec/welding.md: joint speeds are finite differences of joint positions over time;
   // central where both neighbours are tracked, one-sided otherwise.
   for (size_t i = 0; i < n; ++i) {
     if (!ok(i)) continue;
-    const bool prev = i > 0 && ok(i - 1), next = i + 1 < n && ok(i + 1);
+    const bool prev = i > 0 && ok(i - 1) && joined(i - 1, i), next = i + 1 < n && ok(i + 1) && joined(i, i + 1);
     if (prev && next)
       track.qd[i] = (track.q[i + 1] - track.q[i - 1]) / (t[i + 1] - t[i - 1]);
     else if (next)
@@ -103,6 +104,7 @@ void finish_track(const Robot& robot, const std::vector<double>& t, PostureTrack
   for (size_t i = 0; i < n; ++i) {
     if (track.verdicts[i].feasible()) {
       ++feasible;
+      if (run_start >= 0 && !joined(i - 1, i)) run_start = -1;  // a new piece
       if (run_start < 0) run_start = int(i);
       if (track.interval_begin < 0 || int(i) - run_start > track.interval_end - track.interval_begin) {
         track.interval_begin = run_start;

@@ -22,10 +22,15 @@
 //   v_max rescales the travel speed. Transitions keep rules 1, 2, 3 and 5; the run is the
 //   longest, then the one whose largest step speed ratio max_j |dq_j / dt| / qd_j_max is
 //   the lowest (a bottleneck path: exact, as the peak only grows along a run), then the
-//   least joint motion.
+//   least joint motion. That last tie-break is not exact: a state keeps only its lowest
+//   peak so far, and when a later, larger step becomes the peak of both runs, the dropped
+//   one may have moved less (tests/test_free_spin_runs.py, KNOWN_TIES: joint motion within
+//   a few per cent, peak and length exact). Exact would need every (peak, motion) Pareto
+//   pair per state.
 // Step speeds are forward differences between consecutive samples; the reported speeds
-// (finish_track) are central differences, a weighted mean of the two adjacent steps, so a
-// run the DP keeps under the limit is under it in the report too.
+// (finish_track) are central differences within the run, a weighted mean of the two
+// adjacent steps, and one-sided at its ends (the run is a piece of its own), so a run the
+// DP keeps under the limit is under it in the report too.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -289,7 +294,9 @@ std::vector<PostureTrack> evaluate_path_free_spin(const EvaluationContext& ctx, 
     }
     // Outside the run: keep its end candidates and follow by continuity both ways, as for
     // a fixed spin, so the report says where and why the posture fails (whole_seam: left
-    // unchecked).
+    // unchecked). A jump ends the following: past it the samples would belong to another
+    // posture, whose feasible stretches are not this one's (tests/test_free_spin_runs.py
+    // found reported intervals longer than the run, taken from past a jump).
     if (request.whole_seam)
       for (int i = 0; i < dp.n; ++i)
         if (i < run_begin || i > run_end) tr.verdicts[size_t(i)].rules |= kRuleReach;
@@ -297,21 +304,31 @@ std::vector<PostureTrack> evaluate_path_free_spin(const EvaluationContext& ctx, 
       if (request.whole_seam) break;
       const int k = dir > 0 ? k_end : k_begin;
       Vector6d prev = tr.q[size_t(dir > 0 ? run_end : run_begin)];
+      bool lost = false;
       for (int i = (dir > 0 ? run_end : run_begin) + dir; i >= 0 && i < dp.n; i += dir) {
         Vector6d q = Vector6d::Zero();
         double jump;
         tr.spin[size_t(i)] = dp.spin(i, k);
-        if (nearest_solution(dp.at(i, k), prev, q, jump) < 0) {
+        if (lost || nearest_solution(dp.at(i, k), prev, q, jump) < 0) {
           tr.verdicts[size_t(i)].rules |= kRuleReach;
           continue;
         }
-        if (jump > request.jump_tol_rad) tr.verdicts[size_t(i)].rules |= kRuleReach;
+        if (jump > request.jump_tol_rad) {
+          tr.verdicts[size_t(i)].rules |= kRuleReach;
+          lost = true;
+          continue;
+        }
         tr.q[size_t(i)] = prev = q;
       }
     }
     for (int i = 0; i < dp.n; ++i)
       if (tr.q[size_t(i)].allFinite()) checker.check(tr.q[size_t(i)], tr.verdicts[size_t(i)], tr.tau[size_t(i)]);
-    checker.finish(times, tr);
+    // The run and what is followed before and after it are three pieces: their speeds are
+    // not differenced across (the DP rejected the step from the run's end on, so the
+    // outside sample would otherwise flag the run's end), nor does the interval cross them.
+    std::vector<int> pieces(size_t(dp.n), 0);
+    for (int i = 0; i < dp.n; ++i) pieces[size_t(i)] = i < run_begin ? -1 : i > run_end ? 1 : 0;
+    checker.finish(times, tr, &pieces);
     tracks.push_back(std::move(tr));
   }
   return tracks;

@@ -70,8 +70,8 @@ class SampleChecker {
   }
 
   // finish_track with this checker's workspace, base and torque model.
-  void finish(const std::vector<double>& times, PostureTrack& track) {
-    finish_track(ctx_.robot, times, track, data_, base_, request_.torque_model);
+  void finish(const std::vector<double>& times, PostureTrack& track, const std::vector<int>* pieces = nullptr) {
+    finish_track(ctx_.robot, times, track, data_, base_, request_.torque_model, pieces);
   }
 
   // Rules 3, 2 and 5 as a yes or no, for the free spin's search; rule 5 on the static

@@ -135,8 +135,12 @@ std::vector<PostureTrack> evaluate_path_free_spin(const EvaluationContext& ctx, 
 
 // Fills a track's speeds, accelerations, dynamic torques (with `data`, for the base placed at
 // `base`), per-sample speed verdicts (and, with TorqueModel::kDynamic, torque verdicts) and
-// summary from its q, tau and verdicts (shared by both evaluations).
+// summary from its q, tau and verdicts (shared by both evaluations). `pieces`, when given,
+// numbers each sample's piece of the track (the free spin: before its run, the run, after
+// it): speeds are not differenced across two pieces, and the feasible interval lies within
+// one piece.
 void finish_track(const Robot& robot, const std::vector<double>& times, PostureTrack& track, RobotData& data,
-                  const Pose& base, TorqueModel torque_model = TorqueModel::kStatic);
+                  const Pose& base, TorqueModel torque_model = TorqueModel::kStatic,
+                  const std::vector<int>* pieces = nullptr);
 
 }  // namespace weldcpp

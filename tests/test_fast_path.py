@@ -117,3 +117,33 @@ def test_pruned_free_spin_search_equals_the_plain_dp():
                     partial += int(ok.any() and not ok.all())
                     none += int(not ok.any())
     assert whole > 5 and partial > 5 and none > 5, (whole, partial, none)
+
+
+@pytest.mark.parametrize("case_id", ["case1", "case4", "case5"])
+def test_verdicts_only_keeps_every_verdict(case_id):
+    """EvaluationRequest::verdicts_only (placement sweeps) against the full evaluation on the
+    random seams near the workpieces: the same rules, q, intervals, static torques and
+    speeds; only the pairs' distances may be bounds and the dynamic torques are left out.
+    And the criterion and the best posture of the case's own seams, through weldcpp.evaluate."""
+    case = cases.load_case(next(f for f in cases.bundled() if f.name.startswith(case_id + "_")))
+    scene = case.scene()
+    rng = np.random.default_rng(1200 + int(case_id[-1]))
+    flagged = 0
+    for k, (robot, base, mount, poses, times) in enumerate(_random_runs(case, rng)):
+        extra = {"free_spin": True, "spin_step_deg": 45.0} if k % 4 == 0 else {}
+        full = CORE.evaluate_path(robot, poses, times, base, scene, mount=mount, threads=1, **extra)
+        lean = CORE.evaluate_path(robot, poses, times, base, scene, mount=mount, threads=1, verdicts_only=True, **extra)
+        assert [t["label"] for t in lean] == [t["label"] for t in full]
+        for a, b in zip(lean, full):
+            for field in ("rules", "q", "tau", "qd"):
+                np.testing.assert_array_equal(a[field], b[field], err_msg=f"{case_id} seam {k} {field}")
+            assert a["interval"] == b["interval"] and a["feasible_fraction"] == b["feasible_fraction"]
+            assert np.isnan(a["tau_dyn"]).all() and np.isfinite(b["tau_dyn"][np.isfinite(b["q"]).all(axis=1)]).all()
+            flagged += int(((b["rules"] & CORE.RULES["collision"]) != 0).sum())
+    assert flagged > 20, flagged  # collisions occur, so the verdict-only queries are asked
+    for seam in case.seams[:2]:
+        for camera in ("front", "free"):
+            want = weldcpp.evaluate(case, "ur_like", next(iter(case.bases)), seam, camera)
+            got = weldcpp.evaluate(case, "ur_like", next(iter(case.bases)), seam, camera, verdicts_only=True)
+            assert got.criterion == want.criterion
+            assert (got.best and got.best.label) == (want.best and want.best.label)

@@ -91,7 +91,7 @@ void bind_evaluation(py::module_& m) {
          SceneHandle* scene,
          const std::optional<std::string>& mount, double margin, double singularity_margin_deg, bool free_spin,
          double spin_step_deg, const std::string& spin_objective, bool all_rules, bool whole_seam, double jump_tol_deg,
-         unsigned threads, const std::string& torque_model, bool reference_collisions) {
+         unsigned threads, const std::string& torque_model, bool reference_collisions, bool verdicts_only) {
         // The validation layer (weldcpp/validate.hpp): every argument is checked here or at
         // the start of evaluate_path, before the GIL is released and any thread starts.
         const std::vector<Pose> path = to_poses(as_array(poses, "poses"), "poses");
@@ -120,6 +120,7 @@ void bind_evaluation(py::module_& m) {
           throw py::value_error("torque_model: expected 'static' or 'dynamic', got '" + torque_model + "'");
         request.all_rules = all_rules;
         request.whole_seam = whole_seam;
+        request.verdicts_only = verdicts_only;
         request.jump_tol_rad = jump_tol_deg * M_PI / 180.0;
         request.check_collisions = scene != nullptr;
         request.threads = threads;
@@ -149,7 +150,7 @@ void bind_evaluation(py::module_& m) {
       py::arg("free_spin") = false, py::arg("spin_step_deg") = 10.0,
       py::arg("spin_objective") = "longest_run", py::arg("all_rules") = true, py::arg("whole_seam") = false,
       py::arg("jump_tol_deg") = 10.0, py::arg("threads") = 0, py::arg("torque_model") = "static",
-      py::arg("reference_collisions") = false, R"doc(
+      py::arg("reference_collisions") = false, py::arg("verdicts_only") = false, R"doc(
 Track every IK posture of the first pose along a sampled path and check each sample
 (spec/welding.md: reach, collision, singularity, joint speed, torque).
 
@@ -192,6 +193,10 @@ torque_model : {"static", "dynamic"}
 reference_collisions : bool
     Tests only: the plain margin check, every pair queried by FCL's distance with no
     shortcut (the fast path's bounds are checked against it). Slow.
+verdicts_only : bool
+    Verdicts and the ranking's figures only (placement sweeps): a collision's pair may be
+    reported with an upper bound of its distance, and tau_dyn is NaN (its figures 0)
+    unless torque_model is "dynamic". Rules, intervals, tau and qd are unchanged.
 
 Returns
 -------

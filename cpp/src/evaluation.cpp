@@ -52,7 +52,8 @@ size_t seed_sample(const std::vector<IkSolutions>& solutions, const std::vector<
 }  // namespace evaluation_detail
 
 void finish_track(const Robot& robot, const std::vector<double>& t, PostureTrack& track, RobotData& data,
-                  const Pose& base, TorqueModel torque_model, const std::vector<int>* pieces) {
+                  const Pose& base, TorqueModel torque_model, const std::vector<int>* pieces,
+                  bool dynamic_torques) {
   const size_t n = track.q.size();
   const Vector6d nan = Vector6d::Constant(std::numeric_limits<double>::quiet_NaN());
   auto ok = [&](size_t i) { return track.q[i].allFinite(); };
@@ -85,7 +86,8 @@ void finish_track(const Robot& robot, const std::vector<double>& t, PostureTrack
   // model, rule 5 is judged on them (SampleChecker left it to this step).
   joint_accelerations(track.q, t, track.qdd);
   track.tau_dyn.assign(n, nan);
-  for (size_t i = 0; i < n; ++i) {
+  const bool dynamics = dynamic_torques || torque_model == TorqueModel::kDynamic;
+  for (size_t i = 0; i < n && dynamics; ++i) {
     if (!ok(i)) continue;
     track.tau_dyn[i] = inverse_dynamics(robot, data, track.q[i], track.qd[i], track.qdd[i], base);
     if (torque_model != TorqueModel::kDynamic) continue;
@@ -141,6 +143,7 @@ void finish_track(const Robot& robot, const std::vector<double>& t, PostureTrack
       track.tau_max_pct = tau[j];
       track.tau_max_joint = j;
     }
+    if (!dynamics) continue;
     const Vector6d dyn = track.tau_dyn[i].cwiseAbs().cwiseQuotient(robot.torque_limits()) * 100.0;
     dyn_sum += dyn.sum();
     if (dyn.maxCoeff(&j) > track.tau_dyn_max_pct || track.tau_dyn_max_joint < 0) {

@@ -71,7 +71,7 @@ class SampleChecker {
 
   // finish_track with this checker's workspace, base and torque model.
   void finish(const std::vector<double>& times, PostureTrack& track, const std::vector<int>* pieces = nullptr) {
-    finish_track(ctx_.robot, times, track, data_, base_, request_.torque_model, pieces);
+    finish_track(ctx_.robot, times, track, data_, base_, request_.torque_model, pieces, !request_.verdicts_only);
   }
 
   // Rules 3, 2 and 5 as a yes or no, for the free spin's search; rule 5 on the static
@@ -98,7 +98,8 @@ class SampleChecker {
 
   void check_collision(const Vector6d& q, SampleVerdict& v) {
     if (!collision_) return;
-    weldcpp::check(*ctx_.scene, ctx_.robot, *ctx_.collision_model, *collision_, q, base_, request_.collision, result_);
+    weldcpp::check(*ctx_.scene, ctx_.robot, *ctx_.collision_model, *collision_, q, base_,
+                   request_.verdicts_only ? verdict_request_ : request_.collision, result_);
     if (!result_.ok) {
       v.rules |= kRuleCollision;
       v.pair = result_.pairs.empty() ? result_.nearest : result_.pairs.front();

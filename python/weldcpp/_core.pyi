@@ -375,7 +375,7 @@ class Scene:
         """
         Names of the objects, in the order they were added.
         """
-def evaluate_path(robot: Robot, poses: numpy.typing.ArrayLike, times: numpy.typing.ArrayLike, base_pose: numpy.typing.ArrayLike, scene: Scene = None, *, mount: str | None = None, margin: typing.SupportsFloat | typing.SupportsIndex = 0.01, singularity_margin_deg: typing.SupportsFloat | typing.SupportsIndex = 6.0, free_spin: bool = False, spin_step_deg: typing.SupportsFloat | typing.SupportsIndex = 10.0, spin_objective: str = 'longest_run', all_rules: bool = True, whole_seam: bool = False, jump_tol_deg: typing.SupportsFloat | typing.SupportsIndex = 10.0, threads: typing.SupportsInt | typing.SupportsIndex = 0, torque_model: str = 'static', reference_collisions: bool = False) -> list:
+def evaluate_path(robot: Robot, poses: numpy.typing.ArrayLike, times: numpy.typing.ArrayLike, base_pose: numpy.typing.ArrayLike, scene: Scene = None, *, mount: str | None = None, margin: typing.SupportsFloat | typing.SupportsIndex = 0.01, singularity_margin_deg: typing.SupportsFloat | typing.SupportsIndex = 6.0, free_spin: bool = False, spin_step_deg: typing.SupportsFloat | typing.SupportsIndex = 10.0, spin_objective: str = 'longest_run', all_rules: bool = True, whole_seam: bool = False, jump_tol_deg: typing.SupportsFloat | typing.SupportsIndex = 10.0, threads: typing.SupportsInt | typing.SupportsIndex = 0, torque_model: str = 'static', reference_collisions: bool = False, verdicts_only: bool = False) -> list:
     """
     Track every IK posture of the first pose along a sampled path and check each sample
     (spec/welding.md: reach, collision, singularity, joint speed, torque).
@@ -419,6 +419,10 @@ def evaluate_path(robot: Robot, poses: numpy.typing.ArrayLike, times: numpy.typi
     reference_collisions : bool
         Tests only: the plain margin check, every pair queried by FCL's distance with no
         shortcut (the fast path's bounds are checked against it). Slow.
+    verdicts_only : bool
+        Verdicts and the ranking's figures only (placement sweeps): a collision's pair may be
+        reported with an upper bound of its distance, and tau_dyn is NaN (its figures 0)
+        unless torque_model is "dynamic". Rules, intervals, tau and qd are unchanged.
     
     Returns
     -------

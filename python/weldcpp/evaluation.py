@@ -286,7 +286,7 @@ def _scene_of(case: Case):
 def evaluate(case, robot: str = "ur_like", base: str = "A", seam: str = "1", camera: str = "front",
              *, collisions: bool = True, spin_step_deg: float = 10.0, threads: int = 0,
              base_pose: np.ndarray | None = None, spin_objective: str | None = None, whole_seam: bool = False,
-             torque_model: str = "static", **overrides) -> EvaluationResult:
+             torque_model: str = "static", verdicts_only: bool = False, **overrides) -> EvaluationResult:
     """Evaluate one seam of a case from one base, every posture.
 
     Parameters
@@ -314,7 +314,12 @@ def evaluate(case, robot: str = "ur_like", base: str = "A", seam: str = "1", cam
         The torques the torque rule checks against the limits: the static holding torques
         (the paper's rule, the default) or the dynamic ones along the path (inverse
         dynamics with the tracked speeds and accelerations). Both are reported either way
-        (PostureResult.tau, tau_dyn and their figures).
+        (PostureResult.tau, tau_dyn and their figures), unless ``verdicts_only``.
+    verdicts_only : bool
+        For sweeps (weldcpp.placement): the verdicts, criterion and ranking as usual, but a
+        collision's reported pair may carry an upper bound of its distance instead of FCL's
+        exact one, and the dynamic torques are not computed (tau_dyn NaN) unless
+        ``torque_model`` is "dynamic" (weldcpp._core.evaluate_path).
     **overrides : welding parameters by name (tilt_deg, drag_deg, stick_out_m, speed_cm_min,
         corner_transition_m)
     """
@@ -341,12 +346,12 @@ def evaluate(case, robot: str = "ur_like", base: str = "A", seam: str = "1", cam
                 r, p.contact_tips, p.times, pose, scene, mount=b.mounted_on if scene else None,
                 free_spin=cam == "free", spin_step_deg=spin_step_deg, threads=threads,
                 spin_objective=spin_objective or _SPIN_OBJECTIVE.get(name, "longest_run"), whole_seam=whole_seam,
-                torque_model=torque_model)
+                torque_model=torque_model, verdicts_only=verdicts_only)
 
         # A fixed spin's result is kept for the free spin's superset of the same seam (the
         # study evaluates front, behind and free one after the other).
         key = (robot, base, seam, cam, tuple(sorted(overrides.items())), pose.tobytes(), collisions, whole_seam,
-               torque_model)
+               torque_model, verdicts_only)
         p, raw = compute() if cam == "free" else _recent(c, key, compute)
         postures = [_posture(d, p.s, _BITS["speed"] if name == "max_cartesian_speed" else 0) for d in raw]
         _score(name, postures, p, r)

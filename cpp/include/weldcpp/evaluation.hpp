@@ -65,6 +65,12 @@ struct EvaluationRequest {
   // failure only: later samples are left unchecked (q NaN, rule reach). Speed is judged
   // as usual (a search rescales it: joint speeds scale with the travel speed).
   bool whole_seam = false;
+  // Verdicts and the ranking's figures only (a placement sweep, weldcpp.placement): the
+  // collision query stops at its first proof (CheckRequest::verdict_only: the pair it
+  // reports may carry an upper bound of its distance, not FCL's exact one), and the
+  // dynamic torques are not computed (tau_dyn NaN, their figures 0) unless rule 5 judges
+  // them (TorqueModel::kDynamic). Rules, intervals, static torques and speeds are as usual.
+  bool verdicts_only = false;
   bool check_collisions = true;
   // Free torch spin (camera not kept): candidate spins about tool z at most this far apart,
   // and the largest spin change between two samples (spec/welding.md, issue 6).
@@ -139,8 +145,9 @@ std::vector<PostureTrack> evaluate_path_free_spin(const EvaluationContext& ctx, 
 // numbers each sample's piece of the track (the free spin: before its run, the run, after
 // it): speeds are not differenced across two pieces, and the feasible interval lies within
 // one piece.
+// `dynamic_torques` false skips the inverse dynamics (EvaluationRequest::verdicts_only).
 void finish_track(const Robot& robot, const std::vector<double>& times, PostureTrack& track, RobotData& data,
                   const Pose& base, TorqueModel torque_model = TorqueModel::kStatic,
-                  const std::vector<int>* pieces = nullptr);
+                  const std::vector<int>* pieces = nullptr, bool dynamic_torques = true);
 
 }  // namespace weldcpp

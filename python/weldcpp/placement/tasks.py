@@ -102,8 +102,10 @@ def run_task(task: PlacementTask) -> dict:
     hit = base_overlaps(case, task.robot, mount, pose)
     if hit is not None:
         return _infeasible(case, "base", f"overlaps {hit}")
+    # Only the criterion and the postures' verdicts are kept: no exact pair distances, no
+    # dynamic torques (EvaluationRequest::verdicts_only).
     res = evaluate(case, task.robot, task.base, task.seam, task.camera, base_pose=pose, threads=1,
-                   torque_model=task.torque_model, spin_step_deg=task.spin_step_deg)
+                   torque_model=task.torque_model, spin_step_deg=task.spin_step_deg, verdicts_only=True)
     return {"value": float(res.criterion.value), "unit": res.criterion.unit, "reason": None, "why": None,
             "feasible_postures": sorted(p.label for p in res.postures if p.feasible),
             "best_posture": res.best.label if res.best is not None else None}

@@ -12,8 +12,9 @@ import numpy as np
 from .evaluation import _BITS, EvaluationResult, _bundled_robot, _case_of, _rank_key, evaluate
 
 KEPT = ("front", "behind")
-# The free spin costs ~50 fixed spins per evaluation: by default its tier tries the default
-# tilt, drag and transition only (free_grid=True searches them on a 5 degree grid).
+# The free spin costs 5-18 fixed spins per evaluation (benchmarks/bench_free_spin.txt): by
+# default its tier tries the default tilt, drag and transition only (free_grid=True searches
+# them on a 5 degree grid).
 FREE_STEP_DEG = 5.0
 # Corner transition lengths tried (m), when the seam has a corner (spec/welding.md: the
 # length is a parameter in [0.02, 0.20]; the closest-feasible search may shorten it).

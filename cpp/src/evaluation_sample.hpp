@@ -54,16 +54,12 @@ class SampleChecker {
   // then finish() judges it on the path's dynamic torques.
   void check_cheap(const Vector6d& q, SampleVerdict& v, Vector6d& tau) {
     poll_stop(request_.stop);  // every checked sample of both evaluations passes here
-    const SingularityDistances s = ctx_.ik.singularity(q);
-    const double d[3] = {s.shoulder_deg, s.elbow_deg, s.wrist_deg};
-    for (int f = 0; f < 3; ++f)
-      if (d[f] < request_.singularity_margin_deg && (v.family < 0 || d[f] < d[v.family])) v.family = std::int8_t(f);
+    v.family = nearest_singularity(q);
     if (v.family >= 0) v.rules |= kRuleSingular;
     tau = gravity_torques(ctx_.robot, data_, q, base_);
     if (request_.torque_model != TorqueModel::kStatic) return;
-    const Vector6d ratio = tau.cwiseAbs().cwiseQuotient(ctx_.robot.torque_limits());
     int worst;
-    if (ratio.maxCoeff(&worst) >= 1.0) {
+    if (torque_ratio(tau, worst) >= 1.0) {
       v.rules |= kRuleTorque;
       v.torque_joint = std::int8_t(worst);
     }
@@ -80,12 +76,9 @@ class SampleChecker {
   // spin grid never reach because they collide.
   bool search_feasible(const Vector6d& q) {
     poll_stop(request_.stop);
-    const SingularityDistances s = ctx_.ik.singularity(q);
-    const double m = request_.singularity_margin_deg;
-    if (s.shoulder_deg < m || s.elbow_deg < m || s.wrist_deg < m) return false;
-    if (!collision_free(q)) return false;
-    const Vector6d tau = gravity_torques(ctx_.robot, data_, q, base_);
-    return tau.cwiseAbs().cwiseQuotient(ctx_.robot.torque_limits()).maxCoeff() < 1.0;
+    if (nearest_singularity(q) >= 0 || !collision_free(q)) return false;
+    int worst;
+    return torque_ratio(gravity_torques(ctx_.robot, data_, q, base_), worst) < 1.0;
   }
 
   // Rule 2 as a yes or no (the free spin's search): the margin check's verdict-only mode,
@@ -107,6 +100,22 @@ class SampleChecker {
   }
 
  private:
+  // Rule 3: the singularity family (0 shoulder, 1 elbow, 2 wrist) nearest to q among those
+  // closer than the margin, or -1.
+  std::int8_t nearest_singularity(const Vector6d& q) const {
+    const SingularityDistances s = ctx_.ik.singularity(q);
+    const double d[3] = {s.shoulder_deg, s.elbow_deg, s.wrist_deg};
+    std::int8_t family = -1;
+    for (int f = 0; f < 3; ++f)
+      if (d[f] < request_.singularity_margin_deg && (family < 0 || d[f] < d[family])) family = std::int8_t(f);
+    return family;
+  }
+
+  // Rule 5: the largest |tau_j| / limit_j, and its joint.
+  double torque_ratio(const Vector6d& tau, int& worst) const {
+    return tau.cwiseAbs().cwiseQuotient(ctx_.robot.torque_limits()).maxCoeff(&worst);
+  }
+
   const EvaluationContext& ctx_;
   Pose base_;
   const EvaluationRequest& request_;

@@ -5,7 +5,7 @@ When that is a garbage-collector callback or a ``__del__`` (dask.distributed ins
 callback), Python prints "Exception ignored in ..." and carries on, so a SIGTERM to
 `weldcpp place` was once lost and the sweep ran to its end (CI, tests/test_results_faults.py).
 The handler therefore also records the signal here, and the long loops call :func:`check`
-between tasks, which raises it again."""
+(or iterate through :func:`checked`) between tasks, which raises it again."""
 
 from __future__ import annotations
 
@@ -24,10 +24,17 @@ def check() -> None:
         raise KeyboardInterrupt(_requested)
 
 
+def checked(results):
+    """The items of ``results``, with :func:`check` before each is handed on (task loops)."""
+    for item in results:
+        check()
+        yield item
+
+
 def clear() -> None:
     """Forget the request (once the command has stopped, e.g. between tests in one process)."""
     global _requested
     _requested = None
 
 
-__all__ = ["check", "clear", "request"]
+__all__ = ["check", "checked", "clear", "request"]

@@ -146,14 +146,12 @@ def write_report(study: Study, out_dir: str | Path, *, jobs: int = 1, plots: boo
         tasks = plot_tasks(study, out_dir)
         if jobs > 1:
             with worker_pool(jobs) as pool:  # stops its workers on an interrupt
-                for p in pool.map(_call, tasks, chunksize=max(1, len(tasks) // (4 * jobs))):
-                    interrupts.check()  # a stop whose KeyboardInterrupt was swallowed
+                for p in interrupts.checked(pool.map(_call, tasks, chunksize=max(1, len(tasks) // (4 * jobs)))):
                     written.append(Path(p))
                     if progress:
                         progress(1)
         else:
-            for t in tasks:
-                interrupts.check()
+            for t in interrupts.checked(tasks):
                 written.append(Path(_call(t)))
                 if progress:
                     progress(1)

@@ -320,19 +320,14 @@ def pool_map(fn, items: list, jobs: int, pool=None, chunksize: int = 1):
     """fn over items, in order: in this process when jobs <= 1, else in ``pool`` (a
     ProcessPoolExecutor shared by the study's stages, so that its workers keep the cases and
     scenes they have loaded) or a pool of its own."""
+    # interrupts.checked: a stop whose KeyboardInterrupt was swallowed ends the loop.
     if jobs <= 1:
-        results = map(fn, items)
+        yield from interrupts.checked(map(fn, items))
     elif pool is not None:
-        results = pool.map(fn, items, chunksize=chunksize)
+        yield from interrupts.checked(pool.map(fn, items, chunksize=chunksize))
     else:
         with worker_pool(jobs) as own:  # stops its workers on an interrupt (weldcpp.workers)
-            for out in own.map(fn, items, chunksize=chunksize):
-                interrupts.check()  # a stop whose KeyboardInterrupt was swallowed
-                yield out
-        return
-    for out in results:
-        interrupts.check()  # a stop whose KeyboardInterrupt was swallowed (weldcpp.interrupts)
-        yield out
+            yield from interrupts.checked(own.map(fn, items, chunksize=chunksize))
 
 
 def execute(specs: list[RunSpec], jobs: int = 1, progress=None, pool=None):

@@ -62,6 +62,10 @@ struct Dp {
   std::vector<Vector6d> q;  // unwrapped joint angles along the run
 
   size_t id(int i, int k, int j) const { return (size_t(i) * spins + k) * 8 + j; }
+  // The sample, spin and solution of a state id (the inverse of id()).
+  int sample_of(size_t id) const { return int(id / 8 / size_t(spins)); }
+  int spin_of(size_t id) const { return int(id / 8 % size_t(spins)); }
+  static int solution_of(size_t id) { return int(id % 8); }
   const IkSolutions& at(int i, int k) const { return solutions[size_t(i) * spins + k]; }
   double heading(int i, int k) const {
     return k < grid ? k * step : drift[size_t(i)] + (k == grid ? 0.0 : M_PI);
@@ -122,10 +126,11 @@ std::vector<PostureTrack> evaluate_path_free_spin(const EvaluationContext& ctx, 
   }
   const size_t states = size_t(dp.n) * dp.spins * 8;
   dp.state.assign(states, 0);
-  dp.start.resize(states);
-  dp.peak.resize(states);
-  dp.cost.resize(states);
-  dp.back.resize(states);
+  const int never = std::numeric_limits<int>::max();
+  dp.start.assign(states, never);
+  dp.peak.assign(states, kInf);
+  dp.cost.assign(states, kInf);
+  dp.back.assign(states, -1);
   dp.q.resize(states);
 
   SampleChecker checker(ctx, base, request);
@@ -141,7 +146,6 @@ std::vector<PostureTrack> evaluate_path_free_spin(const EvaluationContext& ctx, 
     return s == kFeasible;
   };
   const Vector6d& vmax = ctx.robot.speed_limits();
-  const int never = std::numeric_limits<int>::max();
 
   // The states of each label, in (sample, spin, solution) order: a pass visits only these
   // (as possible starts) and the states its runs reach, not the whole grid, and resets only
@@ -150,10 +154,6 @@ std::vector<PostureTrack> evaluate_path_free_spin(const EvaluationContext& ctx, 
   for (int i = 0; i < dp.n; ++i)
     for (int k = 0; k < dp.spins; ++k)
       for (int j = 0; j < dp.at(i, k).count; ++j) label_states[dp.at(i, k)[j].label].push_back(dp.id(i, k, j));
-  std::fill(dp.start.begin(), dp.start.end(), never);
-  std::fill(dp.peak.begin(), dp.peak.end(), kInf);
-  std::fill(dp.cost.begin(), dp.cost.end(), kInf);
-  std::fill(dp.back.begin(), dp.back.end(), -1);
   std::vector<size_t> touched, reached, reached_next, order;
 
   std::vector<PostureTrack> tracks;
@@ -163,8 +163,8 @@ std::vector<PostureTrack> evaluate_path_free_spin(const EvaluationContext& ctx, 
     if (mine.empty()) continue;
     // The label's first appearance (any spin): where the posture is followed from when it
     // has no feasible run at all.
-    const int first = int(mine.front() / 8 / size_t(dp.spins)), first_k = int(mine.front() / 8 % size_t(dp.spins)),
-              first_j = int(mine.front() % 8);
+    const int first = dp.sample_of(mine.front()), first_k = dp.spin_of(mine.front()),
+              first_j = Dp::solution_of(mine.front());
     // Runs start at any feasible state of this label and grow by the transitions the
     // objective allows; the best run over all states wins.
     int best_i = -1, best_s = 0;
@@ -201,7 +201,7 @@ std::vector<PostureTrack> evaluate_path_free_spin(const EvaluationContext& ctx, 
         reached_next.clear();
         bool alive = false;  // a run reaches sample i (whole_seam: a run from the first sample)
         for (const size_t id : order) {
-          const int k = int(id / 8 % size_t(dp.spins)), j = int(id % 8);
+          const int k = dp.spin_of(id), j = Dp::solution_of(id);
           if (dp.start[id] == never) {  // a start of this label (order holds no other unreached state)
             if (!feasible(i, k, j)) continue;
             dp.start[id] = i;

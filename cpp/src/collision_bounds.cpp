@@ -8,6 +8,7 @@
 #include <fcl/math/bv/OBBRSS.h>
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 #include "segment_triangle.hpp"
@@ -156,14 +157,16 @@ bool touching(const Placed& a, const Placed& b, Eigen::Vector3d y, double touch_
 // direction between the nearest points of their core segments (exact for side by side
 // cylinders). It clears what capsules cannot, for two cylinders end to end or a cylinder
 // beside a box: before it, such self pairs went to libccd's GJK (issue 11 profile).
+// `gap` is set to the separation found (>= clear_at) when it returns true.
 bool separated(const Placed& a, const Placed& b, const Eigen::Vector3d& core_a0, const Eigen::Vector3d& core_a1,
-               const Eigen::Vector3d& core_b0, const Eigen::Vector3d& core_b1, double clear_at) {
+               const Eigen::Vector3d& core_b0, const Eigen::Vector3d& core_b1, double clear_at, double& gap) {
   const Eigen::Vector3d d = b.centre - a.centre;
   auto apart = [&](const Eigen::Vector3d& axis) {
     const double n2 = axis.squaredNorm();
     if (n2 < 1e-12) return false;
     const Eigen::Vector3d u = axis / std::sqrt(n2);
-    return std::abs(u.dot(d)) - half_width(a, u) - half_width(b, u) >= clear_at;
+    gap = std::abs(u.dot(d)) - half_width(a, u) - half_width(b, u);
+    return gap >= clear_at;
   };
   Eigen::Vector3d pa, pb;
   closest_points_segment_segment(core_a0, core_a1, core_b0, core_b1, pa, pb);
@@ -223,8 +226,11 @@ Bound versus_triangle(const Placed& p, const Eigen::Vector3d& a, const Eigen::Ve
 constexpr int kStackDepth = 96;
 
 // Capsules already in the mesh's frame, against its BVH.
+// With kClear, `lower` is the smallest lower bound over what the traversal cleared: the
+// pruned nodes' and leaves' gaps less the outer radius, or clear_at for a leaf that only the
+// cylinder or triangle tests cleared.
 Bound versus_mesh(const fcl::BVHModel<fcl::OBBRSSd>& bvh, const Placed& prim, const Capsule& outer,
-                  const Capsule& inner, double clear_at, double touch_below) {
+                  const Capsule& inner, double clear_at, double touch_below, double& lower) {
   const Eigen::Vector3d &p0 = outer.p0, &p1 = outer.p1, &i0 = inner.p0, &i1 = inner.p1;
   const bool prove_touching = touch_below > 0.0;
   const Eigen::Vector3d axis = outer.cylinder ? (p1 - p0).normalized() : Eigen::Vector3d::Zero();
@@ -232,6 +238,8 @@ Bound versus_mesh(const fcl::BVHModel<fcl::OBBRSSd>& bvh, const Placed& prim, co
   const double inner_reach2 = (inner.radius + touch_below) * (inner.radius + touch_below);
 
   Bound verdict = Bound::kClear;
+  double nearest_gap2 = std::numeric_limits<double>::infinity();  // of the outer segment
+  bool weak_leaf = false;                                          // a leaf cleared at clear_at only
   int stack[kStackDepth];
   int top = 0;
   stack[top++] = 0;
@@ -245,11 +253,20 @@ Bound versus_mesh(const fcl::BVHModel<fcl::OBBRSSd>& bvh, const Placed& prim, co
     const Eigen::Vector3d q1 = obb.axis.transpose() * (p1 - obb.To);
     const Eigen::Vector3d gap =
         (q0.cwiseMin(q1) - obb.extent).cwiseMax(-obb.extent - q0.cwiseMax(q1)).cwiseMax(0.0);
-    if (gap.squaredNorm() >= reach2) continue;
+    const double node_gap2 = gap.squaredNorm();
+    if (node_gap2 >= reach2) {
+      nearest_gap2 = std::min(nearest_gap2, node_gap2);
+      continue;
+    }
     if (node.isLeaf()) {
       const fcl::Triangle& t = bvh.tri_indices[node.primitiveId()];
       const Eigen::Vector3d &a = bvh.vertices[t[0]], &b = bvh.vertices[t[1]], &c = bvh.vertices[t[2]];
-      if (segment_triangle_distance2(p0, p1, a, b, c) >= reach2) continue;
+      const double leaf_gap2 = segment_triangle_distance2(p0, p1, a, b, c);
+      if (leaf_gap2 >= reach2) {
+        nearest_gap2 = std::min(nearest_gap2, leaf_gap2);
+        continue;
+      }
+      weak_leaf = true;  // cleared below (or not at all), at clear_at
       // A capsule's round ends reach past a cylinder's flat ones: the cylinder grown by
       // clear_at (axis and radius, a solid that holds every point within clear_at of it,
       // as in inflated_contact) decides exactly.
@@ -277,13 +294,17 @@ Bound versus_mesh(const fcl::BVHModel<fcl::OBBRSSd>& bvh, const Placed& prim, co
     stack[top++] = node.rightChild();
     stack[top++] = node.leftChild();
   }
+  lower = std::sqrt(nearest_gap2) - outer.radius;  // >= clear_at (every gap2 >= reach2)
+  if (weak_leaf) lower = std::min(lower, clear_at);
   return verdict;
 }
 
 }  // namespace
 
 Bound capsule_bound(const CollisionShape& prim, const Pose& pose_prim, const CollisionShape& other,
-                    const Pose& pose_other, double clear_at, double touch_below) {
+                    const Pose& pose_other, double clear_at, double touch_below, double* lower) {
+  double unused;
+  double& proven = lower ? *lower : unused;
   Capsule outer, inner;
   if (prim.is_mesh() || !capsules(prim.geometry(), outer, inner)) return Bound::kUnknown;
   // Both capsules in the other body's frame.
@@ -298,7 +319,7 @@ Bound capsule_bound(const CollisionShape& prim, const Pose& pose_prim, const Col
     Placed placed_prim;
     placed(prim.geometry(), to_other, placed_prim);
     return versus_mesh(static_cast<const fcl::BVHModel<fcl::OBBRSSd>&>(g), placed_prim, outer, inner, clear_at,
-                       touch_below);
+                       touch_below, proven);
   }
   // Primitive against primitive: the outer capsule against the other's box or outer
   // capsule clears; the inner ones prove touching (verdict only); separating axes clear
@@ -311,7 +332,8 @@ Bound capsule_bound(const CollisionShape& prim, const Pose& pose_prim, const Col
     const Eigen::Vector3d half = 0.5 * static_cast<const fcl::Boxd&>(g).side;
     const Eigen::Vector3d gap =
         (outer.p0.cwiseMin(outer.p1) - half).cwiseMax(-half - outer.p0.cwiseMax(outer.p1)).cwiseMax(0.0);
-    if (gap.norm() >= outer.radius + clear_at) return Bound::kClear;
+    proven = gap.norm() - outer.radius;
+    if (proven >= clear_at) return Bound::kClear;
     if (prove_touching) {
       auto point_gap = [&](const Eigen::Vector3d& p) { return (p.cwiseAbs() - half).cwiseMax(0.0).norm(); };
       const double d = std::min({point_gap(inner.p0), point_gap(inner.p1), point_gap(0.5 * (inner.p0 + inner.p1))});
@@ -321,8 +343,11 @@ Bound capsule_bound(const CollisionShape& prim, const Pose& pose_prim, const Col
   } else {
     if (!capsules(g, other_outer, other_inner)) return Bound::kUnknown;
     const double reach = outer.radius + other_outer.radius + clear_at;
-    if (segment_segment_distance2(outer.p0, outer.p1, other_outer.p0, other_outer.p1) >= reach * reach)
+    const double d2 = segment_segment_distance2(outer.p0, outer.p1, other_outer.p0, other_outer.p1);
+    if (d2 >= reach * reach) {
+      proven = std::sqrt(d2) - outer.radius - other_outer.radius;
       return Bound::kClear;
+    }
     if (prove_touching) {
       const double inner_reach = inner.radius + other_inner.radius + touch_below;
       if (segment_segment_distance2(inner.p0, inner.p1, other_inner.p0, other_inner.p1) < inner_reach * inner_reach)
@@ -331,7 +356,7 @@ Bound capsule_bound(const CollisionShape& prim, const Pose& pose_prim, const Col
   }
   Placed a, b;
   if (!placed(prim.geometry(), to_other, a) || !placed(g, Pose::Identity(), b)) return Bound::kUnknown;
-  if (separated(a, b, outer.p0, outer.p1, other_outer.p0, other_outer.p1, clear_at)) return Bound::kClear;
+  if (separated(a, b, outer.p0, outer.p1, other_outer.p0, other_outer.p1, clear_at, proven)) return Bound::kClear;
   if (prove_touching) {
     Eigen::Vector3d on_a, on_b;
     closest_points_segment_segment(outer.p0, outer.p1, other_outer.p0, other_outer.p1, on_a, on_b);

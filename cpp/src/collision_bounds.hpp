@@ -22,8 +22,10 @@ enum class Bound {
 
 // The primitive `prim` (sphere, box or cylinder) at pose_prim against `other` (a mesh, box,
 // sphere or cylinder) at pose_other. Touching is looked for only when touch_below > 0. Other
-// shapes, and mesh trees deeper than the traversal's stack, give kUnknown.
+// shapes, and mesh trees deeper than the traversal's stack, give kUnknown. With kClear,
+// `lower` (when given) is set to a proven lower bound of the distance, >= clear_at: what the
+// proof showed (CollisionData::memo keeps it for the next queries).
 Bound capsule_bound(const CollisionShape& prim, const Pose& pose_prim, const CollisionShape& other,
-                    const Pose& pose_other, double clear_at, double touch_below);
+                    const Pose& pose_other, double clear_at, double touch_below, double* lower = nullptr);
 
 }  // namespace weldcpp

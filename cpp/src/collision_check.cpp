@@ -122,9 +122,12 @@ struct PairQuery {
   bool done = false;
 
   // Checks one pair; sets `done` when the query may stop (first offending pair found).
+  // `lower` is set to a proven lower bound of the pair's distance when it is farther than the
+  // margin, else to -inf (CollisionData::memo).
   void run(const CollisionShape& a, const Pose& pa, const Eigen::AlignedBox3d& box_a, const CollisionShape& b,
-           const Pose& pb, const Eigen::AlignedBox3d& box_b, CollisionPair pair) {
+           const Pose& pb, const Eigen::AlignedBox3d& box_b, CollisionPair pair, double& lower) {
     const double margin = request.margin;
+    lower = -std::numeric_limits<double>::infinity();
     // Pairs farther than the bound cannot offend nor beat the current minimum.
     const double bound = request.exact_min_distance ? std::max(margin, result.min_distance) : margin;
     // (A body inside a closed mesh has its box inside the mesh's box: a zero gap.)
@@ -136,7 +139,10 @@ struct PairQuery {
       if (d < bound) offend(pair, d);
       return;
     }
-    if (gap >= bound) return;
+    if (gap >= bound) {
+      lower = gap;
+      return;
+    }
     // The verdict alone (collision_bounds.hpp): a robot primitive whose outer capsule clears
     // the other body by the margin, or grown shapes that do not touch, are farther apart
     // than the margin; for the verdict only, one whose inner capsule comes within the
@@ -144,17 +150,27 @@ struct PairQuery {
     if (!request.exact_min_distance && !wholly_inside) {
       const double clear_at = margin + kInflateSlack;
       const double touch_below = request.verdict_only ? margin - kInflateSlack : 0.0;
-      const Bound bound_test = capsule_bound(a, pa, b, pb, clear_at, touch_below);
-      if (bound_test == Bound::kClear) return;
+      double proven = clear_at;
+      const Bound bound_test = capsule_bound(a, pa, b, pb, clear_at, touch_below, &proven);
+      if (bound_test == Bound::kClear) {
+        lower = proven;
+        return;
+      }
       if (bound_test == Bound::kTouching) return offend(pair, touch_below);
-      if (!inflated_contact(a, pa, b, pb, clear_at)) return;
+      if (!inflated_contact(a, pa, b, pb, clear_at)) {
+        lower = clear_at;
+        return;
+      }
     }
     double d = distance_below(a, pa, b, pb, bound, gap == 0.0);
     if (d > 0.0 && wholly_inside) {
       // Wholly inside: the signed distance is minus the distance to the surface.
       d = -distance_below(a, pa, b, pb, std::numeric_limits<double>::max(), false);
     }
-    if (d >= bound) return;
+    if (d >= bound) {
+      lower = d;
+      return;
+    }
     offend(pair, d);
   }
 
@@ -194,7 +210,9 @@ CollisionData::CollisionData(const Robot& robot, const RobotCollisionModel& mode
     : robot_data(robot),
       link_poses(robot.links().size()),
       shape_poses(model.shapes().size()),
-      shape_aabbs(model.shapes().size()) {}
+      shape_aabbs(model.shapes().size()),
+      shape_call(model.shapes().size(), 0),
+      link_call(robot.links().size(), 0) {}
 
 void check(const Scene& scene, const Robot& robot, const RobotCollisionModel& model, CollisionData& data,
            const Vector6d& q, const Pose& base, const CheckRequest& request, CheckResult& result) {
@@ -213,27 +231,93 @@ void check(const Scene& scene, const Robot& robot, const RobotCollisionModel& mo
     }
   }
   result.clear();
-
-  link_poses(robot, data.robot_data, q, base, data.link_poses.data());
   const auto& shapes = model.shapes();
-  for (size_t s = 0; s < shapes.size(); ++s) {
-    data.shape_poses[s] = data.link_poses[shapes[s].link] * shapes[s].origin;
-    data.shape_aabbs[s] = shapes[s].shape.world_aabb(data.shape_poses[s]);
+  const auto& self_pairs = model.self_pairs();
+
+  // Temporal coherence (CollisionData::memo): started over for another scene (or one with
+  // an object added), model or base pose; never for exact distances or the reference path.
+  CollisionData::PairMemo& memo = data.memo;
+  const bool coherent = !request.exact_min_distance && !request.reference;
+  const size_t scene_pairs = shapes.size() * objects.size();
+  if (coherent && (memo.scene != scene.stamp() || memo.model != model.stamp() ||
+                   memo.lower.size() != scene_pairs + self_pairs.size() || memo.base.matrix() != base.matrix())) {
+    memo.scene = scene.stamp();
+    memo.model = model.stamp();
+    memo.base = base;
+    memo.lower.assign(scene_pairs + self_pairs.size(), -std::numeric_limits<double>::infinity());
+    memo.q.resize(memo.lower.size());
   }
+  // The allowed scene pairs of this mount, listed once per scene, model and mount.
+  if (data.allowed_for.scene != scene.stamp() || data.allowed_for.model != model.stamp() ||
+      data.allowed_for.mount != mount) {
+    data.allowed_for = {scene.stamp(), model.stamp(), mount};
+    data.allowed.resize(scene_pairs);
+    for (size_t s = 0; s < shapes.size(); ++s)
+      for (size_t o = 0; o < objects.size(); ++o)
+        data.allowed[s * objects.size() + o] = allowed_scene_collision(shapes[s], objects[o], int(o) == mount);
+  }
+  // A pair proven at least `lower` apart at memo.q, whose bodies have since moved apart or
+  // together by at most the joint motion times the motion radii, is still farther than the
+  // margin when the rest clears it (with the check's own slack for rounding). NaN (a
+  // non-revolute joint's infinite radius times no motion) is never clear.
+  const double clear_at = request.margin + kInflateSlack;
+  auto still_clear = [&](size_t k, const Vector6d& motion_radius) {
+    return memo.lower[k] - (q - memo.q[k]).cwiseAbs().dot(motion_radius) >= clear_at;
+  };
+  // The forward kinematics once a pair has to be asked, and a link's and a shape's pose
+  // (and box) once a pair of it is (CollisionData::shape_call, link_call).
+  bool posed = false;
+  if (++data.calls == 0) {  // wrapped around: no link or shape is posed by call 1 yet
+    std::fill(data.shape_call.begin(), data.shape_call.end(), 0u);
+    std::fill(data.link_call.begin(), data.link_call.end(), 0u);
+    data.calls = 1;
+  }
+  const unsigned call = data.calls;
+  auto pose_shape = [&](size_t s) {
+    if (data.shape_call[s] == call) return;
+    data.shape_call[s] = call;
+    if (!posed) {
+      posed = true;
+      joint_frames(robot, data.robot_data, q);
+    }
+    const size_t link = size_t(shapes[s].link);
+    if (data.link_call[link] != call) {
+      data.link_call[link] = call;
+      data.link_poses[link] = link_pose(robot, data.robot_data, link, base);
+    }
+    data.shape_poses[s] = data.link_poses[link] * shapes[s].origin;
+    data.shape_aabbs[s] = shapes[s].shape.world_aabb(data.shape_poses[s]);
+  };
+  auto remember = [&](size_t k, double lower) {
+    if (!coherent) return;
+    memo.lower[k] = lower;
+    memo.q[k] = q;
+  };
 
   PairQuery query{request, result};
   auto scene_pair = [&](size_t s, size_t o) {
+    const size_t k = s * objects.size() + o;
+    if (coherent && still_clear(k, shapes[s].motion_radius)) return;
+    pose_shape(s);
+    double lower;
     query.run(shapes[s].shape, data.shape_poses[s], data.shape_aabbs[s], objects[o].shape, objects[o].pose,
-              objects[o].aabb, CollisionPair{shapes[s].link, -1, int(o)});
+              objects[o].aabb, CollisionPair{shapes[s].link, -1, int(o)}, lower);
+    remember(k, lower);
   };
-  auto self_pair = [&](size_t a, size_t b) {
-    query.run(shapes[a].shape, data.shape_poses[a], data.shape_aabbs[a], shapes[b].shape, data.shape_poses[b],
-              data.shape_aabbs[b], CollisionPair{shapes[a].link, shapes[b].link, -1});
+  auto self_pair = [&](size_t k) {
+    if (coherent && still_clear(scene_pairs + k, model.self_pair_motion()[k])) return;
+    const auto [a, b] = self_pairs[k];
+    pose_shape(size_t(a));
+    pose_shape(size_t(b));
+    double lower;
+    query.run(shapes[size_t(a)].shape, data.shape_poses[size_t(a)], data.shape_aabbs[size_t(a)],
+              shapes[size_t(b)].shape, data.shape_poses[size_t(b)], data.shape_aabbs[size_t(b)],
+              CollisionPair{shapes[size_t(a)].link, shapes[size_t(b)].link, -1}, lower);
+    remember(scene_pairs + k, lower);
   };
   // Verdict only: the last witness first (CollisionData::witness), when it is still a pair
   // the loops below would ask (the scene or the model may differ from the last call's); a
   // witness that no longer offends is skipped there.
-  const auto& self_pairs = model.self_pairs();
   CollisionData::Witness& w = data.witness;
   bool witness_asked = false;
   if (request.verdict_only && w.shape >= 0) {
@@ -243,7 +327,7 @@ void check(const Scene& scene, const Robot& robot, const RobotCollisionModel& mo
       scene_pair(a, b);
       witness_asked = true;
     } else if (w.self && b < self_pairs.size() && self_pairs[b].first == int(a)) {
-      self_pair(size_t(self_pairs[b].first), size_t(self_pairs[b].second));
+      self_pair(b);
       witness_asked = true;
     }
     if (query.done) return;
@@ -254,14 +338,14 @@ void check(const Scene& scene, const Robot& robot, const RobotCollisionModel& mo
   // Robot against the scene, then robot against itself.
   for (size_t s = 0; s < shapes.size() && !query.done; ++s)
     for (size_t o = 0; o < objects.size() && !query.done; ++o) {
-      if (allowed_scene_collision(shapes[s], objects[o], int(o) == mount) || is_witness(false, s, o)) continue;
+      if (data.allowed[s * objects.size() + o] || is_witness(false, s, o)) continue;
       scene_pair(s, o);
       if (query.done) w = {int(s), int(o), false};
     }
   for (size_t k = 0; k < self_pairs.size() && !query.done; ++k) {
-    const auto [a, b] = self_pairs[k];
+    const int a = self_pairs[k].first;
     if (is_witness(true, size_t(a), k)) continue;
-    self_pair(size_t(a), size_t(b));
+    self_pair(k);
     if (query.done) w = {a, int(k), true};  // (other: the index in model.self_pairs())
   }
 }

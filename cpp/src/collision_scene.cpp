@@ -1,10 +1,16 @@
 // Scene: the named, placed environment objects (spec/cases.md: floor, walls, plates, tubes).
+#include <atomic>
 #include <stdexcept>
 
 #include "weldcpp/collision.hpp"
 #include "weldcpp/validate.hpp"
 
 namespace weldcpp {
+
+std::uint64_t next_stamp() {
+  static std::atomic<std::uint64_t> last{0};
+  return ++last;
+}
 
 int Scene::object_index(const std::string& name) const {
   for (size_t i = 0; i < objects_.size(); ++i)
@@ -24,6 +30,7 @@ int Scene::add(const std::string& name, CollisionShape shape, const Pose& pose, 
     o.aabb = o.shape.world_aabb(pose);
   }
   objects_.push_back(std::move(o));
+  stamp_ = next_stamp();
   return static_cast<int>(objects_.size()) - 1;
 }
 

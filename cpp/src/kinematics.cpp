@@ -50,7 +50,7 @@ Pose fk(const Robot&, RobotData& d, const Vector6d& q) {
   return to_pose(f);
 }
 
-void link_poses(const Robot& robot, RobotData& d, const Vector6d& q, const Pose& base, Pose* out) {
+void joint_frames(const Robot&, RobotData& d, const Vector6d& q) {
   check_finite(q);
   // Walk the chain once with KDL's Segment::pose, keeping the frame after each movable
   // joint; every link is one of those frames times its fixed offset.
@@ -67,8 +67,16 @@ void link_poses(const Robot& robot, RobotData& d, const Vector6d& q, const Pose&
       f = f * seg.pose(0.0);
     }
   }
-  const auto& links = robot.links();
-  for (size_t i = 0; i < links.size(); ++i) out[i] = base * to_pose(d.joint_frames[links[i].joint] * links[i].offset);
+}
+
+Pose link_pose(const Robot& robot, const RobotData& d, size_t link, const Pose& base) {
+  const LinkFrame& l = robot.links()[link];
+  return base * to_pose(d.joint_frames[size_t(l.joint)] * l.offset);
+}
+
+void link_poses(const Robot& robot, RobotData& d, const Vector6d& q, const Pose& base, Pose* out) {
+  joint_frames(robot, d, q);
+  for (size_t i = 0; i < robot.links().size(); ++i) out[i] = link_pose(robot, d, i, base);
 }
 
 Matrix6d jacobian(const Robot&, RobotData& d, const Vector6d& q) {

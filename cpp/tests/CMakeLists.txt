@@ -19,6 +19,8 @@ weldcpp_test(test_ik)
 weldcpp_test(test_collision)
 weldcpp_test(test_segment_triangle)
 target_link_libraries(test_segment_triangle PRIVATE fcl)  # the oracle: FCL capsule-triangle
+weldcpp_test(test_collision_coherence)
+target_link_libraries(test_collision_coherence PRIVATE fcl)  # shape types of the robot's bodies
 weldcpp_test(test_collision_bounds)
 target_link_libraries(test_collision_bounds PRIVATE fcl)  # the oracle: FCL's distance
 weldcpp_test(test_evaluation)

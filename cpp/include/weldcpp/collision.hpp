@@ -6,6 +6,7 @@
 // Model / Data split (design.md): a Scene and a RobotCollisionModel are built once (meshes
 // loaded and their bounding-volume hierarchies built once), then `check` runs for any number
 // of joint configurations and base placements with a per-thread CollisionData.
+#include <cstdint>
 #include <limits>
 #include <memory>
 #include <string>
@@ -19,6 +20,9 @@ class CollisionGeometry;
 }
 
 namespace weldcpp {
+
+// A number never returned before in this process (Scene::stamp, RobotCollisionModel::stamp).
+std::uint64_t next_stamp();
 
 // A triangle mesh in metres, vertices shared between triangles.
 struct TriangleMesh {
@@ -85,9 +89,13 @@ class Scene {
 
   const std::vector<SceneObject>& objects() const { return objects_; }
   int object_index(const std::string& name) const;  // -1 if absent
+  // Unique in the process to these contents: a new one with every object added (so that a
+  // workspace's memo, CollisionData::PairMemo, never outlives what it was proven on).
+  std::uint64_t stamp() const { return stamp_; }
 
  private:
   std::vector<SceneObject> objects_;
+  std::uint64_t stamp_ = next_stamp();
   struct CachedMesh {
     std::string path;
     Eigen::Vector3d scale;
@@ -103,6 +111,10 @@ struct RobotShape {
   bool nozzle = false;
   Pose origin = Pose::Identity();  // in the link frame
   CollisionShape shape;
+  // Temporal coherence (CollisionData::memo): turning joint j (1..6) by dq moves no point of
+  // this shape by more than |dq| * motion_radius[j - 1] (metres per radian, 0 for the joints
+  // after its body). +inf where a joint is not revolute (no bound, no coherence).
+  Vector6d motion_radius = Vector6d::Zero();
 };
 
 // The robot's collision bodies, built once per Robot (mesh files loaded once). Links joined
@@ -114,11 +126,17 @@ class RobotCollisionModel {
   const std::vector<RobotShape>& shapes() const { return shapes_; }
   // Pairs of shapes of the robot that are checked against each other.
   const std::vector<std::pair<int, int>>& self_pairs() const { return self_pairs_; }
+  // Per self pair: the joints between its two bodies move one relative to the other by at
+  // most sum_j |dq_j| * weight_j (the joints before both move them together, rigidly).
+  const std::vector<Vector6d>& self_pair_motion() const { return self_pair_motion_; }
   size_t link_count() const { return link_count_; }
+  std::uint64_t stamp() const { return stamp_; }  // as Scene::stamp
 
  private:
+  std::uint64_t stamp_ = next_stamp();
   std::vector<RobotShape> shapes_;
   std::vector<std::pair<int, int>> self_pairs_;
+  std::vector<Vector6d> self_pair_motion_;
   size_t link_count_ = 0;
 };
 
@@ -179,6 +197,16 @@ class CollisionData {
   std::vector<Pose> link_poses;
   std::vector<Pose> shape_poses;
   std::vector<Eigen::AlignedBox3d> shape_aabbs;
+  // Which call of `check` last computed each shape's pose and box, and each link's pose
+  // (`calls` counts them; a shape is posed only when a pair of it is asked).
+  std::vector<unsigned> shape_call, link_call;
+  unsigned calls = 0;
+  // allowed_scene_collision of each (shape, object) pair, for one scene, model and mount.
+  std::vector<char> allowed;
+  struct {
+    std::uint64_t scene = 0, model = 0;
+    int mount = -1;
+  } allowed_for;
   // The pair that last proved a verdict-only query colliding (robot shape and scene object,
   // or robot shape and the index of its pair in RobotCollisionModel::self_pairs(); -1:
   // none). Consecutive queries of a search are near each other in
@@ -188,6 +216,19 @@ class CollisionData {
     int shape = -1, other = -1;
     bool self = false;
   } witness;
+  // Temporal coherence (issue 11, conservative advancement as in FCL): per pair, a proven
+  // lower bound of its distance at the joint angles it was last asked at. A pair whose
+  // bound, less how far the joints have since moved its bodies (RobotShape::motion_radius),
+  // still clears the margin cannot offend, and is not asked again; when no pair needs
+  // asking, not even the forward kinematics run. Valid for one scene, model and base pose:
+  // `check` starts over when any of them changes. Not used for exact distances or the
+  // reference path.
+  struct PairMemo {
+    std::uint64_t scene = 0, model = 0;  // their stamps
+    Pose base = Pose::Identity();
+    std::vector<double> lower;      // scene pairs (shape * objects + object), then self pairs
+    std::vector<Vector6d> q;        // the joint angles each bound holds at
+  } memo;
 };
 
 // Is anything of the robot at joint angles q, with its base at `base` in the world, within

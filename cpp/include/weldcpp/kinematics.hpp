@@ -55,6 +55,10 @@ Pose fk(const Robot& robot, RobotData& data, const Vector6d& q);
 // Poses of every link of robot.links(), in the frame `base` maps to (pass the identity for
 // the base frame, a base placement for the world). `out` must hold robot.links().size().
 void link_poses(const Robot& robot, RobotData& data, const Vector6d& q, const Pose& base, Pose* out);
+// link_poses in two steps, for callers that need a few links only (the margin check):
+// joint_frames walks the chain at q into data.joint_frames; link_pose then places link i.
+void joint_frames(const Robot& robot, RobotData& data, const Vector6d& q);
+Pose link_pose(const Robot& robot, const RobotData& data, size_t link, const Pose& base);
 
 // Geometric Jacobian at the tool frame's origin, in the base frame: rows 0-2 linear
 // velocity, rows 3-5 angular velocity.

@@ -17,6 +17,9 @@ from weldcpp import cases
 from weldcpp.evaluation import _SPIN_OBJECTIVE
 
 CORE = weldcpp._core
+# Rule 5, and the rules named before it at a sample (weldcpp.evaluation._first_failure).
+TORQUE_RULE = np.uint8(CORE.RULES["torque"])
+EARLIER_RULES = np.uint8(CORE.RULES["reach"] | CORE.RULES["collision"] | CORE.RULES["singularity"])
 SEAMS_PER_CASE = 40  # 200 over the five cases
 SAMPLES = 10
 
@@ -122,28 +125,47 @@ def test_pruned_free_spin_search_equals_the_plain_dp():
 @pytest.mark.parametrize("case_id", ["case1", "case4", "case5"])
 def test_verdicts_only_keeps_every_verdict(case_id):
     """EvaluationRequest::verdicts_only (placement sweeps) against the full evaluation on the
-    random seams near the workpieces: the same rules, q, intervals, static torques and
-    speeds; only the pairs' distances may be bounds and the dynamic torques are left out.
-    And the criterion and the best posture of the case's own seams, through weldcpp.evaluate."""
+    random seams near the workpieces: the same q, feasibility, intervals and speeds; the
+    same rules, except that rule 5 is not judged where rules 1-3 already fail (its torque
+    is NaN there, and computed everywhere when nothing is feasible); only the pairs'
+    distances may be bounds and the dynamic torques are left out. And the criterion, the
+    best posture, each posture's figures and first failure of the case's own seams, through
+    weldcpp.evaluate."""
     case = cases.load_case(next(f for f in cases.bundled() if f.name.startswith(case_id + "_")))
     scene = case.scene()
     rng = np.random.default_rng(1200 + int(case_id[-1]))
-    flagged = 0
+    flagged = lazy = 0
     for k, (robot, base, mount, poses, times) in enumerate(_random_runs(case, rng)):
         extra = {"free_spin": True, "spin_step_deg": 45.0} if k % 4 == 0 else {}
         full = CORE.evaluate_path(robot, poses, times, base, scene, mount=mount, threads=1, **extra)
         lean = CORE.evaluate_path(robot, poses, times, base, scene, mount=mount, threads=1, verdicts_only=True, **extra)
         assert [t["label"] for t in lean] == [t["label"] for t in full]
         for a, b in zip(lean, full):
-            for field in ("rules", "q", "tau", "qd"):
+            for field in ("q", "qd"):
                 np.testing.assert_array_equal(a[field], b[field], err_msg=f"{case_id} seam {k} {field}")
+            earlier = b["rules"] & EARLIER_RULES
+            judged = earlier == 0 if (b["rules"] == 0).any() else np.ones(len(earlier), bool)
+            np.testing.assert_array_equal(a["rules"][judged], b["rules"][judged], err_msg=f"{case_id} seam {k}")
+            np.testing.assert_array_equal(a["rules"] & ~TORQUE_RULE, b["rules"] & ~TORQUE_RULE)
+            np.testing.assert_array_equal(a["tau"][judged], b["tau"][judged], err_msg=f"{case_id} seam {k} tau")
+            assert np.isnan(a["tau"][~judged]).all()
+            lazy += int((~judged & np.isfinite(b["q"]).all(axis=1)).sum())
             assert a["interval"] == b["interval"] and a["feasible_fraction"] == b["feasible_fraction"]
+            for figure in ("tau_mean_pct", "tau_max_pct", "tau_max_joint", "qd_mean_pct", "qd_max_pct"):
+                assert a[figure] == b[figure], (case_id, k, figure)
             assert np.isnan(a["tau_dyn"]).all() and np.isfinite(b["tau_dyn"][np.isfinite(b["q"]).all(axis=1)]).all()
             flagged += int(((b["rules"] & CORE.RULES["collision"]) != 0).sum())
     assert flagged > 20, flagged  # collisions occur, so the verdict-only queries are asked
+    assert lazy > 20, lazy  # and torques are left out
     for seam in case.seams[:2]:
         for camera in ("front", "free"):
             want = weldcpp.evaluate(case, "ur_like", next(iter(case.bases)), seam, camera)
             got = weldcpp.evaluate(case, "ur_like", next(iter(case.bases)), seam, camera, verdicts_only=True)
             assert got.criterion == want.criterion
             assert (got.best and got.best.label) == (want.best and want.best.label)
+            # (The colliding pair named may differ: verdict-only queries ask the last
+            # offending pair first, CollisionData::witness.)
+            for g, w in zip(got.postures, want.postures):
+                failure = [(f.rule, f.sample) if f else None for f in (g.first_failure, w.first_failure)]
+                assert (g.label, failure[0], g.tau_mean_pct, g.tau_max_pct) == \
+                       (w.label, failure[1], w.tau_mean_pct, w.tau_max_pct)

@@ -2,6 +2,7 @@
 #include <pybind11/stl.h>
 
 #include <optional>
+#include <unordered_map>
 
 #include "arrays.hpp"
 #include "released.hpp"
@@ -13,34 +14,55 @@ namespace weldcpp::bindings {
 
 namespace {
 
+// (n, 6) rows, copied in one go: a std::vector<Vector6d> is n * 6 contiguous doubles.
+static_assert(sizeof(Vector6d) == kDof * sizeof(double), "Vector6d is six packed doubles");
 py::array_t<double> rows_of(const std::vector<Vector6d>& v) {
-  py::array_t<double> out({py::ssize_t(v.size()), py::ssize_t(kDof)});
-  for (size_t i = 0; i < v.size(); ++i)
-    for (int j = 0; j < kDof; ++j) out.mutable_at(py::ssize_t(i), j) = v[i][j];
-  return out;
+  return py::array_t<double>({py::ssize_t(v.size()), py::ssize_t(kDof)}, v.empty() ? nullptr : v.data()->data());
 }
 
-py::dict to_dict(const PostureTrack& t, const Scene* scene, const Robot& robot) {
+// The names of a pair's two sides as Python strings, each made once per evaluation (a
+// placement sweep converts thousands of colliding samples: issue 12).
+class PairNames {
+ public:
+  PairNames(const Scene* scene, const Robot& robot) : scene_(scene), robot_(robot) {}
+  std::pair<py::object, py::object> of(const CollisionPair& pair) {
+    if (pair.link < 0 || !scene_) return {py::none(), py::none()};
+    const int other = pair.other_link >= 0 ? pair.other_link : kObjects + pair.object;
+    auto [a, b] = pair_names(*scene_, robot_, pair);
+    return {name(pair.link, a), name(other, b)};
+  }
+
+ private:
+  static constexpr int kObjects = 1 << 20;  // keys of scene objects, after the links'
+  py::object name(int key, const std::string& text) {
+    auto it = cache_.find(key);
+    if (it == cache_.end()) it = cache_.emplace(key, py::str(text)).first;
+    return it->second;
+  }
+  const Scene* scene_;
+  const Robot& robot_;
+  std::unordered_map<int, py::object> cache_;
+};
+
+py::dict to_dict(const PostureTrack& t, PairNames& names) {
   const py::ssize_t n = py::ssize_t(t.verdicts.size());
   py::array_t<std::uint8_t> rules(n);
   py::array_t<std::int8_t> speed_joint(n), torque_joint(n), family(n);
   py::array_t<double> pair_distance(n);
-  py::list pair_a, pair_b;
+  py::list pair_a(n), pair_b(n);
+  std::uint8_t* rule_bits = rules.mutable_data();
+  std::int8_t *speed = speed_joint.mutable_data(), *torque = torque_joint.mutable_data(), *fam = family.mutable_data();
+  double* distance = pair_distance.mutable_data();
   for (py::ssize_t i = 0; i < n; ++i) {
     const SampleVerdict& v = t.verdicts[size_t(i)];
-    rules.mutable_at(i) = v.rules;
-    speed_joint.mutable_at(i) = v.speed_joint;
-    torque_joint.mutable_at(i) = v.torque_joint;
-    family.mutable_at(i) = v.family;
-    pair_distance.mutable_at(i) = v.pair.link >= 0 ? v.pair.distance : std::nan("");
-    if (v.pair.link >= 0 && scene) {
-      auto [a, b] = pair_names(*scene, robot, v.pair);
-      pair_a.append(a);
-      pair_b.append(b);
-    } else {
-      pair_a.append(py::none());
-      pair_b.append(py::none());
-    }
+    rule_bits[i] = v.rules;
+    speed[i] = v.speed_joint;
+    torque[i] = v.torque_joint;
+    fam[i] = v.family;
+    distance[i] = v.pair.link >= 0 ? v.pair.distance : std::nan("");
+    auto [a, b] = names.of(v.pair);
+    pair_a[size_t(i)] = a;
+    pair_b[size_t(i)] = b;
   }
   py::dict d;
   d["label"] = posture_name(t.start_label);
@@ -142,7 +164,8 @@ void bind_evaluation(py::module_& m) {
             },
             /*long_call=*/true);
         py::list out;
-        for (const auto& tr : tracks) out.append(to_dict(tr, ctx.scene, *robot.model));
+        PairNames names(ctx.scene, *robot.model);
+        for (const auto& tr : tracks) out.append(to_dict(tr, names));
         return out;
       },
       py::arg("robot"), py::arg("poses"), py::arg("times"), py::arg("base_pose"), py::arg("scene") = py::none(),
@@ -195,8 +218,10 @@ reference_collisions : bool
     shortcut (the fast path's bounds are checked against it). Slow.
 verdicts_only : bool
     Verdicts and the ranking's figures only (placement sweeps): a collision's pair may be
-    reported with an upper bound of its distance, and tau_dyn is NaN (its figures 0)
-    unless torque_model is "dynamic". Rules, intervals, tau and qd are unchanged.
+    reported with an upper bound of its distance, tau is computed only where rules 1-3
+    hold (NaN, rule 5 unflagged elsewhere, unless nothing is feasible), and tau_dyn is
+    NaN (its figures 0) unless torque_model is "dynamic". Feasibility, intervals, qd,
+    the figures and the first failing rule of each sample that is judged are unchanged.
 
 Returns
 -------

@@ -44,6 +44,20 @@ class SampleChecker {
 
   // Rules 3, 5 and 2 at q; the torque is written to tau.
   void check(const Vector6d& q, SampleVerdict& v, Vector6d& tau) {
+    if (lazy_torques()) {
+      // EvaluationRequest::verdicts_only: rules 3 and 2, then the torque (KDL's RNE, the
+      // costliest rule left) only where the sample is still feasible.
+      poll_stop(request_.stop);
+      v.family = nearest_singularity(q);
+      if (v.family >= 0) v.rules |= kRuleSingular;
+      check_collision(q, v);
+      if (v.rules) {
+        tau.setConstant(std::numeric_limits<double>::quiet_NaN());
+        return;
+      }
+      check_torque(q, v, tau);
+      return;
+    }
     check_cheap(q, v, tau);
     if (!request_.all_rules && v.rules) return;
     check_collision(q, v);
@@ -56,6 +70,28 @@ class SampleChecker {
     poll_stop(request_.stop);  // every checked sample of both evaluations passes here
     v.family = nearest_singularity(q);
     if (v.family >= 0) v.rules |= kRuleSingular;
+    check_torque(q, v, tau);
+  }
+
+  // finish_track with this checker's workspace, base and torque model. With lazy torques
+  // and no feasible sample, the torques left out are computed and the track finished
+  // again: its figures are then over every tracked sample (finish_track).
+  void finish(const std::vector<double>& times, PostureTrack& track, const std::vector<int>* pieces = nullptr) {
+    finish_track(ctx_.robot, times, track, data_, base_, request_.torque_model, pieces, !request_.verdicts_only);
+    if (!lazy_torques() || track.interval_begin >= 0) return;
+    bool missing = false;
+    for (size_t i = 0; i < track.q.size(); ++i)
+      if (track.q[i].allFinite() && !track.tau[i].allFinite()) {
+        check_torque(track.q[i], track.verdicts[i], track.tau[i]);
+        missing = true;
+      }
+    if (missing)
+      finish_track(ctx_.robot, times, track, data_, base_, request_.torque_model, pieces, !request_.verdicts_only);
+  }
+
+  // Rule 5 on the static torques (unless the torque model is dynamic: finish_track judges
+  // it), which are written to tau.
+  void check_torque(const Vector6d& q, SampleVerdict& v, Vector6d& tau) {
     tau = gravity_torques(ctx_.robot, data_, q, base_);
     if (request_.torque_model != TorqueModel::kStatic) return;
     int worst;
@@ -63,11 +99,6 @@ class SampleChecker {
       v.rules |= kRuleTorque;
       v.torque_joint = std::int8_t(worst);
     }
-  }
-
-  // finish_track with this checker's workspace, base and torque model.
-  void finish(const std::vector<double>& times, PostureTrack& track, const std::vector<int>* pieces = nullptr) {
-    finish_track(ctx_.robot, times, track, data_, base_, request_.torque_model, pieces, !request_.verdicts_only);
   }
 
   // Rules 3, 2 and 5 as a yes or no, for the free spin's search; rule 5 on the static
@@ -100,6 +131,9 @@ class SampleChecker {
   }
 
  private:
+  // EvaluationRequest::verdicts_only's static torques where rules 1-3 hold only.
+  bool lazy_torques() const { return request_.verdicts_only && request_.all_rules && !request_.whole_seam; }
+
   // Rule 3: the singularity family (0 shoulder, 1 elbow, 2 wrist) nearest to q among those
   // closer than the margin, or -1.
   std::int8_t nearest_singularity(const Vector6d& q) const {

@@ -421,8 +421,10 @@ def evaluate_path(robot: Robot, poses: numpy.typing.ArrayLike, times: numpy.typi
         shortcut (the fast path's bounds are checked against it). Slow.
     verdicts_only : bool
         Verdicts and the ranking's figures only (placement sweeps): a collision's pair may be
-        reported with an upper bound of its distance, and tau_dyn is NaN (its figures 0)
-        unless torque_model is "dynamic". Rules, intervals, tau and qd are unchanged.
+        reported with an upper bound of its distance, tau is computed only where rules 1-3
+        hold (NaN, rule 5 unflagged elsewhere, unless nothing is feasible), and tau_dyn is
+        NaN (its figures 0) unless torque_model is "dynamic". Feasibility, intervals, qd,
+        the figures and the first failing rule of each sample that is judged are unchanged.
     
     Returns
     -------

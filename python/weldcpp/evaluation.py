@@ -316,9 +316,11 @@ def evaluate(case, robot: str = "ur_like", base: str = "A", seam: str = "1", cam
         dynamics with the tracked speeds and accelerations). Both are reported either way
         (PostureResult.tau, tau_dyn and their figures), unless ``verdicts_only``.
     verdicts_only : bool
-        For sweeps (weldcpp.placement): the verdicts, criterion and ranking as usual, but a
-        collision's reported pair may carry an upper bound of its distance instead of FCL's
-        exact one, and the dynamic torques are not computed (tau_dyn NaN) unless
+        For sweeps (weldcpp.placement): the verdicts, criterion, ranking and first failures
+        as usual, but a collision's reported pair may carry an upper bound of its distance
+        instead of FCL's exact one (and may be another colliding pair), the static torques
+        are computed only where rules 1-3 hold (``tau`` NaN and rule 5 unflagged elsewhere,
+        unless nothing is feasible), and the dynamic torques not at all (tau_dyn NaN) unless
         ``torque_model`` is "dynamic" (weldcpp._core.evaluate_path).
     **overrides : welding parameters by name (tilt_deg, drag_deg, stick_out_m, speed_cm_min,
         corner_transition_m)

@@ -69,7 +69,11 @@ struct EvaluationRequest {
   // collision query stops at its first proof (CheckRequest::verdict_only: the pair it
   // reports may carry an upper bound of its distance, not FCL's exact one), and the
   // dynamic torques are not computed (tau_dyn NaN, their figures 0) unless rule 5 judges
-  // them (TorqueModel::kDynamic). Rules, intervals, static torques and speeds are as usual.
+  // them (TorqueModel::kDynamic). With all_rules, the static torques are computed only
+  // where rules 1-3 hold (elsewhere tau is NaN and rule 5 unflagged): rule 5 comes last in
+  // the order failures are named, and the figures are taken over feasible samples, unless
+  // no sample is feasible, when every torque is computed after all. So feasibility,
+  // intervals, speeds, the figures and each posture's first failure are as usual.
   bool verdicts_only = false;
   bool check_collisions = true;
   // Free torch spin (camera not kept): candidate spins about tool z at most this far apart,

@@ -7,6 +7,8 @@ world poses, a collision scene and sampled torch paths.
 
 from __future__ import annotations
 
+import threading
+from collections import OrderedDict
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -35,6 +37,8 @@ _SOURCE_CASES = Path(__file__).resolve().parents[2] / "cases"  # a source checko
 # Welding parameters a path may override, checked against the case's ranges.
 _RANGED = ("tilt_deg", "drag_deg", "stick_out_m", "speed_cm_min", "corner_transition_m")
 _BOUNDED = {"max_step_m": 0.002, "max_rotation_deg": 0.5}  # spec/welding.md: finer only
+_PATHS_KEPT = 16  # Case.path: sampled paths kept per case (a study asks a few per seam)
+_PATHS_LOCK = threading.Lock()  # issue 16: Python threads evaluate one case at once
 
 
 def placement(xyz, rpy) -> np.ndarray:
@@ -124,6 +128,7 @@ class Case:
         self.bases = {n: Base(n, _pose(b), b.mounted_on) for n, b in spec.bases.items()}
         self.seams = tuple(spec.seams)
         self.scene_objects = {n: self._object(n, o) for n, o in spec.scene.items()}
+        self._paths: OrderedDict = OrderedDict()  # see path()
         self._seams = {}
         for name, s in spec.seams.items():
             try:
@@ -186,7 +191,24 @@ class Case:
         "behind" or "free"; ``overrides`` of welding parameters by name (``tilt_deg=42``)."""
         if camera not in CAMERAS:
             raise ValueError(f"camera: expected one of {', '.join(CAMERAS)}, got {camera!r}")
-        return sample_path(self.seam(seam), self.params(**overrides), camera)
+        params = self.params(**overrides)
+        # The path is on the workpiece, whatever the base: a placement sweep asks the same
+        # one for every placement (issue 12). Kept per case for the last _PATHS_KEPT
+        # (seam, camera, parameters), its arrays read-only since every caller shares them.
+        key = (seam, camera, params)
+        with _PATHS_LOCK:
+            hit = self._paths.get(key)
+            if hit is not None:
+                self._paths.move_to_end(key)
+                return hit
+        path = sample_path(self.seam(seam), params, camera)
+        for a in (path.poses, path.contact_tips, path.times, path.s, path.segment, path.speeds):
+            a.setflags(write=False)
+        with _PATHS_LOCK:
+            self._paths[key] = path
+            while len(self._paths) > _PATHS_KEPT:
+                self._paths.popitem(last=False)
+        return path
 
     def scene(self):
         """The collision scene (weldcpp.Scene) of the case's objects."""

@@ -204,6 +204,11 @@ def main() -> None:
     ours()  # warm-up: the scene's collision model for this robot is built on first use
     t_ours, tracks = best_of(ours, 20)  # postures over both cores (the default)
     t_ours_1, _ = best_of(lambda: ours(threads=1), 20)
+    # What a placement sweep asks (weldcpp.placement): the same verdicts and figures, without
+    # the exact pair distances, the dynamic torques or the torques of samples rules 1-3 fail.
+    t_lean_1, lean = best_of(lambda: weldcpp._core.evaluate_path(
+        robot, path.contact_tips, path.times, base.pose, scene, mount=base.mounted_on, threads=1,
+        verdicts_only=True), 20)
     ours_rules = np.array([t["rules"] for t in tracks])
     t_ours_free, _ = best_of(lambda: weldcpp._core.evaluate_path(robot, path.contact_tips, path.times, base.pose), 20)
     P = len(tracks)
@@ -251,6 +256,8 @@ def main() -> None:
     rows = [
         ("complete check, per (sample, posture)", per_pair(t_ours), per_pair(t_glue)),
         ("complete check on one thread, per (sample, posture)", per_pair(t_ours_1), per_pair(t_glue)),
+        ("verdicts only (placement sweeps) on one thread, per (sample, posture)", per_pair(t_lean_1),
+         per_pair(t_glue)),
         (f"complete check, per sample ({P} postures)", t_ours / n * 1e6, t_glue / n * 1e6),
         ("without collision (weldcpp: scene=None, both cores), per (sample, posture)", per_pair(t_ours_free),
          per_pair(t_glue - t_glue_coll)),
@@ -263,6 +270,9 @@ def main() -> None:
     print(f"\nGoal (issue 6): >= 5x faster than the glue: {ratio:.1f}x on both cores "
           f"({t_glue / t_ours_1:.1f}x on one), {met(ratio >= 5)}; "
           f"< 40 µs per sample for all postures: {us:.1f} µs, {met(us < 40)}")
+    print(f"Goal (issue 11): <= 1.5 µs per (sample, posture) on one thread: {per_pair(t_ours_1):.2f} µs in full, "
+          f"{per_pair(t_lean_1):.2f} µs verdicts only, {met(per_pair(t_ours_1) <= 1.5)}")
+    assert all((a["rules"] == 0).tolist() == (b["rules"] == 0).tolist() for a, b in zip(lean, tracks))
     print("\nGlue, by stage (best of 10 each) | µs per (sample, posture)\n|---|---|")
     for what, t in stages.items():
         print(f"| {what} | {per_pair(t):.3f} |")

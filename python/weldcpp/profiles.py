@@ -16,7 +16,10 @@ def draw_profiles(profile: dict, title: str, out: str | Path, speed_margin_pct: 
     (weldcpp.study.profile_of). ``speed_margin_pct`` draws criterion 3's 80 % line."""
     s = np.asarray(profile["s"])
     bad = np.asarray(profile["rules"]) != 0
-    fig = Figure(figsize=(8, 6))
+    fig = Figure(figsize=(9, 6))
+    # A fixed layout with room for the legend on the right and two title lines: the study
+    # draws some 60 of these, and bbox_inches="tight" draws each figure twice (issue 11).
+    fig.subplots_adjust(left=0.08, right=0.88, bottom=0.09, top=0.89, hspace=0.08)
     axes = fig.subplots(2, 1, sharex=True)
     for ax, key, what in ((axes[0], "qd_pct", "joint speed"), (axes[1], "tau_pct", "static torque")):
         y = np.asarray(profile[key])
@@ -37,5 +40,5 @@ def draw_profiles(profile: dict, title: str, out: str | Path, speed_margin_pct: 
     sub = profile.get("failure")
     fig.suptitle(title + (f"\nfirst failure: {sub}" if sub else "\nfeasible along the whole seam"), fontsize=10)
     out = Path(out)
-    fig.savefig(out, dpi=dpi, bbox_inches="tight")
+    fig.savefig(out, dpi=dpi)
     return out

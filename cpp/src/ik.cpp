@@ -72,6 +72,8 @@ IkSolver::IkSolver(const Robot& robot) : dh_(extract_dh(robot)) {
   m5_inverse_ = dh_transform(r[4], 0.0).inverse();
   rx_minus_alpha6_ = Eigen::AngleAxisd(-r[5].alpha, Eigen::Vector3d::UnitX()).toRotationMatrix();
   undo_row4_ = Eigen::AngleAxisd(-r[3].alpha, Eigen::Vector3d::UnitX()) * Eigen::Translation3d(0, 0, -r[3].d);
+  for (int i = 0; i < kDof; ++i) cos_alpha_[size_t(i)] = std::cos(r[i].alpha), sin_alpha_[size_t(i)] = std::sin(r[i].alpha);
+  elbow_phi_ = std::atan2(-std::sin(r[2].alpha) * r[3].d, r[2].a);
 }
 
 void IkSolver::solve(const Pose& tool_in_base, IkSolutions& out) const {

@@ -63,6 +63,7 @@ void joint_frames(const Robot&, RobotData& d, const Vector6d& q) {
     if (seg.getJoint().getType() != KDL::Joint::Fixed) {
       f = f * seg.pose(q[j]);
       d.joint_frames[++j] = f;
+      if (j == kDof) return;  // the fixed segments after joint 6 are in the links' offsets
     } else {
       f = f * seg.pose(0.0);
     }

@@ -19,17 +19,24 @@ SingularityDistances IkSolver::singularity(const Vector6d& q) const {
   s.wrist_deg = to_multiple_of_pi_deg(theta[4]);
   // Elbow: the angle of the second link of the planar 2R arm, from stretched or folded.
   if (family_ == IkFamily::SphericalWrist) {
-    const double phi = std::atan2(-std::sin(r[2].alpha) * r[3].d, r[2].a);
-    s.elbow_deg = to_multiple_of_pi_deg(theta[2] + phi);
+    s.elbow_deg = to_multiple_of_pi_deg(theta[2] + elbow_phi_);
   } else {
     s.elbow_deg = to_multiple_of_pi_deg(theta[2]);
   }
   // Shoulder: the wrist point (o_4 = o_5 for the spherical wrist, o_5 for parallel axes;
-  // both are the origin of DH frame 5) against axis 1, in the arm's plane.
-  Pose T = Pose::Identity();
-  for (int i = 0; i < 5; ++i) T = T * dh_transform(r[i], theta[i]);
+  // both are the origin of DH frame 5) against axis 1, in the arm's plane. (dh_transform's
+  // matrix, with the rows' alpha terms precomputed.)
+  auto row = [&](int i) {
+    Pose A = Pose::Identity();
+    const double ct = std::cos(theta[i]), st = std::sin(theta[i]), ca = cos_alpha_[size_t(i)], sa = sin_alpha_[size_t(i)];
+    A.matrix() << ct, -st * ca, st * sa, r[i].a * ct, st, ct * ca, -ct * sa, r[i].a * st, 0, sa, ca, r[i].d, 0, 0, 0, 1;
+    return A;
+  };
+  const Pose first = row(0);
+  Pose T = Pose::Identity() * first;
+  for (int i = 1; i < 5; ++i) T = T * row(i);
   const Eigen::Vector3d p = T.translation();
-  const Eigen::Vector3d x1 = dh_transform(r[0], theta[0]).linear().col(0);
+  const Eigen::Vector3d x1 = first.linear().col(0);
   const double rho = x1.dot(p);  // axis 1 is the z axis of frame 0
   const double h = p.z() - r[0].d;
   s.shoulder_deg = std::atan2(std::abs(rho), std::abs(h)) * kDeg;

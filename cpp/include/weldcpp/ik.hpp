@@ -80,6 +80,10 @@ class IkSolver {
   // Constant pieces of the DH chain, precomputed for the hot path.
   Pose frame0_from_base_, tool_to_frame6_, m6_inverse_, m1_inverse_, m5_inverse_, undo_row4_;
   Eigen::Matrix3d rx_minus_alpha6_;
+  // For singularity(): cos and sin of each row's alpha, and the spherical wrist's elbow
+  // angle offset (the free spin asks the distances of every state it checks).
+  std::array<double, kDof> cos_alpha_{}, sin_alpha_{};
+  double elbow_phi_ = 0.0;
 };
 
 }  // namespace weldcpp

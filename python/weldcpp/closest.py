@@ -112,10 +112,11 @@ def closest_feasible(case, robot: str = "ur_like", base: str = "A", seam: str = 
 
     def evaluate_candidate(candidate) -> ClosestParameters | None:
         _, dist, cam, tilt, drag, trans = candidate
-        # Screened first (each posture checked up to its first failure), evaluated in full
+        # Screened first (each posture checked up to its first failure, verdicts only: no
+        # exact pair distances or dynamic torques, the rules as usual), evaluated in full
         # where a posture welds the whole seam.
         res = evaluate(c, robot, base, seam, cam, tilt_deg=tilt, drag_deg=drag, corner_transition_m=trans,
-                       whole_seam=True, **kw)
+                       whole_seam=True, verdicts_only=True, **kw)
         if not any(not (p.rules & others).any() for p in res.postures):
             return None
         res = evaluate(c, robot, base, seam, cam, tilt_deg=tilt, drag_deg=drag, corner_transition_m=trans, **kw)

@@ -84,3 +84,28 @@ def test_an_unreachable_scheduler_is_a_clear_error(case_file, tmp_path):
                          capture_output=True, text=True, timeout=300, check=False)
     assert run.returncode == 2
     assert f"--scheduler {address}: cannot connect" in run.stderr
+
+
+def test_a_local_cluster_says_nothing_when_port_8787_is_taken():
+    """The scheduler's HTTP server would take Dask's default port 8787 and warn on stderr
+    ("Port 8787 is already in use") when another cluster holds it: a CLI user error or a
+    stop would then be more than one line (issue 16)."""
+    import warnings
+
+    from weldcpp.execution import client_for, close_client
+
+    holder = socket.socket()
+    holder.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+    try:
+        holder.bind(("", 8787))
+        holder.listen()
+    except OSError:
+        pass  # already held by another process: the same situation
+    try:
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            client = client_for(1)
+            close_client(client)
+    finally:
+        holder.close()
+    assert not [w for w in caught if "already in use" in str(w.message)]

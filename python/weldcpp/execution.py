@@ -57,8 +57,10 @@ def client_for(jobs: int = 1, scheduler: str | None = None):
             raise ExecutionError(f"--scheduler {scheduler}: cannot connect ({e})") from None
     if jobs < 1:
         raise ExecutionError(f"--jobs: expected at least 1 worker, got {jobs}")
+    # No dashboard; the scheduler's HTTP server (health routes) on a free port, since it
+    # takes 8787 otherwise and warns on stderr when another cluster holds it.
     cluster = LocalCluster(n_workers=jobs, threads_per_worker=1, processes=True, dashboard_address=None,
-                           silence_logs=logging.ERROR)
+                           scheduler_kwargs={"dashboard_address": ":0"}, silence_logs=logging.ERROR)
     client = Client(cluster)
     client._weldcpp_cluster = cluster  # closed with the client, see close_client
     return client

@@ -1,7 +1,8 @@
 """The live viewer's controls against its scene state (no browser): the posture dropdown
 lists each posture with the feasible share study.json gives it; picking another robot,
 base, seam or posture redraws that run; play moves the sample slider along the path; the
-readout names the sample's failure as weldcpp.evaluation words it."""
+readout names the sample's failure as weldcpp.evaluation words it; a choice with no
+posture is said in the panel and the last run stays drawn."""
 
 from __future__ import annotations
 
@@ -67,3 +68,32 @@ def test_play_moves_the_slider_and_the_readout_follows(viewer):
     f = run.posture.first_failure
     if f is not None:
         assert run.sample_failure(f.sample) == f"{f.rule} ({f.what})"
+
+
+def test_a_choice_with_no_posture_is_said_and_the_last_run_kept(viewer):
+    """Case 4, PUMA-like, base B, seam 1.1, camera behind has no IK solution at the first
+    pose: the panel says so and which run is still drawn, the scene keeps that run, and
+    the next choice with postures draws again. (Each assignment runs the dropdown's
+    callback, as a change in the browser does.)"""
+    try:
+        viewer.robot.value, viewer.base.value, viewer.seam.value = "puma_like", "B", "1.1"
+        kept = viewer.run
+        assert (kept.robot, kept.base, kept.seam, kept.camera) == ("puma_like", "B", "1.1", "front")
+        viewer.camera.value = "behind"
+        summary = viewer.summary.content
+        assert "puma_like base B seam 1.1 camera behind: no IK solution at the first pose, nothing to show" in summary
+        assert "Still drawn: puma_like, base B, seam 1.1, camera front" in summary
+        assert viewer.run is kept and viewer.scene.run is kept
+        viewer.slider.value = 1  # the controls still move the run drawn
+        assert f"**sample 2 / {kept.samples}**" in viewer.readout.content
+        assert viewer.scene.links
+        for link, frame in viewer.scene.links.items():
+            assert frame.position == pytest.approx(kept.link_poses[link][1][:3, 3]), link
+        viewer.camera.value = "front"
+        assert viewer.run is not kept and viewer.run.camera == "front"
+        assert "nothing to show" not in viewer.summary.content
+    finally:
+        viewer.robot.value, viewer.base.value, viewer.seam.value, viewer.camera.value = (
+            vr.ROBOT, vr.BASE, vr.SEAM, vr.CAMERA)
+    assert (viewer.run.robot, viewer.run.base, viewer.run.seam, viewer.run.camera) == (
+        vr.ROBOT, vr.BASE, vr.SEAM, vr.CAMERA)

@@ -15,7 +15,7 @@ import numpy as np
 
 from .. import robots, study
 from . import colours, placement_layer
-from .run import ViewRun, build_run, posture_choices
+from .run import ViewerError, ViewRun, build_run, posture_choices
 from .scene import RunScene, camera_view
 
 FRAME_S = 0.05  # play: the slider moves in steps of the path's time, 20 per second
@@ -60,7 +60,14 @@ class Viewer:
 
     def _rerun(self) -> None:
         with self._lock:
-            run = build_run(self.run.case, self.robot.value, self.base.value, self.seam.value, self.camera.value)
+            try:
+                run = build_run(self.run.case, self.robot.value, self.base.value, self.seam.value, self.camera.value)
+            except ViewerError as e:
+                # A choice with nothing to show (no IK at the first pose): a callback that
+                # raised would leave the dropdowns on the new choice and the scene on the
+                # old run with no word to the user. Say it, and say what is still drawn.
+                self.summary.content = f"**{e}.** Still drawn: {self._run_summary(self.run)}"
+                return
             choices = posture_choices(run.result)
             self.posture.options = list(choices)
             self.posture.value = next(iter(choices))
@@ -82,11 +89,7 @@ class Viewer:
             self.scene.draw_run(run)
             self.slider.max = max(run.samples - 1, 1)
             self.slider.value = 0
-            p, f = run.posture, run.posture.first_failure
-            self.summary.content = (
-                f"{run.robot}, base {run.base}, seam {run.seam}, camera {run.camera}: posture **{p.label}** "
-                f"{'FEASIBLE' if p.feasible else 'infeasible'}, {100 * p.feasible_fraction:.1f} % of "
-                f"{run.samples} samples" + (f"; first failure {f}" if f else ""))
+            self.summary.content = self._run_summary(run)
             self.placement_note.content = (placement_layer.draw(self.server.scene, self.placement, run)
                                            if self.placement is not None else "")
             eye, target = camera_view(run)
@@ -94,6 +97,13 @@ class Viewer:
             self.server.initial_camera.look_at = target
             self.server.initial_camera.up = (0.0, 0.0, 1.0)
             self._show_sample(0)
+
+    @staticmethod
+    def _run_summary(run: ViewRun) -> str:
+        p, f = run.posture, run.posture.first_failure
+        return (f"{run.robot}, base {run.base}, seam {run.seam}, camera {run.camera}: posture **{p.label}** "
+                f"{'FEASIBLE' if p.feasible else 'infeasible'}, {100 * p.feasible_fraction:.1f} % of "
+                f"{run.samples} samples" + (f"; first failure {f}" if f else ""))
 
     def _show_sample(self, i: int) -> None:
         with self._lock:

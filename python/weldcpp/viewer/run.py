@@ -162,8 +162,8 @@ def build_run(case, robot: str, base: str, seam: str, camera: str = "front", pos
     check_names(case, robot, base, seam, camera)
     res = evaluate(case, robot, base, seam, camera, torque_model=torque_model)
     if not res.postures:
-        raise ViewerError(f"case {case.id} {robot} base {base} seam {seam}: the first pose has no IK solution, "
-                          "nothing to show")
+        raise ViewerError(f"case {case.id} {robot} base {base} seam {seam} camera {camera}: "
+                          "no IK solution at the first pose, nothing to show")
     if posture is None:
         chosen = res.best
     else:

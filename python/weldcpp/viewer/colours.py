@@ -43,7 +43,10 @@ LINK_COLOURS = {
     "camera": (20, 90, 255),
 }
 FALLBACK = (150, 150, 150)
-HIGHLIGHT = (255, 0, 255)  # the two bodies of a collision, at the current sample
+# The two bodies of a collision, at the current sample: a bright chartreuse, the hue (90 deg)
+# farthest from every link and verdict colour (link2's yellow is 40 deg away, the feasible
+# green 43 deg); magenta was 15 deg from the singularity colour of the seam.
+HIGHLIGHT = (128, 255, 0)
 SCENE_COLOUR = (175, 175, 185)
 WORKPIECE_COLOUR = (140, 150, 175)
 

@@ -2,7 +2,8 @@
 exported page, read back from the scene data the page carries (viser's recording), equal
 the verdicts in study.json for the same run, posture by posture; the recorded robot
 reaches the torch path where the study says the posture is reachable; the heat map layer
-draws a study's placement section and is skipped without one."""
+draws a study's placement section (as `weldcpp study --placement` writes it, and the
+"grid" form) and is skipped without one."""
 
 from __future__ import annotations
 
@@ -134,6 +135,48 @@ def test_placement_heat_map_from_a_study(tmp_path):
                      "--export", str(tmp_path / "q.html")]) == 0
     _, messages = decode((tmp_path / "q.html").read_text())
     assert not node_messages(messages, "/placement/cells")
+
+
+def test_placement_heat_map_from_weldcpp_study_placement(tmp_path):
+    """The heat map of a study.json written by `weldcpp study --placement` itself (its
+    placement.sweeps[].robots[R].cells): one cell per placement of the robot's grid, at
+    the world position the study gives it, on the tube the base is mounted on, coloured by
+    the robot's own values (red 0, green the best)."""
+    from placement_cases import TUBE_RADIUS_M, tube_seam
+    from weldcpp import cli
+    from weldcpp.viewer import placement_layer
+
+    case = tube_seam(tmp_path)
+    out = tmp_path / "study"
+    assert cli.main(["study", case, "--placement", "--no-relaxed", "--no-plots", "--quiet", "--jobs", "1",
+                     "--out", str(out)]) == 0
+    sweep, = json.loads((out / "study.json").read_text())["placement"]["sweeps"]
+    assert (sweep["base"], sweep["mount_kind"]) == ("A", "tube")
+    mine = sweep["robots"]["ur_like"]["cells"]
+    values = np.array([c["value"] for c in mine])
+    assert values.min() == 0 < values.max(), "the test case should give placements that weld and some that do not"
+    assert cli.main(["view", case, "--robot", "ur_like", "--base", "A", "--seam", "1", "--study", str(out),
+                     "--export", str(tmp_path / "p.html")]) == 0
+    _, messages = decode((tmp_path / "p.html").read_text())
+    (_, msg), = node_messages(messages, "/placement/cells", "PointCloudMessage")
+    pts = np.asarray(msg["props"]["points"], float).reshape(-1, 3)
+    rgb = np.asarray(msg["props"]["colors"]).reshape(-1, 3).astype(int)
+    assert len(pts) == len(mine) == len(sweep["u"]) * len(sweep["v"]) == 81
+    # At the study's positions, lifted 2 mm along the base's z (the base on top of the tube: +z).
+    study_xyz = np.array([c["xyz_m"] for c in mine])
+    assert pts - [0.0, 0.0, 0.002] == pytest.approx(study_xyz, abs=1e-6)
+    # On the mount surface (the case file's tube, not the study's numbers): at the tube's
+    # radius from its axis, the 2 mm lift aside; along it within the tube, +-0.2 m of the
+    # base; around it within +-30 deg of the top.
+    radial = np.hypot(study_xyz[:, 0], study_xyz[:, 2])
+    assert radial == pytest.approx(np.full(81, TUBE_RADIUS_M), abs=1e-5)
+    assert np.all(np.abs(study_xyz[:, 1] + 0.5) <= 0.2 + 1e-6) and np.all(study_xyz[:, 1] < 0)
+    around = np.degrees(np.arctan2(study_xyz[:, 0], study_xyz[:, 2]))
+    assert around.min() == pytest.approx(-30.0, abs=1e-3) and around.max() == pytest.approx(30.0, abs=1e-3)
+    # Coloured by the UR-like's values, not the PUMA-like's: red where 0, green at the best.
+    assert (rgb == placement_layer.colours(values).astype(int)).all()
+    red, green = rgb[values == 0], rgb[values == values.max()]
+    assert (red[:, 0] > red[:, 1]).all() and (green[:, 1] > green[:, 0]).all()
 
 
 def test_the_bodies_of_the_first_failure_are_highlighted(study_json, pages):

@@ -61,7 +61,7 @@ def add_parser(sub) -> None:
     p.add_argument("--port", type=int, default=8080, metavar="P",
                    help="default 8080; when busy, the next free port (printed)")
     p.add_argument("--host", default="127.0.0.1", metavar="HOST", help="default 127.0.0.1 (this machine only)")
-    p.add_argument("--study", metavar="DIR", help="a study's folder: its placement results as a heat map")
+    p.add_argument("--study", metavar="DIR", help="the --out folder of a `weldcpp study --placement`: its placement heat map")
     p.add_argument("--export", metavar="FILE.html", help="write a self-contained page of the run instead of serving")
     p.set_defaults(func=cmd_view)
 

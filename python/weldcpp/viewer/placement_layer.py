@@ -1,12 +1,13 @@
 """The placement heat map of a study (spec/placement.md "Heat maps"), read from study.json
-and drawn on the mount surface. The placement results' format belongs to the placement
-module (issue 12); this reads any top-level section whose name holds "placement" and
-accepts the study's own section ({"sweeps": [...]}, each robot's "cells") and, per entry
-with "case", "robot" and "base":
+and drawn on the mount surface. Its source is `weldcpp study --placement`: the section
+weldcpp.placement.study_section writes ({"sweeps": [...]}, each robot's "cells", made by
+weldcpp.placement.report.record). The format belongs to the placement module (issue 12);
+this reads any top-level section whose name holds "placement", and also, per entry with
+"case", "robot" and "base":
 - "cells": [{"xyz_m": [x, y, z], "value": v}, ...]  (world positions on the mount), or
 - "grid": {"u_m": [...], "v_m": [...], "values": [[...]]}  (offsets along the base's own
   x and y axes on a plane mount).
-Anything else is no heat map, and the viewer says so (``describe``)."""
+Anything else is no heat map, and the viewer says so (the line ``draw`` returns)."""
 
 from __future__ import annotations
 

@@ -158,8 +158,8 @@ def live():
 def test_live_viewer(driver, live):
     from selenium.webdriver.common.by import By
     from selenium.webdriver.common.keys import Keys
+    from weldcpp.viewer.camera import camera_view
     from weldcpp.viewer.run import build_run
-    from weldcpp.viewer.scene import camera_view
 
     run = build_run(vr.CASE, vr.ROBOT, vr.BASE, vr.SEAM, vr.CAMERA)
     eye, target = camera_view(run)  # the camera the viewer gives a new browser (initial_camera)

@@ -15,8 +15,9 @@ import numpy as np
 
 from .. import robots, study
 from . import colours, placement_layer
+from .camera import camera_view
 from .run import ViewerError, ViewRun, build_run, posture_choices
-from .scene import RunScene, camera_view
+from .scene import RunScene
 
 FRAME_S = 0.05  # play: the slider moves in steps of the path's time, 20 per second
 
@@ -40,6 +41,10 @@ class Viewer:
     def _build_gui(self) -> None:
         gui, run = self.server.gui, self.run
         gui.configure_theme(control_width="large")
+        # Docked, the panel takes its width from the canvas instead of floating over it:
+        # the view's middle, where the default camera puts the seam and the robot, is then
+        # the middle of what is seen.
+        gui.main_panel.dock_right()
         gui.add_markdown(f"**{run.case.id}: {run.case.title}**")
         self.robot = gui.add_dropdown("robot", robots.names(), initial_value=run.robot)
         self.base = gui.add_dropdown("base", list(run.case.bases), initial_value=run.base)

@@ -14,8 +14,9 @@ import numpy as np
 
 from ..atomic import write_text
 from . import colours, placement_layer
+from .camera import camera_view
 from .run import ViewRun
-from .scene import RunScene, camera_view
+from .scene import RunScene
 
 MAX_FRAMES = 200  # recorded robot poses: enough for a smooth replay, small enough a file
 

@@ -30,30 +30,6 @@ def seam_colours(run: ViewRun) -> np.ndarray:
     return np.array([colours.VERDICT_COLOURS[v] for v in run.verdicts], dtype=np.uint8)
 
 
-def camera_view(run: ViewRun) -> tuple[np.ndarray, np.ndarray]:
-    """(eye, target): the seam and the base seen from the side of the line between them on
-    which the torch is (the torch reaches the seam, so that side is open), raised, far
-    enough back to hold both (viser's default 75 deg field of view)."""
-
-    def unit(v):
-        n = np.linalg.norm(v)
-        return v / n if n > 1e-9 else v
-
-    seam = run.seam_points
-    base = run.base_pose[:3, 3]
-    centre = seam.mean(axis=0)
-    target = 0.5 * (centre + base)
-    up = np.array([0.0, 0.0, 1.0])
-    across = unit((centre - base) * [1.0, 1.0, 0.0])
-    side = unit(np.cross(across, up)) if np.linalg.norm(across) > 0 else np.array([1.0, 0.0, 0.0])
-    wire = np.asarray(run.result.path.poses)[:, :3, 2].mean(axis=0)
-    if np.dot(side, -wire) < 0:
-        side = -side
-    direction = unit(side + 0.7 * up - 0.3 * across)
-    reach = max(np.linalg.norm(seam - target, axis=1).max(), np.linalg.norm(base - target), 0.4)
-    return target + 3.0 * reach * direction, target
-
-
 @dataclass
 class RunScene:
     """The scene nodes of one viewer: objects and bases (per case), robot and seam (per run)."""
@@ -126,4 +102,4 @@ class RunScene:
             self.objects[name].color = rgb or (colours.WORKPIECE_COLOUR if o.workpiece else colours.SCENE_COLOUR)
 
 
-__all__ = ["RunScene", "camera_view", "seam_colours", "wxyz"]
+__all__ = ["RunScene", "seam_colours", "wxyz"]

@@ -2,6 +2,7 @@
 include(GNUInstallDirs)
 add_library(weldcpp_core
   src/urdf_model.cpp
+  src/xml_depth.cpp
   src/robot.cpp
   src/kinematics.cpp
   src/dynamics.cpp

@@ -76,6 +76,14 @@ def test_an_empty_path_is_an_error():
         _core.evaluate_path(weldcpp.robots.load("ur_like"), np.zeros((0, 4, 4)), np.zeros(0), np.eye(4))
 
 
+def test_deeply_nested_xml_is_refused_not_a_crash():
+    # Was: SIGSEGV at 50,000 levels (TinyXML recurses once per nested element).
+    n = 50_000
+    xml = "<robot name='x'>" + "<a>" * n + "</a>" * n + "</robot>"
+    raises_in_child(lambda: _core.Robot.from_urdf_string(xml), "ValueError",
+                    r"^<string>: XML nested deeper than 64 levels$")
+
+
 # --- hangs -----------------------------------------------------------------------------
 
 def loop_urdf() -> str:

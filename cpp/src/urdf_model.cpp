@@ -17,6 +17,7 @@
 
 #include "weldcpp/robot.hpp"
 #include "weldcpp/validate.hpp"
+#include "xml_depth.hpp"
 
 namespace weldcpp {
 namespace {
@@ -324,6 +325,7 @@ Robot UrdfConverter::convert(const urdf::ModelInterface& model, const std::strin
 
 namespace {
 Robot parse(const std::string& xml, const std::string& tool, const std::string& source, const std::string& base_dir) {
+  require_xml_depth(xml, source);  // before TinyXML, which recurses per level (issue 16)
   urdf::ModelInterfaceSharedPtr model;
   std::string messages, errors;
   {

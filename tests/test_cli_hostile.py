@@ -167,3 +167,75 @@ def test_cap_jobs():
     assert workers.cap_jobs(n) == (n, None)
     assert workers.cap_jobs(n + 1)[0] == n and "capped" in workers.cap_jobs(n + 1)[1]
     assert workers.cap_jobs(1000, force=True) == (1000, None)
+
+
+# --- place: the grid and the workers ---------------------------------------------------------
+
+PLACE = ["place", "case1", "--robot", "ur_like", "--base", "A", "--seam", "1", "--quiet"]
+
+
+def _cli_in_child(argv):
+    """(exit code, stderr) of weldcpp.cli.main in this (forked) process."""
+    import contextlib
+    import io
+
+    err = io.StringIO()
+    with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
+        try:
+            code = cli.main(argv)
+        except SystemExit as e:
+            code = e.code
+    return code, err.getvalue()
+
+
+@pytest.mark.parametrize("span, step, side", [("0.2", "1e-9", "400,000,001"), ("0.2", "1e-6", "400,001"),
+                                              ("100", "0.001", "200,001"), ("1e300", "1e-300", "more than 1e15")])
+def test_place_grid_too_fine_is_one_line_before_any_allocation(tmp_path, span, step, side):
+    # Was: --grid-step 1e-9 killed for want of memory; 1e-6 and --span-m 100 --grid-step
+    # 0.001 a MemoryError traceback. The child's memory is capped (1 GiB), so an allocation
+    # of the grid fails there instead of taking the machine.
+    from forked import run_forked
+
+    out = tmp_path / "out"
+    got = run_forked(_cli_in_child, [*PLACE, "--out", str(out), "--span-m", span, "--grid-step", step],
+                     limit_s=120, memory_bytes=1 << 30)
+    assert got.kind == "returned", got
+    code, err = got.value
+    assert code == 2, err
+    assert err == (f"weldcpp place: --span-m {float(span):g} and --grid-step {float(step):g} give {side} x "
+                   f"{side.removeprefix('more than ')} placements, above the limit of 100,000; use a larger "
+                   f"--grid-step or a smaller --span-m\n")
+    assert not out.exists()
+
+
+def test_place_grid_at_the_limit_is_allowed():
+    from weldcpp.placement.neighbourhood import MAX_GRID_CELLS, axes
+
+    assert MAX_GRID_CELLS == 100_000
+    u, v = axes("plane", 1.57, 0.01)  # 315 x 315 = 99,225 placements
+    assert len(u) == len(v) == 315
+    with pytest.raises(ValueError, match=r"^--span-m 1.58 and --grid-step 0.01 give 317 x 317 placements"):
+        axes("tube", 1.58, 0.01)  # 100,489
+
+
+@pytest.mark.parametrize("force", [False, True])
+def test_place_jobs_are_capped_at_the_cores(tmp_path, capsys, monkeypatch, force):
+    # Was: place --jobs N went uncapped to a Dask LocalCluster of N processes. The cluster
+    # is not started here: the client is replaced by one that records the worker count.
+    import importlib
+
+    from weldcpp.execution import ExecutionError
+
+    sweep = importlib.import_module("weldcpp.placement.sweep")  # the package exports its function as sweep
+    started = []
+
+    def record(jobs, scheduler):
+        started.append(jobs)
+        raise ExecutionError("no cluster in this test")
+    monkeypatch.setattr(sweep, "client_for", record)
+    n = len(os.sched_getaffinity(0))
+    argv = [*PLACE, "--out", str(tmp_path / "out"), "--span-m", "0", "--jobs", "1000"]
+    code, _, err = run_cli(argv + ["--force-jobs"] * force, capsys)
+    assert code == 2 and started == [1000 if force else n], err
+    note = f"weldcpp place: --jobs 1000 capped at {n}, the cores available (--force-jobs to start 1000 workers)"
+    assert (note in err) is not force, err

@@ -332,7 +332,7 @@ def cmd_export(args: argparse.Namespace) -> int:
 def cmd_place(args: argparse.Namespace) -> int:
     from tqdm import tqdm
 
-    from . import study
+    from . import study, workers
     from .comparison import CANDIDATE, REFERENCE
     from .execution import ExecutionError
     from .placement import report
@@ -345,13 +345,17 @@ def cmd_place(args: argparse.Namespace) -> int:
         _check_run_arguments(args, study._load(path))
         if args.jobs < 0:
             raise study.StudyError(f"--jobs: expected 0 (in this process) or more workers, got {args.jobs}")
+        # issue 16: capped at the cores like study's (--jobs 1000 started 1000 Dask workers).
+        jobs, note = workers.cap_jobs(args.jobs, args.force_jobs)
         axes("plane", args.span_m, args.grid_step)  # a bad grid is named before anything is written
+        if note:
+            print(f"weldcpp place: {note}", file=sys.stderr)
         others = [r for r in (REFERENCE, CANDIDATE) if r != args.robot]
         store = ResultStore(Path(args.out) / FILENAME, fresh=args.fresh)
         with store, tqdm(desc="placements", unit="task", file=sys.stderr, disable=args.quiet) as bar:
             s = sweep(path, args.base, [args.robot, *others], seams=[args.seam] if args.seam else None,
                       cameras=[args.camera], span_m=args.span_m, step_m=args.grid_step,
-                      optimise=[args.robot] if args.optimise else [], store=store, jobs=args.jobs,
+                      optimise=[args.robot] if args.optimise else [], store=store, jobs=jobs,
                       scheduler=args.scheduler, progress=bar.update)
     except (ValueError, ExecutionError) as e:  # also StoreError and CaseError
         print(f"weldcpp place: {e}", file=sys.stderr)
@@ -443,8 +447,10 @@ def build_parser() -> argparse.ArgumentParser:
                    help="table, heat map, JSON and the resumable result store (default: placement)")
     where = p.add_mutually_exclusive_group()
     where.add_argument("--jobs", type=int, default=1, metavar="N",
-                       help="Dask LocalCluster of N worker processes (default 1; 0: in this process)")
+                       help="Dask LocalCluster of N worker processes (default 1; 0: in this process; at most the "
+                            "cores available)")
     where.add_argument("--scheduler", metavar="tcp://HOST:PORT", help="a running Dask scheduler instead")
+    p.add_argument("--force-jobs", action="store_true", help="allow --jobs above the cores available")
     p.add_argument("--fresh", action="store_true", help="discard the stored results and start over")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=cmd_place)

@@ -14,13 +14,24 @@ SPAN_M, STEP_M, AROUND_DEG = 0.2, 0.05, 30.0
 # spec/placement.md: values within 1e-9 are a tie; fragile past a 25 % change.
 TIE = 1e-9
 FRAGILE_REL = 0.25
+# issue 16: the most placements one grid may have, checked before any array is made. The
+# spec's grid has 81; 100,000 is about an hour of tasks per robot on two cores (about
+# 5,000 placements a minute, benchmarks/bench_placement.txt). `place --grid-step 1e-9`
+# asked for 4e8 x 4e8 placements and was killed for want of memory.
+MAX_GRID_CELLS = 100_000
 
 
 def axes(kind: str, span_m: float = SPAN_M, step_m: float = STEP_M, around_deg: float = AROUND_DEG):
     """The grid's u and v values: offsets in m, or (tube) along in m and around in deg."""
     if not (span_m >= 0 and step_m > 0):
         raise ValueError(f"--span-m must be >= 0 and --grid-step > 0 (got {span_m} and {step_m})")
-    n = round(span_m / step_m)
+    half = span_m / step_m  # inf when the step underflows the ratio
+    side = 2 * round(half) + 1 if half <= 1e15 else None  # None: too many to count (and to round, if inf)
+    if side is None or side * side > MAX_GRID_CELLS:
+        size = f"{side:,} x {side:,}" if side else "more than 1e15 x 1e15"
+        raise ValueError(f"--span-m {span_m:g} and --grid-step {step_m:g} give {size} placements, above the limit "
+                         f"of {MAX_GRID_CELLS:,}; use a larger --grid-step or a smaller --span-m")
+    n = round(half)
     u = np.round(np.arange(-n, n + 1) * step_m, 9)
     if kind == "tube":
         v = np.round(np.linspace(-around_deg, around_deg, 2 * n + 1), 9) if n else np.zeros(1)
@@ -81,5 +92,5 @@ def summary(values: np.ndarray, centre: tuple[int, int]) -> dict:
             "fragile": bool(fragile_cells(values)[centre])}
 
 
-__all__ = ["AROUND_DEG", "SPAN_M", "STEP_M", "axes", "fragile_cells", "placement_value", "share", "summary",
+__all__ = ["AROUND_DEG", "MAX_GRID_CELLS", "SPAN_M", "STEP_M", "axes", "fragile_cells", "placement_value", "share", "summary",
            "verdict"]

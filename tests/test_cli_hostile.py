@@ -239,3 +239,35 @@ def test_place_jobs_are_capped_at_the_cores(tmp_path, capsys, monkeypatch, force
     assert code == 2 and started == [1000 if force else n], err
     note = f"weldcpp place: --jobs 1000 capped at {n}, the cores available (--force-jobs to start 1000 workers)"
     assert (note in err) is not force, err
+
+
+# --- place and show: --out -------------------------------------------------------------------
+
+def test_place_out_empty_a_file_or_unwritable_is_one_line(tmp_path, capsys, monkeypatch):
+    # Was: --out "" wrote into the current folder; --out FILE, FILE/sub and /proc/x were
+    # one line but exit 1 ("afile: File exists"), not naming --out.
+    monkeypatch.chdir(tmp_path)
+    argv = [*PLACE, "--span-m", "0", "--jobs", "0", "--out"]
+    one_line_error([*argv, ""], capsys, "weldcpp place: --out: expected a folder name, got an empty string")
+    (tmp_path / "afile").write_text("mine")
+    one_line_error([*argv, "afile"], capsys, f"--out {tmp_path / 'afile'}: exists and is not a folder")
+    one_line_error([*argv, "afile/sub"], capsys, "weldcpp place: --out afile/sub: cannot create")
+    one_line_error([*argv, "/proc/weldcpp-placement"], capsys, "weldcpp place: --out /proc/weldcpp-placement: cannot "
+                                                               "write in /proc")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["afile"] and (tmp_path / "afile").read_text() == "mine"
+
+
+def test_show_out_unwritable_is_exit_2_and_a_write_fault_exit_1(tmp_path, capsys):
+    # Was: show --out /proc/x.png exit 1, as if the disk had failed.
+    one_line_error(["show", "case1", "--out", "/proc/x.png"], capsys,
+                   "weldcpp show: --out /proc/x.png: cannot write (No such file or directory)")
+    # A write the kernel refuses (RLIMIT_FSIZE: EFBIG, like a full disk) stays a fault, exit 1.
+    import resource
+
+    out = tmp_path / "case1.png"
+    p = subprocess.run([sys.executable, "-m", "weldcpp.cli", "show", "case1", "--out", str(out)], capture_output=True,
+                       text=True, timeout=300, check=False,
+                       preexec_fn=lambda: resource.setrlimit(resource.RLIMIT_FSIZE, (4096, 4096)))
+    assert p.returncode == 1, p.stderr
+    assert p.stderr == f"weldcpp show: --out {out}: cannot write (File too large)\n"
+    assert list(tmp_path.iterdir()) == []  # no half-written picture

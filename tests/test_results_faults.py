@@ -17,6 +17,7 @@ from pathlib import Path
 import pytest
 from forked import run_forked
 from weldcpp import atomic, results_dir
+from weldcpp.result_store import FILENAME, ResultStore
 
 CHEAP = ["case1", "--robots", "ur_like", "--cameras", "front", "--no-relaxed", "--no-plots", "--quiet",
          "--spin-step-deg", "30"]
@@ -119,6 +120,85 @@ def test_sigterm_during_place_is_one_line(tmp_path):
     _, err = p.communicate(timeout=300)
     assert p.returncode == 128 + signal.SIGTERM, err
     assert err.strip().splitlines() == ["weldcpp place: stopped by SIGTERM; nothing was left half-written"]
+
+
+# --- place: staged like study, one lock (audit gap 4) -------------------------------------
+
+CHEAP_PLACE = ["place", "case1", "--robot", "ur_like", "--base", "A", "--seam", "1", "--span-m", "0", "--jobs", "0",
+               "--quiet"]
+
+
+def earlier_place(out: Path) -> dict:
+    """An earlier place's folder: case1 A's three outputs (markers) and another base's."""
+    out.mkdir(parents=True)
+    files = {out / "placement_case1_A.md": b"earlier md\n", out / "placement_case1_A.json": b'{"earlier": true}\n',
+             out / "placement_case1_A.png": b"not a png", out / "placement_case2_A.md": b"case 2, another run\n"}
+    for f, data in files.items():
+        f.write_bytes(data)
+    return files
+
+
+def outputs(out: Path) -> dict:
+    """Every file of ``out`` but the resume store (which grows as tasks finish, by design)."""
+    return {p: p.read_bytes() for p in out.rglob("*") if p.is_file() and not p.name.startswith(FILENAME)}
+
+
+def place_main(argv, capsys):
+    from weldcpp import cli
+
+    code = cli.main(argv)
+    return code, *capsys.readouterr()
+
+
+def test_place_replaces_its_own_outputs_whole_and_keeps_other_bases(tmp_path, capsys):
+    out = tmp_path / "out"
+    earlier = earlier_place(out)
+    code, _, err = place_main([*CHEAP_PLACE, "--out", str(out)], capsys)
+    assert code == 0, err
+    now = outputs(out)
+    assert sorted(p.name for p in now) == ["placement_case1_A.json", "placement_case1_A.md", "placement_case1_A.png",
+                                           "placement_case2_A.md"]
+    assert now[out / "placement_case2_A.md"] == earlier[out / "placement_case2_A.md"]  # kept, byte for byte
+    assert now[out / "placement_case1_A.png"][:8] == b"\x89PNG\r\n\x1a\n" and b"earlier" not in now[out / "placement_case1_A.json"]
+    assert (out / FILENAME).is_file() and litter(tmp_path, "out") == []
+
+
+def test_an_interrupted_place_leaves_out_as_it_was_and_its_store_resumable(tmp_path, capsys, monkeypatch):
+    # Was: the heat map, the table and the JSON written into --out one after another: an
+    # interrupt between them left this run's .png and .md beside an earlier run's .json.
+    import importlib
+
+    report = importlib.import_module("weldcpp.placement.report")
+    out = tmp_path / "out"
+    before = earlier_place(out)
+    real, calls = report.write_text, []
+
+    def interrupted(path, text):
+        calls.append(path)
+        if len(calls) == 2:  # the .png and the .md are written, then Ctrl-C
+            raise KeyboardInterrupt
+        return real(path, text)
+    monkeypatch.setattr(report, "write_text", interrupted)
+    code, _, err = place_main([*CHEAP_PLACE, "--out", str(out)], capsys)
+    assert code == 130 and err == "weldcpp place: stopped by SIGINT; nothing was left half-written\n", err
+    assert outputs(out) == before and litter(tmp_path, "out") == []
+    with ResultStore(out / FILENAME) as store:
+        assert len(store) == 2  # both robots' task: the next run takes them from the store
+    monkeypatch.setattr(report, "write_text", real)
+    code, stdout, _ = place_main([*CHEAP_PLACE, "--out", str(out)], capsys)
+    assert code == 0 and "0 tasks evaluated, 2 from the store" in stdout
+
+
+def test_a_second_place_on_the_same_out_stops_at_once(tmp_path, capsys):
+    out = tmp_path / "out"
+    before = earlier_place(out)
+    held = ("placement_*", FILENAME)  # another run holds --out (and, kept, leaves it as it was)
+    with results_dir.staged_results(out, own=held, keep=held):
+        code, _, err = place_main([*CHEAP_PLACE, "--out", str(out)], capsys)
+    assert code == 2
+    assert err == (f"weldcpp place: --out {out}: another weldcpp run is writing it (lock {tmp_path / '.out.lock'}); "
+                   f"wait for it or name another folder\n")
+    assert outputs(out) == before
 
 
 def test_a_second_study_on_the_same_out_stops_at_once(tmp_path):

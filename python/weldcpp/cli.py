@@ -17,6 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from . import cases, interrupts, robots
+from .messages import one_line, write_failure
 
 
 class _Parser(argparse.ArgumentParser):
@@ -45,11 +46,6 @@ def _positive_int(text: str) -> int:
     if n < 1:
         raise argparse.ArgumentTypeError(f"expected at least 1, got {n}")
     return n
-
-
-def _one_line(e: BaseException) -> str:
-    """A message on one line: a multi-line CaseError's lines joined by "; "."""
-    return "; ".join(part.strip() for part in str(e).splitlines() if part.strip())
 
 
 def _summary(name: str) -> str:
@@ -98,18 +94,17 @@ def cmd_show(args: argparse.Namespace) -> int:
         case = _find_case(args.case)
     except ValueError as e:
         ids = ", ".join(p.name.split("_")[0] for p in cases.bundled())
-        print(f"weldcpp show: {_one_line(e)} (bundled cases: {ids})", file=sys.stderr)
+        print(f"weldcpp show: {one_line(e)} (bundled cases: {ids})", file=sys.stderr)
         return 2
     try:
         out = _picture_path(args.out, case.id)
         with atomic_path(out) as tmp:  # never a half-written picture
             draw_case(case, tmp)
     except ValueError as e:  # a bad --out, or a mesh the picture cannot read
-        print(f"weldcpp show: {_one_line(e)}", file=sys.stderr)
+        print(f"weldcpp show: {one_line(e)}", file=sys.stderr)
         return 2
-    except OSError as e:
-        print(f"weldcpp show: cannot write {args.out or out}: {e.strerror or e}", file=sys.stderr)
-        return 1
+    except OSError as e:  # issue 16: "show --out /proc/x.png" is the user's error, exit 2
+        return write_failure("show", "--out", args.out or out, e)
     print(out)
     return 0
 
@@ -155,7 +150,7 @@ def cmd_study(args: argparse.Namespace) -> int:
     from tqdm import tqdm
 
     from . import report, results_dir, study, workers
-    from .result_store import FILENAME, ResultStore
+    from .result_store import FILENAME, STORE_FILES, ResultStore
 
     t0 = time.perf_counter()
     with contextlib.ExitStack() as stack:
@@ -167,12 +162,10 @@ def cmd_study(args: argparse.Namespace) -> int:
             # Everything is written into a fresh folder beside --out, swapped in whole at the
             # end (weldcpp.results_dir): an interrupt or a failure leaves --out as it was.
             # The placement sweep's resume store lives in --out across runs (kept by the swap).
-            # (With its SQLite journal: a killed run's hot journal is what recovers it.)
-            store_files = (FILENAME, FILENAME + "-journal")
             out_dir = stack.enter_context(results_dir.staged_results(
-                args.out, own=results_dir.STUDY_OUTPUTS + store_files, keep=store_files))
+                args.out, own=results_dir.STUDY_OUTPUTS + STORE_FILES, keep=STORE_FILES))
         except ValueError as e:  # StudyError, a case file that does not validate, a bad --out
-            print(f"weldcpp study: {_one_line(e)}", file=sys.stderr)
+            print(f"weldcpp study: {one_line(e)}", file=sys.stderr)
             return 2
         if note:
             print(f"weldcpp study: {note}", file=sys.stderr)
@@ -330,37 +323,53 @@ def cmd_export(args: argparse.Namespace) -> int:
 
 
 def cmd_place(args: argparse.Namespace) -> int:
+    import contextlib
+
     from tqdm import tqdm
 
-    from . import study, workers
+    from . import results_dir, study, workers
     from .comparison import CANDIDATE, REFERENCE
-    from .execution import ExecutionError
     from .placement import report
     from .placement.neighbourhood import axes
     from .placement.sweep import sweep
-    from .result_store import FILENAME, ResultStore
+    from .result_store import FILENAME, STORE_FILES, ResultStore
 
-    try:
-        path = str(study.resolve_case(args.case))
-        _check_run_arguments(args, study._load(path))
-        if args.jobs < 0:
-            raise study.StudyError(f"--jobs: expected 0 (in this process) or more workers, got {args.jobs}")
-        # issue 16: capped at the cores like study's (--jobs 1000 started 1000 Dask workers).
-        jobs, note = workers.cap_jobs(args.jobs, args.force_jobs)
-        axes("plane", args.span_m, args.grid_step)  # a bad grid is named before anything is written
+    with contextlib.ExitStack() as stack:
+        try:
+            path = str(study.resolve_case(args.case))
+            _check_run_arguments(args, study._load(path))
+            if args.jobs < 0:
+                raise study.StudyError(f"--jobs: expected 0 (in this process) or more workers, got {args.jobs}")
+            # issue 16: capped at the cores like study's (--jobs 1000 started 1000 Dask workers).
+            jobs, note = workers.cap_jobs(args.jobs, args.force_jobs)
+            axes("plane", args.span_m, args.grid_step)  # a bad grid is named before anything is written
+            # issue 16, like study: the outputs are written into a fresh folder beside --out and
+            # swapped in whole at the end, under a lock, so that an interrupt or a second place
+            # on the same --out never leaves this run's .md beside an earlier run's .png. The
+            # outputs of other cases and bases, and the resume store (in --out itself, written
+            # as tasks finish), are kept across the swap.
+            out_dir = stack.enter_context(results_dir.staged_results(
+                args.out, own=report.OUTPUTS + STORE_FILES, keep=report.OUTPUTS + STORE_FILES))
+            store = stack.enter_context(ResultStore(Path(args.out) / FILENAME, fresh=args.fresh))
+        except ValueError as e:  # StudyError, CaseError, ResultsDirError, StoreError, a bad grid
+            print(f"weldcpp place: {one_line(e)}", file=sys.stderr)
+            return 2
         if note:
             print(f"weldcpp place: {note}", file=sys.stderr)
         others = [r for r in (REFERENCE, CANDIDATE) if r != args.robot]
-        store = ResultStore(Path(args.out) / FILENAME, fresh=args.fresh)
-        with store, tqdm(desc="placements", unit="task", file=sys.stderr, disable=args.quiet) as bar:
-            s = sweep(path, args.base, [args.robot, *others], seams=[args.seam] if args.seam else None,
-                      cameras=[args.camera], span_m=args.span_m, step_m=args.grid_step,
-                      optimise=[args.robot] if args.optimise else [], store=store, jobs=jobs,
-                      scheduler=args.scheduler, progress=bar.update)
-    except (ValueError, ExecutionError) as e:  # also StoreError and CaseError
-        print(f"weldcpp place: {e}", file=sys.stderr)
-        return 2
-    written = report.write_outputs(s, args.out)
+        try:
+            with tqdm(desc="placements", unit="task", file=sys.stderr, disable=args.quiet) as bar:
+                s = sweep(path, args.base, [args.robot, *others], seams=[args.seam] if args.seam else None,
+                          cameras=[args.camera], span_m=args.span_m, step_m=args.grid_step,
+                          optimise=[args.robot] if args.optimise else [], store=store, jobs=jobs,
+                          scheduler=args.scheduler, progress=bar.update)
+        except ValueError as e:  # ExecutionError: an unreachable --scheduler
+            print(f"weldcpp place: {one_line(e)}", file=sys.stderr)
+            return 2
+        try:
+            written = [Path(args.out) / p.name for p in report.write_outputs(s, out_dir)]
+        except OSError as e:  # a full disk: nothing of this run reaches --out
+            return write_failure("place", "--out", args.out, e)
     print("\n".join(report.summary_lines(s)))
     print(report.table(s, args.robot))
     print(f"{s.evaluated} tasks evaluated, {s.from_store} from the store ({store.path}); wrote "
@@ -478,7 +487,7 @@ def main(argv: list[str] | None = None) -> int:
               file=sys.stderr)
         return 128 + signum
     except ValueError as e:  # a user error that a command did not word itself
-        print(f"weldcpp {args.command}: {_one_line(e)}", file=sys.stderr)
+        print(f"weldcpp {args.command}: {one_line(e)}", file=sys.stderr)
         return 2
     except OSError as e:  # a full disk, a folder that went away: one line, not a traceback
         what = f"{e.filename}: " if e.filename else ""

@@ -14,6 +14,9 @@ from pathlib import Path
 
 SCHEMA = "CREATE TABLE IF NOT EXISTS results (key TEXT PRIMARY KEY, result TEXT NOT NULL)"
 FILENAME = "placement_results.sqlite"
+# The store and SQLite's rollback journal beside it (a killed run's hot journal is what
+# recovers the store): the files a results folder keeps across runs (weldcpp.results_dir).
+STORE_FILES = (FILENAME, FILENAME + "-journal")
 
 
 class StoreError(ValueError):
@@ -68,4 +71,4 @@ class ResultStore:
         self.close()
 
 
-__all__ = ["FILENAME", "ResultStore", "StoreError"]
+__all__ = ["FILENAME", "STORE_FILES", "ResultStore", "StoreError"]

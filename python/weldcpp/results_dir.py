@@ -19,6 +19,7 @@ import contextlib
 import ctypes
 import errno
 import fcntl
+import fnmatch
 import os
 import shutil
 import tempfile
@@ -34,6 +35,11 @@ _LOCK = ".{}.lock"
 
 class ResultsDirError(ValueError):
     """An --out that cannot be used; the message names it and says why (one line)."""
+
+
+def _matches(name: str, patterns) -> bool:
+    """``name`` is one of ``patterns`` (fnmatch: "placement_*.md"; a plain name is itself)."""
+    return any(fnmatch.fnmatchcase(name, p) for p in patterns)
 
 
 def _target(out, what: str) -> Path:
@@ -55,7 +61,7 @@ def check_replaceable(path: Path, what: str, own=STUDY_OUTPUTS) -> None:
     if not path.is_dir():
         raise ResultsDirError(f"{what} {path}: exists and is not a folder; name a folder for the results")
     try:
-        foreign = sorted(p.name for p in path.iterdir() if p.name not in own)
+        foreign = sorted(p.name for p in path.iterdir() if not _matches(p.name, own))
     except OSError as e:
         raise ResultsDirError(f"{what} {path}: cannot list the folder ({e.strerror})") from None
     if foreign:
@@ -142,8 +148,9 @@ def staged_results(out, what: str = "--out", own=STUDY_OUTPUTS, keep=()):
     empty, a file, a foreign folder, unwritable, or being written by another run. ``own``
     names the entries a run of the caller writes (what an earlier run may have left).
     ``keep`` names files that live in ``out`` itself across runs (the placement sweep's
-    resume store, written as tasks finish so that a killed run loses nothing): they are
-    hard-linked into the new folder before the swap, so they survive it."""
+    resume store, written as tasks finish so that a killed run loses nothing; `place`'s
+    outputs of other cases and bases): those the new folder does not have are hard-linked
+    into it before the swap, so they survive it. Both take fnmatch patterns."""
     path = _target(out, what)
     check_replaceable(path, what, own)
     try:
@@ -162,9 +169,10 @@ def staged_results(out, what: str = "--out", own=STUDY_OUTPUTS, keep=()):
         try:
             os.chmod(tmp, 0o777 & ~current_umask())  # mkdtemp makes it 0700 whatever the umask
             yield tmp
-            for name in keep:
-                if (path / name).is_file() and not (tmp / name).exists():
-                    os.link(path / name, tmp / name)
+            kept = [p for p in path.iterdir() if _matches(p.name, keep)] if keep and path.is_dir() else []
+            for p in kept:
+                if p.is_file() and not (tmp / p.name).exists():
+                    os.link(p, tmp / p.name)
             _swap_in(tmp, path)
         except BaseException:
             shutil.rmtree(tmp, ignore_errors=True)

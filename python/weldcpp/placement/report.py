@@ -15,6 +15,10 @@ from ..study import _round
 from .neighbourhood import fragile_cells
 from .sweep import PlacementSweep
 
+# What `weldcpp place` writes per (case, base) (write_outputs): weldcpp.results_dir's
+# patterns for the files of its folder.
+OUTPUTS = ("placement_*.md", "placement_*.json", "placement_*.png")
+
 
 def record(s: PlacementSweep) -> dict:
     """The sweep as JSON-ready data (floats rounded as in study.json)."""
@@ -148,4 +152,4 @@ def write_outputs(s: PlacementSweep, out_dir: str | Path) -> list[Path]:
             write_text(out_dir / f"{stem}.json", json.dumps(record(s), sort_keys=True, indent=1) + "\n"), png]
 
 
-__all__ = ["heat_map", "record", "summary_lines", "table", "write_outputs"]
+__all__ = ["OUTPUTS", "heat_map", "record", "summary_lines", "table", "write_outputs"]

@@ -271,3 +271,41 @@ def test_show_out_unwritable_is_exit_2_and_a_write_fault_exit_1(tmp_path, capsys
     assert p.returncode == 1, p.stderr
     assert p.stderr == f"weldcpp show: --out {out}: cannot write (File too large)\n"
     assert list(tmp_path.iterdir()) == []  # no half-written picture
+
+
+# --- every command: a bad case file and an unwritable output, on one line ------------------------
+
+def bad_case(tmp_path):
+    """A case file with two errors: the CaseError has one line per error."""
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("id: x\ntitle: t\nscene: {}\nbases: {}\nseams: {}\ncriterion: {number: 1, name: nope}\n")
+    return bad
+
+
+RUN = ["--robot", "ur_like", "--base", "A"]
+
+
+@pytest.mark.parametrize("command, extra", [
+    ("study", ["--out", "{tmp}/out"]), ("check", RUN), ("export", [*RUN, "--seam", "1", "--out", "{tmp}/t.csv"]),
+    ("place", [*RUN, "--out", "{tmp}/p"]), ("view", ["--export", "{tmp}/v.html"]), ("show", ["--out", "{tmp}/s.png"]),
+])
+def test_a_multi_line_case_error_is_one_line_in_every_command(tmp_path, capsys, command, extra):
+    # Was: check, export and place printed the CaseError's 5 lines; view only its first
+    # ("invalid case file:"), without the fields.
+    bad = bad_case(tmp_path)
+    err = one_line_error([command, str(bad), *(x.format(tmp=tmp_path) for x in extra)], capsys,
+                         f"weldcpp {command}: ", str(bad), "scene", "criterion.name")
+    assert "; " in err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["bad.yaml"]  # nothing written
+
+
+@pytest.mark.parametrize("argv, option", [
+    (["export", "case1", *RUN, "--seam", "1", "--out", "/proc/weldcpp.csv"], "--out /proc/weldcpp.csv"),
+    (["export", "case1", *RUN, "--seam", "1", "--out", "{tmp}/t.csv", "--controller-files", "/proc/weldcpp"],
+     "--controller-files /proc/weldcpp"),
+    (["view", "case1", "--export", "/proc/weldcpp.html"], "--export /proc/weldcpp.html"),
+])
+def test_an_unwritable_output_names_the_option_not_the_temporary_file(tmp_path, capsys, argv, option):
+    # Was: "cannot write /proc/.weldcpp.csv.k2j3.tmp.csv: ..." (the hidden temporary file).
+    err = one_line_error([x.format(tmp=tmp_path) for x in argv], capsys, f": {option}: cannot write (")
+    assert ".tmp" not in err

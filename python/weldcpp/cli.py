@@ -254,7 +254,7 @@ def cmd_check(args: argparse.Namespace) -> int:
         case = study._load(str(path))
         _check_run_arguments(args, case)
     except ValueError as e:
-        print(f"weldcpp check: {e}", file=sys.stderr)
+        print(f"weldcpp check: {one_line(e)}", file=sys.stderr)
         return 2
     out = []
     for seam in [args.seam] if args.seam else case.seams:
@@ -307,15 +307,17 @@ def cmd_export(args: argparse.Namespace) -> int:
             labels = ", ".join(p.label for p in res.postures) or "none (the first pose has no IK solution)"
             raise study.StudyError(f"no posture {args.posture!r} in this run; postures: {labels}")
     except ValueError as e:
-        print(f"weldcpp export: {e}", file=sys.stderr)
+        print(f"weldcpp export: {one_line(e)}", file=sys.stderr)
         return 2
     try:
         written = [export.write_trajectory(args.out, res, chosen)]
-        if args.controller_files:
-            written += export.write_controller_files(args.controller_files, case, res)
     except OSError as e:
-        print(f"weldcpp export: cannot write {e.filename}: {e.strerror}", file=sys.stderr)
-        return 2
+        return write_failure("export", "--out", args.out, e)
+    if args.controller_files:
+        try:
+            written += export.write_controller_files(args.controller_files, case, res)
+        except OSError as e:
+            return write_failure("export", "--controller-files", args.controller_files, e)
     print(f"{case.id} {args.robot} base {args.base} seam {args.seam} camera {args.camera}: posture {chosen.label} "
           f"({'FEASIBLE' if chosen.feasible else 'infeasible'}, {100 * chosen.feasible_fraction:.1f} % of "
           f"{len(res.path)} samples); wrote {', '.join(str(p) for p in written)}")

@@ -6,6 +6,7 @@ from __future__ import annotations
 import argparse
 import sys
 
+from ..messages import one_line, write_failure
 from .run import ViewerError, build_run, load_case
 
 
@@ -21,7 +22,7 @@ def cmd_view(args: argparse.Namespace) -> int:
             raise ViewerError(f"--port {args.port}: expected a port number 0-65535")
         placement = placement_layer.read(args.study) if args.study else None
     except ValueError as e:  # ViewerError, a study.json that cannot be read
-        print(f"weldcpp view: {e}", file=sys.stderr)
+        print(f"weldcpp view: {one_line(e)}", file=sys.stderr)
         return 2
     if args.study and not placement:
         print(f"weldcpp view: {args.study}/study.json has no placement results: no heat map drawn", file=sys.stderr)
@@ -31,11 +32,10 @@ def cmd_view(args: argparse.Namespace) -> int:
         try:
             out = export(run, args.export, placement)
         except ValueError as e:
-            print(f"weldcpp view: {e}", file=sys.stderr)
+            print(f"weldcpp view: {one_line(e)}", file=sys.stderr)
             return 2
-        except OSError as e:
-            print(f"weldcpp view: cannot write {e.filename}: {e.strerror}", file=sys.stderr)
-            return 2
+        except OSError as e:  # named by --export, not by the hidden temporary file
+            return write_failure("view", "--export", args.export, e)
         print(f"wrote {out} ({case.id} {run.robot} base {run.base} seam {run.seam} camera {run.camera}, posture "
               f"{run.posture.label}); open it in a browser, no server needed")
         return 0

@@ -13,6 +13,7 @@ import numpy as np
 
 from .. import robots, study
 from ..evaluation import _BITS, FAMILIES, RULES, EvaluationResult, PostureResult, evaluate
+from ..messages import one_line
 
 
 class ViewerError(ValueError):
@@ -23,8 +24,8 @@ def load_case(name: str):
     """A bundled case id or a case file; ViewerError otherwise."""
     try:
         return study._load(str(study.resolve_case(name)))
-    except ValueError as e:  # StudyError, or a case file that does not validate
-        raise ViewerError(str(e).splitlines()[0]) from None
+    except ValueError as e:  # StudyError, or a case file that does not validate: every line of it
+        raise ViewerError(one_line(e)) from None
 
 
 def check_names(case, robot: str, base: str, seam: str, camera: str) -> None:

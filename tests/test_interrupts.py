@@ -46,3 +46,63 @@ def test_without_a_request_nothing_stops():
     out, stats = execution.run_tasks({i: i for i in range(6)}, lambda b: [(k, t * 2, 0.0) for k, t in b],
                                      jobs=0, batch_size=2)
     assert out == {i: 2 * i for i in range(6)} and stats.batches == 3
+
+
+def test_a_signal_inside_deferred_is_raised_when_the_block_ends():
+    from weldcpp import cli
+
+    previous = signal.signal(signal.SIGTERM, cli._terminate)
+    try:
+        with pytest.raises(KeyboardInterrupt) as e, interrupts.deferred():
+            with interrupts.deferred():  # nested: only the outermost block raises
+                signal.raise_signal(signal.SIGTERM)
+                inner_done = True
+            outer_done = True
+        assert inner_done and outer_done and e.value.args == (signal.SIGTERM,)
+        with pytest.raises(KeyboardInterrupt):  # outside a deferred block: at once
+            signal.raise_signal(signal.SIGTERM)
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
+# A SIGTERM while a LocalCluster starts: the cluster is closed before KeyboardInterrupt
+# leaves client_for, so Dask's exit hook has nothing left to close. Was: the workers stayed
+# in "init" and the hook printed a traceback ("AssertionError: Status.init") after
+# "stopped by SIGTERM", in about half of 24 tries of SIGINT/SIGTERM to `place --jobs 2`.
+_STARTING = r"""
+import os, signal, sys, threading
+from weldcpp import cli, execution
+signal.signal(signal.SIGTERM, cli._terminate)
+threading.Timer(0.3, os.kill, (os.getpid(), signal.SIGTERM)).start()  # while the cluster starts
+try:
+    execution.client_for(2)
+except KeyboardInterrupt as e:
+    from distributed.deploy.spec import SpecCluster
+    open_ = [c.status.name for c in SpecCluster._instances if c.status.name != "closed"]  # a weak set
+    print("stopped", e.args[0] == signal.SIGTERM, open_)
+"""
+
+
+def test_a_signal_while_a_dask_cluster_starts_closes_it_and_prints_nothing():
+    import subprocess
+    import sys
+
+    p = subprocess.run([sys.executable, "-c", _STARTING], capture_output=True, text=True, timeout=120, check=False)
+    assert p.returncode == 0, p.stderr
+    assert p.stdout == "stopped True []\n"  # no cluster left open
+    assert p.stderr == ""
+
+
+def test_a_second_cluster_prints_nothing_about_a_busy_port(recwarn):
+    # Was: "UserWarning: Port 8787 is already in use ..." over three lines of stderr when a
+    # second `place` (or anything else) held the dashboard's port.
+    import socket
+
+    with socket.socket() as busy:
+        try:
+            busy.bind(("127.0.0.1", 8787))
+        except OSError:
+            pass  # already busy: the same case
+        client = execution.client_for(1)
+        execution.close_client(client)
+    assert [str(w.message) for w in recwarn if "already in use" in str(w.message)] == []

@@ -201,6 +201,29 @@ def test_a_second_place_on_the_same_out_stops_at_once(tmp_path, capsys):
     assert outputs(out) == before
 
 
+def place_with_workers(out, *extra):
+    return subprocess.Popen([sys.executable, "-m", "weldcpp.cli", "place", "case3", "--robot", "ur_like", "--base",
+                             "C", "--seam", "1", "--span-m", "0.4", "--grid-step", "0.01", "--out", str(out),
+                             "--quiet", *extra], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+
+
+@pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT])
+def test_a_signal_to_place_with_two_workers_stops_them_and_leaves_out_as_it_was(tmp_path, sig):
+    out = tmp_path / "out"
+    before = earlier_place(out)
+    p = place_with_workers(out, "--jobs", "2", "--force-jobs")  # two Dask workers even on one core
+    wait_for(lambda: len(children(p.pid)) >= 3, what="two workers and the resource tracker")
+    kids = children(p.pid)
+    time.sleep(3.0)  # let the workers get into their tasks
+    p.send_signal(sig)
+    _, err = p.communicate(timeout=300)
+    assert p.returncode == 128 + sig, err  # exited on its own, not killed by a signal (was: SIGILL, SIGSEGV)
+    assert err.strip().splitlines() == [(f"weldcpp place: stopped by {signal.Signals(sig).name}; nothing was "
+                                         "left half-written")]
+    wait_for(lambda: not any(alive(k) for k in kids), limit_s=30, what="the workers to end")
+    assert outputs(out) == before and litter(tmp_path, "out") == []
+
+
 def test_a_second_study_on_the_same_out_stops_at_once(tmp_path):
     out = tmp_path / "out"
     before = earlier_run(out)

@@ -474,6 +474,8 @@ def build_parser() -> argparse.ArgumentParser:
 
 def _terminate(signum, frame):
     interrupts.request(signum)  # kept, should this raise land where Python ignores it
+    if interrupts.deferring():  # raised at the end of the block (a Dask cluster starting or closing)
+        return
     raise KeyboardInterrupt(signum)  # unwinds like Ctrl-C: workers stopped, staging removed
 
 

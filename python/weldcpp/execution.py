@@ -52,23 +52,38 @@ def client_for(jobs: int = 1, scheduler: str | None = None):
 
     if scheduler:
         try:
-            return Client(scheduler, timeout=10)
+            with interrupts.deferred():  # see below
+                client = Client(scheduler, timeout=10)
+                if interrupts.requested() is not None:
+                    client.close()
+            return client
         except (OSError, TimeoutError) as e:
             raise ExecutionError(f"--scheduler {scheduler}: cannot connect ({e})") from None
     if jobs < 1:
         raise ExecutionError(f"--jobs: expected at least 1 worker, got {jobs}")
-    cluster = LocalCluster(n_workers=jobs, threads_per_worker=1, processes=True, dashboard_address=None,
-                           silence_logs=logging.ERROR)
-    client = Client(cluster)
-    client._weldcpp_cluster = cluster  # closed with the client, see close_client
+    # A SIGINT or SIGTERM while the cluster starts is raised once it has started, and closed
+    # (issue 16: interrupted half-way, its workers stayed in "init" and Dask's exit hook
+    # printed a traceback after "stopped by SIGTERM").
+    with interrupts.deferred():
+        # The scheduler's HTTP server on a free port: on 8787, a second cluster (two `place`
+        # runs at once) warned "Port 8787 is already in use" over three lines of stderr.
+        cluster = LocalCluster(n_workers=jobs, threads_per_worker=1, processes=True, dashboard_address=":0",
+                               scheduler_kwargs={"dashboard": False}, silence_logs=logging.ERROR)
+        client = Client(cluster)
+        client._weldcpp_cluster = cluster  # closed with the client, see close_client
+        if interrupts.requested() is not None:
+            close_client(client)
     return client
 
 
 def close_client(client) -> None:
+    """Close the client and its LocalCluster, if it made one; a stop request meanwhile is
+    raised afterwards (a cluster interrupted while closing cannot be closed again)."""
     cluster = getattr(client, "_weldcpp_cluster", None)
-    client.close()
-    if cluster is not None:
-        cluster.close()
+    with interrupts.deferred():
+        client.close()
+        if cluster is not None:
+            cluster.close()
 
 
 def run_tasks(tasks: dict, run_batch, *, store=None, jobs: int = 1, scheduler: str | None = None, client=None,

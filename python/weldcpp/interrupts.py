@@ -5,11 +5,15 @@ When that is a garbage-collector callback or a ``__del__`` (dask.distributed ins
 callback), Python prints "Exception ignored in ..." and carries on, so a SIGTERM to
 `weldcpp place` was once lost and the sweep ran to its end (CI, tests/test_results_faults.py).
 The handler therefore also records the signal here, and the long loops call :func:`check`
-(or iterate through :func:`checked`) between tasks, which raises it again."""
+(or iterate through :func:`checked`) between tasks, which raises it again. Inside
+:func:`deferred` the handler only records the signal, raised when the block ends."""
 
 from __future__ import annotations
 
+import contextlib
+
 _requested: int | None = None
+_deferring = 0  # nesting depth of deferred() blocks
 
 
 def request(signum: int) -> None:
@@ -31,10 +35,36 @@ def checked(results):
         yield item
 
 
+def deferring() -> bool:
+    """True inside :func:`deferred`: the CLI's handler then records a signal, raising nothing."""
+    return _deferring > 0
+
+
+def requested() -> int | None:
+    """The signal that asked this process to stop, or None."""
+    return _requested
+
+
+@contextlib.contextmanager
+def deferred():
+    """A block that a stop request does not interrupt: it is raised (KeyboardInterrupt) when
+    the outermost such block ends. For what cannot be undone half-way: a Dask cluster
+    interrupted while it starts or closes cannot be closed any more; its workers then stay
+    in "init", and Dask's exit hook prints a traceback after "stopped by SIGTERM" (issue 16)."""
+    global _deferring
+    _deferring += 1
+    try:
+        yield
+    finally:
+        _deferring -= 1
+    if not _deferring:
+        check()
+
+
 def clear() -> None:
     """Forget the request (once the command has stopped, e.g. between tests in one process)."""
     global _requested
     _requested = None
 
 
-__all__ = ["check", "checked", "clear", "request"]
+__all__ = ["check", "checked", "clear", "deferred", "deferring", "request", "requested"]

@@ -5,6 +5,7 @@
 
 #include "ik_common.hpp"
 #include "weldcpp/ik.hpp"
+#include "weldcpp/validate.hpp"
 
 namespace weldcpp {
 namespace {
@@ -76,7 +77,7 @@ IkSolver::IkSolver(const Robot& robot) : dh_(extract_dh(robot)) {
 
 void IkSolver::solve(const Pose& tool_in_base, IkSolutions& out) const {
   out.count = 0;
-  if (!tool_in_base.matrix().allFinite()) return;
+  require_rigid(tool_in_base, "tool_in_base");  // the C++ entry point (issue 16); no allocation if rigid
   const Pose T06 = frame0_from_base_ * tool_in_base * tool_to_frame6_;
   if (family_ == IkFamily::SphericalWrist)
     solve_spherical_wrist(T06, out);

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "weldcpp/ik.hpp"
+#include "weldcpp/validate.hpp"
 
 namespace weldcpp {
 namespace {
@@ -12,6 +13,8 @@ double to_multiple_of_pi_deg(double a) { return std::abs(std::remainder(a, M_PI)
 }  // namespace
 
 SingularityDistances IkSolver::singularity(const Vector6d& q) const {
+  // issue 16: a NaN angle made every distance NaN, so that is_singular said false.
+  if (!q.allFinite()) require_finite(q.data(), kDof, "q");  // the names built only for an error
   const auto& r = dh_.rows;
   double theta[6];
   for (int i = 0; i < kDof; ++i) theta[i] = q[i] + r[i].offset;
@@ -34,6 +37,13 @@ SingularityDistances IkSolver::singularity(const Vector6d& q) const {
   const double h = p.z() - r[0].d;
   s.shoulder_deg = std::atan2(std::abs(rho), std::abs(h)) * kDeg;
   return s;
+}
+
+bool IkSolver::is_singular(const Vector6d& q, double margin_deg) const {
+  // A NaN margin compares false: the rule would be off (issue 16).
+  if (!(margin_deg >= 0.0 && margin_deg <= 90.0))
+    require_range(margin_deg, "margin_deg", 0.0, 90.0, "an angle in degrees");
+  return singularity(q).min() < margin_deg;
 }
 
 }  // namespace weldcpp

@@ -63,8 +63,9 @@ std::string indexed(const std::string& name, long index) {
   return index < 0 ? name : name + "[" + std::to_string(index) + "]";
 }
 
-// Why `pose` is not a rigid motion, or "" (short: no allocation when it is one).
-std::string pose_problem(const Pose& pose) {
+// Why `pose` is not a rigid motion (finite, a rotation), or "" (short: no allocation when
+// it is one).
+std::string rigid_problem(const Pose& pose) {
   const Eigen::Matrix3d R = pose.linear();
   if (!pose.matrix().allFinite()) return "expected finite values, got NaN or inf";
   const double orth = (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
@@ -72,6 +73,13 @@ std::string pose_problem(const Pose& pose) {
   if (!(orth <= kRotationTolerance) || !(std::abs(det - 1.0) <= kRotationTolerance))
     return "expected a rotation matrix (orthonormal, det +1, within " + number(kRotationTolerance) +
            ") in the top-left 3x3, got max |R^T R - I| = " + number(orth) + ", det = " + number(det);
+  return {};
+}
+
+// rigid_problem, and the translation within kMaxLength.
+std::string pose_problem(const Pose& pose) {
+  std::string problem = rigid_problem(pose);
+  if (!problem.empty()) return problem;
   const double reach = pose.translation().cwiseAbs().maxCoeff();
   if (!(reach <= kMaxLength))
     return "expected a translation within " + number(kMaxLength) + " m, got " + number(reach);
@@ -98,6 +106,11 @@ Pose checked_pose(const double* m, const std::string& name, long index) {
 void require_pose(const Pose& pose, const std::string& name, long index) {
   const std::string problem = pose_problem(pose);
   if (!problem.empty()) fail(indexed(name, index), problem);
+}
+
+void require_rigid(const Pose& pose, const char* name) {
+  const std::string problem = rigid_problem(pose);
+  if (!problem.empty()) fail(name, problem);
 }
 
 void require_request(const CheckRequest& request) {

@@ -121,6 +121,46 @@ TEST(Validate, FreeSpinStatesCappedBeforeAllocating) {
   EXPECT_EQ(message_of([] { require_free_spin_size(1000, 10.0); }), "<no exception>");
 }
 
+// audit gap 5: the IkSolver entry points themselves (a controller calls them directly, not
+// through evaluate_path or the bindings, which validated before).
+TEST(Validate, IkSolveRefusesWhatIsNotARigidPose) {
+  const Fixture f;
+  const Pose X = f.poses[3];
+  IkSolutions s;
+  f.ik.solve(X, s);
+  ASSERT_GT(s.count, 0);
+  Pose scaled = X;  // was: 4 "solutions" whose FK is far from the pose
+  scaled.linear() *= 1.5;
+  EXPECT_NE(message_of([&] { f.ik.solve(scaled, s); }).find("tool_in_base: expected a rotation matrix"),
+            std::string::npos);
+  Pose reflected = X;  // orthonormal, det -1
+  reflected.linear().col(0) *= -1.0;
+  EXPECT_NE(message_of([&] { f.ik.solve(reflected, s); }).find("det = -1"), std::string::npos);
+  Pose nan = X;  // was: count 0, as if unreachable
+  nan.translation().x() = std::nan("");
+  EXPECT_EQ(message_of([&] { f.ik.solve(nan, s); }), "tool_in_base: expected finite values, got NaN or inf");
+  Pose far = X;  // far, but a pose: unreachable, no error
+  far.translation().x() = 1e7;
+  EXPECT_EQ(message_of([&] { f.ik.solve(far, s); }), "<no exception>");
+  EXPECT_EQ(s.count, 0);
+}
+
+TEST(Validate, SingularityOfNonFiniteJointsIsAnError) {
+  const Fixture f;
+  Vector6d q = (Vector6d() << 0.1, -1.2, 1.3, -0.5, 1.0, 0.2).finished();
+  EXPECT_EQ(message_of([&] { f.ik.singularity(q); }), "<no exception>");
+  q[4] = std::nan("");  // was: min() = nan, is_singular false
+  EXPECT_EQ(message_of([&] { f.ik.singularity(q); }), "q[4]: expected a finite number, got nan");
+  EXPECT_EQ(message_of([&] { f.ik.is_singular(q); }), "q[4]: expected a finite number, got nan");
+  q[4] = 1.0;
+  EXPECT_EQ(message_of([&] { f.ik.is_singular(q, std::nan("")); }),
+            "margin_deg: expected an angle in degrees in [0, 90], got nan");
+  EXPECT_EQ(message_of([&] { f.ik.is_singular(q, -1.0); }),
+            "margin_deg: expected an angle in degrees in [0, 90], got -1");
+  q[4] = 0.0;  // theta_5 = 0: on the wrist family
+  EXPECT_TRUE(f.ik.is_singular(q, 6.0));
+}
+
 TEST(Parallel, WorkerExceptionsReachTheCaller) {
   // Every chunk but the caller's throws on a worker thread: without the catch, std::terminate.
   std::atomic<int> ran{0};

@@ -64,11 +64,15 @@ class IkSolver {
   // per branch and flagged singular: for the spherical wrist joint 4 keeps 0 and joint 6
   // takes the whole rotation about the aligned axes; for three parallel axes (axes 4 and 6
   // aligned) joint 6 puts o_4 at the planar arm's mid reach (ik_parallel_axes.cpp).
-  // Never NaN for a finite pose.
+  // Never NaN. A pose with NaN or inf, or whose rotation part is not a rotation within
+  // kRotationTolerance (validate.hpp), is std::invalid_argument "tool_in_base: ...":
+  // issue 16, 1.5 * R gave four "solutions" whose FK is far from the pose.
   void solve(const Pose& tool_in_base, IkSolutions& out) const;
 
+  // std::invalid_argument "q[i]: expected a finite number" for NaN or inf (issue 16: NaN
+  // gave min() = nan, so is_singular was false); margin_deg in [0, 90].
   SingularityDistances singularity(const Vector6d& q) const;
-  bool is_singular(const Vector6d& q, double margin_deg = 6.0) const { return singularity(q).min() < margin_deg; }
+  bool is_singular(const Vector6d& q, double margin_deg = 6.0) const;
 
  private:
   void solve_spherical_wrist(const Pose& T06, IkSolutions& out) const;

@@ -66,6 +66,10 @@ void require_regular_file(const std::string& path, const std::string& what);
 Pose checked_pose(const double* row_major_4x4, const std::string& name, long index = -1);
 // The same checks on a Pose a C++ caller built (its last row is exact by construction).
 void require_pose(const Pose& pose, const std::string& name, long index = -1);
+// Finite, and the rotation part orthonormal with det +1 within kRotationTolerance; any
+// finite translation (IkSolver::solve: a far pose is unreachable, not an error). Allocates
+// nothing when the pose passes (a per-sample call).
+void require_rigid(const Pose& pose, const char* name);
 
 // A collision request: margin finite in [0, kMaxLength] metres.
 void require_request(const CheckRequest& request);

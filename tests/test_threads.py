@@ -121,3 +121,58 @@ def test_ctrl_c_stops_a_long_evaluation(tmp_path):
         return "finished"
     out = run_forked(call, timeout_s=60)
     assert out.kind == "ok" and out.value == "interrupted", str(out)
+
+
+def big_mesh(tmp):
+    """A closed icosphere of 327,680 triangles: seconds to load and build its hierarchy."""
+    import trimesh
+    path = os.path.join(tmp, "big.stl")
+    trimesh.creation.icosphere(subdivisions=7, radius=1.0).export(path)
+    return path
+
+
+def test_ctrl_c_stops_add_mesh_and_load_mesh_and_the_scene_stays_as_it_was(tmp_path):
+    # Was: add_mesh held the GIL for the whole load (a 2-million-triangle STL: 40 s); the
+    # SIGINT timer could not even fire until it returned, and the mesh was added.
+    path = big_mesh(str(tmp_path))
+
+    def call():
+        out = []
+        for use_scene in (True, False):
+            scene = weldcpp.Scene()
+            threading.Timer(0.3, os.kill, (os.getpid(), signal.SIGINT)).start()
+            try:
+                if use_scene:
+                    scene.add_mesh("m", path)
+                else:
+                    weldcpp.load_mesh(path)
+                out.append("finished")
+            except KeyboardInterrupt:
+                out.append("interrupted")
+            out.append("m" in scene)
+        return out
+    got = run_forked(call, timeout_s=120)
+    assert got.kind == "ok" and got.value == ["interrupted", False, "interrupted", False], str(got)
+
+
+_INTERRUPTED_LOAD = r"""
+import os, signal, sys, threading
+import weldcpp
+threading.Timer(0.3, os.kill, (os.getpid(), signal.SIGINT)).start()
+try:
+    weldcpp.Scene().add_mesh("m", sys.argv[1])
+except KeyboardInterrupt:
+    print("interrupted")
+"""
+
+
+def test_an_interpreter_exiting_after_an_interrupted_load_waits_for_it(tmp_path):
+    # The given-up load still runs when Python exits: the exit hook waits for it, so that
+    # it never runs while the libraries' statics are destroyed.
+    import subprocess
+    import sys
+
+    path = big_mesh(str(tmp_path))
+    p = subprocess.run([sys.executable, "-c", _INTERRUPTED_LOAD, path], capture_output=True, text=True, timeout=120,
+                       check=False)
+    assert (p.returncode, p.stdout, p.stderr) == (0, "interrupted\n", "")

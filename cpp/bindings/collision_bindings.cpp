@@ -4,6 +4,7 @@
 #include <optional>
 
 #include "arrays.hpp"
+#include "abandonable.hpp"
 #include "released.hpp"
 #include "robot_handle.hpp"
 #include "scene_handle.hpp"
@@ -94,7 +95,9 @@ void bind_collision(py::module_& m) {
   m.def(
       "load_mesh",
       [](const py::object& path, const py::object& scale) {
-        const TriangleMesh mesh = load_mesh(fspath(path), scale_of(scale));
+        // GIL released, Ctrl-C working (abandonable.hpp): a large file takes many seconds.
+        const TriangleMesh mesh = run_abandonable<TriangleMesh>(
+            [file = fspath(path), sc = scale_of(scale)] { return load_mesh(file, sc); });
         py::array_t<double> V({py::ssize_t(mesh.vertices.size()), py::ssize_t(3)});
         py::array_t<int> F({py::ssize_t(mesh.triangles.size()), py::ssize_t(3)});
         for (size_t i = 0; i < mesh.vertices.size(); ++i)
@@ -135,7 +138,7 @@ base against the object named by ``mount``, and the nozzle against ``workpiece``
           [](SceneHandle& s, const std::string& name, const py::object& path, const ArrayLike& pose,
              const ArrayLike& scale, bool workpiece) {
             s.require_idle("Scene.add_mesh");
-            s.scene.add_mesh(name, fspath(path), pose_or_identity(pose, "pose"), scale_of(scale), workpiece);
+            s.add_mesh(name, fspath(path), pose_or_identity(pose, "pose"), scale_of(scale), workpiece);
           },
           py::arg("name"), py::arg("path"), py::arg("pose") = py::none(), py::arg("scale") = 1.0,
           py::kw_only(), py::arg("workpiece") = true, R"doc(

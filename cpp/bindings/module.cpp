@@ -1,6 +1,8 @@
 // weldcpp._core: the C++ core for Python. One bind_* function per area (design.md).
 #include <pybind11/pybind11.h>
 
+#include "abandonable.hpp"
+
 namespace py = pybind11;
 
 namespace weldcpp::bindings {
@@ -16,4 +18,7 @@ PYBIND11_MODULE(_core, m) {
   weldcpp::bindings::bind_ik(m);
   weldcpp::bindings::bind_collision(m);
   weldcpp::bindings::bind_evaluation(m);
+  // Loads given up on by Ctrl-C may still run: wait for them before the libraries' statics
+  // are destroyed (abandonable.hpp).
+  py::module_::import("atexit").attr("register")(py::cpp_function(&weldcpp::bindings::wait_for_abandoned_workers));
 }

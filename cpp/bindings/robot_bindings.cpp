@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "arrays.hpp"
+#include "abandonable.hpp"
 #include "released.hpp"
 #include "robot_handle.hpp"
 #include "weldcpp/dynamics.hpp"
@@ -57,7 +58,8 @@ torques computed with KDL. Joint angles in radians, lengths in metres.
           "from_urdf",
           [](const py::object& path, const std::string& tool) {
             const auto file = py::module_::import("os").attr("fspath")(path).cast<std::string>();
-            return RobotHandle(Robot::from_urdf_file(file, tool));
+            // GIL released, Ctrl-C working (abandonable.hpp): a URDF may be up to 1 GiB.
+            return RobotHandle(run_abandonable<Robot>([file, tool] { return Robot::from_urdf_file(file, tool); }));
           },
           py::arg("path"), py::arg("tool") = "weld_tip", R"doc(
 Load a robot from a URDF file.
@@ -78,7 +80,7 @@ ValueError
       .def_static(
           "from_urdf_string",
           [](const std::string& xml, const std::string& tool) {
-            return RobotHandle(Robot::from_urdf_string(xml, tool));
+            return RobotHandle(run_abandonable<Robot>([xml, tool] { return Robot::from_urdf_string(xml, tool); }));
           },
           py::arg("xml"), py::arg("tool") = "weld_tip", "Load a robot from URDF text (see from_urdf).")
       .def_property_readonly("name", [](const RobotHandle& r) { return r.model->name(); })

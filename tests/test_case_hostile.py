@@ -240,6 +240,31 @@ def test_a_long_seam_is_refused_at_load(tmp_path, good):
     assert f"seams.long: {math.hypot(2000, 2000):.6g} m at welding.max_step_m = 0.001 m needs more than" in msg
 
 
+def test_a_tiny_max_rotation_is_refused_at_load(tmp_path, good):
+    # Was: max_rotation_deg = 1e-5 passed the load and failed at evaluate with a
+    # PathTooLongError naming neither the case file nor welding.max_rotation_deg.
+    # Hand count: seam 1.1 is one 90 deg arc of radius 0.15 m, its normals turning with it:
+    # the torch turns 90 deg, ceil(90 / 1e-5) = 9,000,000 steps (the 0.2356 m at 2 mm need
+    # only 118), so 9,000,001 samples, and one more for the step a hair above the limit
+    # that the 1e-9 safety factor turns into a whole step (weldcpp.path._SAFE).
+    good["welding"]["max_rotation_deg"] = 1e-5
+    file = write(tmp_path, good)
+    assert case_error(file) == (f"{file}: seams.1.1: 9000002 path samples ({0.15 * math.pi / 2:.6g} m at "
+                                "welding.max_step_m = 0.002 m, 90 deg of torch rotation at welding.max_rotation_deg "
+                                "= 1e-05) exceed the cap of 2000000; raise welding.max_rotation_deg or split the seam")
+    good["welding"]["max_rotation_deg"] = 1e-3  # 90,002 samples: under the cap, and that many
+    case = weldcpp.load_case(write(tmp_path, good))
+    assert len(case.path("1.1")) == 90_002
+
+
+def test_a_path_override_of_max_rotation_names_it():
+    case = weldcpp.load_case(CASE4)
+    with pytest.raises(PathTooLongError, match=r"^seam 1.1: 9000002 path samples \(0.235619 m at max_step_m = 0.002 m, "
+                                               r"90 deg of torch rotation at max_rotation_deg = 1e-05\) exceed the cap "
+                                               r"of 2000000; raise max_rotation_deg or split the seam$"):
+        case.path("1.1", max_rotation_deg=1e-5)
+
+
 def test_the_exact_sample_count_is_checked_before_allocating():
     seam = Seam("straight", (Line(np.zeros(3), np.array([10.0, 0, 0]), np.array([0, 0, 1.0]),
                                   np.array([0, 1.0, 0])),))

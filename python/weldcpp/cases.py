@@ -24,7 +24,7 @@ from .case_input import (
     short_repr,
 )
 from .case_schema import BoxSpec, CaseSpec, CylinderSpec, MeshSpec, PoseSpec
-from .path import MAX_PATH_SAMPLES, WeldParams, sample_path
+from .path import MAX_PATH_SAMPLES, WeldParams, sample_count, sample_path
 from .path import Path as TorchPath
 from .seams import Seam
 from .torch import CAMERAS
@@ -141,6 +141,17 @@ class Case:
             raise CaseError(f"{self.file}: seams.{name}: {length:.6g} m at welding.max_step_m = {step:g} m needs "
                             f"more than {MAX_PATH_SAMPLES} path samples (the cap); raise welding.max_step_m "
                             f"or split the seam")
+        # The exact count, the torch's rotation included (audit gap 7: max_rotation_deg =
+        # 1e-9 passed here and failed at evaluate, naming neither the file nor the field).
+        # One camera stands for all: "behind" is "front" turned half round the tool axis,
+        # which turns every frame alike, and "free" samples the "front" frames.
+        n = sample_count(self._seams[name], self.params(), "front")
+        if n.samples > MAX_PATH_SAMPLES:
+            shown = str(n.samples) if n.samples <= 10**15 else "over 1e+15"
+            raise CaseError(f"{self.file}: seams.{name}: {shown} path samples ({length:.6g} m at welding.max_step_m = "
+                            f"{step:g} m, {n.turned_deg:.6g} deg of torch rotation at welding.max_rotation_deg = "
+                            f"{self.welding.max_rotation_deg:g}) exceed the cap of {MAX_PATH_SAMPLES}; raise "
+                            f"welding.{'max_rotation_deg' if n.by_rotation else 'max_step_m'} or split the seam")
 
     def _object(self, name: str, o) -> SceneObject:
         pose = _pose(o.pose)

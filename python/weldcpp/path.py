@@ -133,13 +133,20 @@ def _transition_windows(seam: Seam, p: WeldParams, camera: str):
     return windows
 
 
-def sample_path(seam: Seam, params: WeldParams = WeldParams(), camera: str = "front") -> Path:
-    """Sample ``seam`` into a :class:`Path` by the welding rules (spec/welding.md)."""
-    if camera not in CAMERAS:
-        raise ValueError(f"camera: expected one of {', '.join(CAMERAS)}, got {camera!r}")
-    p = params
-    starts, lengths, total = seam.starts, seam.lengths, seam.length
-    windows = _transition_windows(seam, p, camera)
+@dataclass(frozen=True)
+class SampleCount:
+    """How many samples :func:`sample_path` gives a seam, known before any array is made:
+    ``turned_deg`` is the torch's rotation along the whole path, and ``by_rotation`` says
+    that max_rotation_deg, not max_step_m, sets most of the count."""
+
+    samples: int
+    turned_deg: float
+    by_rotation: bool
+
+
+def _pieces(seam: Seam, p: WeldParams, windows) -> tuple[list, SampleCount]:
+    """The pieces (u0, u1, samples) of the path, and their count."""
+    starts, total = seam.starts, seam.length
     max_rot = math.radians(p.max_rotation_deg)
 
     # Pieces between break points (joints of segments, transition bounds and key
@@ -152,6 +159,7 @@ def sample_path(seam: Seam, params: WeldParams = WeldParams(), camera: str = "fr
     breaks = breaks[np.concatenate([[True], np.diff(breaks) > _SAME_S])]
     breaks[-1] = total
     pieces = []
+    turned, step_total, rot_total = 0.0, 0, 0
     for u0, u1 in zip(breaks[:-1], breaks[1:]):
         mid = (u0 + u1) / 2
         win = next((w for w in windows if w[0] <= mid <= w[1]), None)
@@ -164,14 +172,36 @@ def sample_path(seam: Seam, params: WeldParams = WeldParams(), camera: str = "fr
             angle = _angle(key_R[j], key_R[j + 1]) * (u1 - u0) / (key_s[j + 1] - key_s[j])
         # The factor keeps rounding from landing a step a hair above a limit.
         # Python floats: a ratio that overflows is inf (no numpy warning), which _ceil saturates.
-        n = max(1, _ceil(float(u1 - u0) / p.max_step_m * _SAFE), _ceil(float(angle) / max_rot * _SAFE))
-        pieces.append((u0, u1, n))
+        by_step, by_rot = _ceil(float(u1 - u0) / p.max_step_m * _SAFE), _ceil(float(angle) / max_rot * _SAFE)
+        pieces.append((u0, u1, max(1, by_step, by_rot)))
+        turned += float(angle)
+        step_total, rot_total = step_total + by_step, rot_total + by_rot
     count = sum(n for _, _, n in pieces) + 1
-    if count > MAX_PATH_SAMPLES:
-        shown = str(count) if count <= _HUGE else f"over {_HUGE:.0e}"
+    return pieces, SampleCount(count, math.degrees(turned), rot_total > step_total)
+
+
+def sample_count(seam: Seam, params: WeldParams = WeldParams(), camera: str = "front") -> SampleCount:
+    """The number of samples of ``sample_path(seam, params, camera)``, rotations included,
+    computed without making any array (issue 16: checked when a case file is loaded)."""
+    if camera not in CAMERAS:
+        raise ValueError(f"camera: expected one of {', '.join(CAMERAS)}, got {camera!r}")
+    return _pieces(seam, params, _transition_windows(seam, params, camera))[1]
+
+
+def sample_path(seam: Seam, params: WeldParams = WeldParams(), camera: str = "front") -> Path:
+    """Sample ``seam`` into a :class:`Path` by the welding rules (spec/welding.md)."""
+    if camera not in CAMERAS:
+        raise ValueError(f"camera: expected one of {', '.join(CAMERAS)}, got {camera!r}")
+    p = params
+    starts, lengths, total = seam.starts, seam.lengths, seam.length
+    windows = _transition_windows(seam, p, camera)
+    pieces, count = _pieces(seam, p, windows)
+    if count.samples > MAX_PATH_SAMPLES:
+        shown = str(count.samples) if count.samples <= _HUGE else f"over {_HUGE:.0e}"
         raise PathTooLongError(f"seam {seam.name}: {shown} path samples ({total:.6g} m at max_step_m = "
-                               f"{p.max_step_m:g} m, max_rotation_deg = {p.max_rotation_deg:g}) exceed the cap "
-                               f"of {MAX_PATH_SAMPLES}; raise max_step_m or split the seam")
+                               f"{p.max_step_m:g} m, {count.turned_deg:.6g} deg of torch rotation at "
+                               f"max_rotation_deg = {p.max_rotation_deg:g}) exceed the cap of {MAX_PATH_SAMPLES}; "
+                               f"raise {'max_rotation_deg' if count.by_rotation else 'max_step_m'} or split the seam")
     s = np.concatenate([np.linspace(u0, u1, n + 1)[:-1] for u0, u1, n in pieces] + [[total]])
 
     segment = np.clip(np.searchsorted(starts, s, side="right") - 1, 0, len(lengths) - 1)

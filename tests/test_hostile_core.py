@@ -186,6 +186,7 @@ def test_singularity_of_nan_joints_is_an_error(method):
     ("spin_step_deg", np.inf, r"an angle in degrees in \[0.1, 180\], got inf"),
     ("spin_step_deg", 1e-300, r"an angle in degrees in \[0.1, 180\], got 1e-300"),
     ("threads", 100000, r"a count in \[0, 1024\]"),
+    ("threads", -1, r"a count in \[0, 1024\] \(0: one per core\), got -1$"),  # was: TypeError, the signature
 ])
 def test_evaluate_path_request_out_of_range(argument, value, expected):
     # Was: a NaN margin or tolerance switched its rule off; spin step 1e-300 asked for an
@@ -194,6 +195,16 @@ def test_evaluate_path_request_out_of_range(argument, value, expected):
     with pytest.raises(ValueError, match=rf"^{argument}: expected {expected}"):
         _core.evaluate_path(weldcpp.robots.load("ur_like"), poses, times, np.eye(4), free_spin=True,
                             **{argument: value})
+
+
+@pytest.mark.parametrize("step", [5e-324, 1e-300, 1e-12])
+def test_evaluate_path_time_steps_below_1_ns_name_times(step):
+    # Was: "qd: expected finite joint angles, got NaN or inf" (the speeds over a 5e-324 s
+    # step overflow), naming an internal array, not the argument.
+    poses, _ = short_path()
+    with pytest.raises(ValueError, match=rf"^times: expected steps of at least 1e-09 s, got times\[1\] - times\[0\] "
+                                         rf"= {step:.6g}$"):
+        _core.evaluate_path(weldcpp.robots.load("ur_like"), poses, np.arange(4) * step, np.eye(4))
 
 
 def test_is_singular_margin_out_of_range():

@@ -91,7 +91,7 @@ void bind_evaluation(py::module_& m) {
          SceneHandle* scene,
          const std::optional<std::string>& mount, double margin, double singularity_margin_deg, bool free_spin,
          double spin_step_deg, const std::string& spin_objective, bool all_rules, bool whole_seam, double jump_tol_deg,
-         unsigned threads, const std::string& torque_model, bool reference_collisions, bool verdicts_only) {
+         long long threads, const std::string& torque_model, bool reference_collisions, bool verdicts_only) {
         // The validation layer (weldcpp/validate.hpp): every argument is checked here or at
         // the start of evaluate_path, before the GIL is released and any thread starts.
         const std::vector<Pose> path = to_poses(as_array(poses, "poses"), "poses");
@@ -123,7 +123,12 @@ void bind_evaluation(py::module_& m) {
         request.verdicts_only = verdicts_only;
         request.jump_tol_rad = jump_tol_deg * M_PI / 180.0;
         request.check_collisions = scene != nullptr;
-        request.threads = threads;
+        // A signed count, so that -1 is this ValueError rather than pybind11's TypeError
+        // quoting the whole signature (issue 16, audit gap 8).
+        if (threads < 0 || threads > static_cast<long long>(kMaxThreads))
+          throw py::value_error("threads: expected a count in [0, " + std::to_string(kMaxThreads) +
+                                "] (0: one per core), got " + std::to_string(threads));
+        request.threads = static_cast<unsigned>(threads);
         require_request(request);
         require_path(path, t);
         if (free_spin) require_free_spin_size(path.size(), spin_step_deg);

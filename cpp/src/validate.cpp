@@ -150,10 +150,14 @@ void require_path(const std::vector<Pose>& poses, const std::vector<double>& tim
   const std::string name = "poses";
   for (size_t i = 0; i < poses.size(); ++i) require_pose(poses[i], name, long(i));
   require_finite(times.data(), long(times.size()), "times");
-  for (size_t i = 1; i < times.size(); ++i)
+  for (size_t i = 1; i < times.size(); ++i) {
     if (!(times[i] > times[i - 1]))
       fail("times", "expected strictly increasing values, got times[" + std::to_string(i) + "] = " +
                         number(times[i]) + " <= times[" + std::to_string(i - 1) + "] = " + number(times[i - 1]));
+    if (!(times[i] - times[i - 1] >= kMinTimeStep))
+      fail("times", "expected steps of at least " + number(kMinTimeStep) + " s, got times[" + std::to_string(i) +
+                        "] - times[" + std::to_string(i - 1) + "] = " + number(times[i] - times[i - 1]));
+  }
 }
 
 }  // namespace weldcpp

@@ -114,6 +114,17 @@ TEST(Validate, EvaluatePathRejectsBadRequestsBeforeAnyThread) {
             std::string::npos);
 }
 
+TEST(Validate, TimeStepsOfAtLeastOneNanosecond) {
+  // audit gap 8: steps of 5e-324 s overflowed the joint speeds ("qd: expected finite ...").
+  const Fixture f;
+  std::vector<double> tiny(f.times.size());
+  for (size_t i = 0; i < tiny.size(); ++i) tiny[i] = double(i) * 5e-324;
+  EXPECT_EQ(message_of([&] { require_path(f.poses, tiny); }),
+            "times: expected steps of at least 1e-09 s, got times[1] - times[0] = 4.94066e-324");
+  for (size_t i = 0; i < tiny.size(); ++i) tiny[i] = double(i) * 2e-9;  // 2 ns apart: allowed
+  EXPECT_EQ(message_of([&] { require_path(f.poses, tiny); }), "<no exception>");
+}
+
 TEST(Validate, FreeSpinStatesCappedBeforeAllocating) {
   // 1e6 samples every 1 degree: 1e6 * (360 + 2) * 8 states, above 4e7.
   EXPECT_NE(message_of([] { require_free_spin_size(1000000, 1.0); }).find("poses: the free spin over 1000000"),

@@ -45,6 +45,12 @@ constexpr double kMaxJointRate = 1e6;
 // The largest thread count a request may ask for (0: one per core).
 constexpr unsigned kMaxThreads = 1024;
 
+// Assumption (issue 16): a path's samples are at least 1 ns apart (spec/welding.md: 2 mm at
+// 90 cm/min is 0.13 s; a controller's cycle is 0.1 ms or more). Closer, the joint speeds
+// and accelerations (differences over the time step) overflow: times 5e-324 apart gave
+// "qd: expected finite joint angles", which names neither `times` nor the step.
+constexpr double kMinTimeStep = 1e-9;
+
 // "name: expected a finite number, got nan" unless v is finite.
 void require_finite(double v, const std::string& name);
 // v finite and lo <= v <= hi (lo < v when lo_open); `what` says what the value is
@@ -79,8 +85,8 @@ void require_request(const CheckRequest& request);
 void require_request(const EvaluationRequest& request);
 // The free spin's DP for `samples` samples at `spin_step_deg` fits in kMaxSpinStates.
 void require_free_spin_size(size_t samples, double spin_step_deg);
-// A path: at least one pose, each a checked pose, one finite time per pose, strictly
-// increasing.
+// A path: at least one pose, each a checked pose, one finite time per pose, each at least
+// kMinTimeStep after the one before.
 void require_path(const std::vector<Pose>& poses, const std::vector<double>& times);
 
 }  // namespace weldcpp

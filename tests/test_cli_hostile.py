@@ -167,3 +167,145 @@ def test_cap_jobs():
     assert workers.cap_jobs(n) == (n, None)
     assert workers.cap_jobs(n + 1)[0] == n and "capped" in workers.cap_jobs(n + 1)[1]
     assert workers.cap_jobs(1000, force=True) == (1000, None)
+
+
+# --- place: the grid and the workers ---------------------------------------------------------
+
+PLACE = ["place", "case1", "--robot", "ur_like", "--base", "A", "--seam", "1", "--quiet"]
+
+
+def _cli_in_child(argv):
+    """(exit code, stderr) of weldcpp.cli.main in this (forked) process."""
+    import contextlib
+    import io
+
+    err = io.StringIO()
+    with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
+        try:
+            code = cli.main(argv)
+        except SystemExit as e:
+            code = e.code
+    return code, err.getvalue()
+
+
+@pytest.mark.parametrize("span, step, side", [("0.2", "1e-9", "400,000,001"), ("0.2", "1e-6", "400,001"),
+                                              ("100", "0.001", "200,001"), ("1e300", "1e-300", "more than 1e15")])
+def test_place_grid_too_fine_is_one_line_before_any_allocation(tmp_path, span, step, side):
+    # Was: --grid-step 1e-9 killed for want of memory; 1e-6 and --span-m 100 --grid-step
+    # 0.001 a MemoryError traceback. The child's memory is capped (1 GiB), so an allocation
+    # of the grid fails there instead of taking the machine.
+    from forked import run_forked
+
+    out = tmp_path / "out"
+    got = run_forked(_cli_in_child, [*PLACE, "--out", str(out), "--span-m", span, "--grid-step", step],
+                     limit_s=120, memory_bytes=1 << 30)
+    assert got.kind == "returned", got
+    code, err = got.value
+    assert code == 2, err
+    assert err == (f"weldcpp place: --span-m {float(span):g} and --grid-step {float(step):g} give {side} x "
+                   f"{side.removeprefix('more than ')} placements, above the limit of 100,000; use a larger "
+                   f"--grid-step or a smaller --span-m\n")
+    assert not out.exists()
+
+
+def test_place_grid_at_the_limit_is_allowed():
+    from weldcpp.placement.neighbourhood import MAX_GRID_CELLS, axes
+
+    assert MAX_GRID_CELLS == 100_000
+    u, v = axes("plane", 1.57, 0.01)  # 315 x 315 = 99,225 placements
+    assert len(u) == len(v) == 315
+    with pytest.raises(ValueError, match=r"^--span-m 1.58 and --grid-step 0.01 give 317 x 317 placements"):
+        axes("tube", 1.58, 0.01)  # 100,489
+
+
+@pytest.mark.parametrize("force", [False, True])
+def test_place_jobs_are_capped_at_the_cores(tmp_path, capsys, monkeypatch, force):
+    # Was: place --jobs N went uncapped to a Dask LocalCluster of N processes. The cluster
+    # is not started here: the client is replaced by one that records the worker count.
+    import importlib
+
+    from weldcpp.execution import ExecutionError
+
+    sweep = importlib.import_module("weldcpp.placement.sweep")  # the package exports its function as sweep
+    started = []
+
+    def record(jobs, scheduler):
+        started.append(jobs)
+        raise ExecutionError("no cluster in this test")
+    monkeypatch.setattr(sweep, "client_for", record)
+    n = len(os.sched_getaffinity(0))
+    argv = [*PLACE, "--out", str(tmp_path / "out"), "--span-m", "0", "--jobs", "1000"]
+    code, _, err = run_cli(argv + ["--force-jobs"] * force, capsys)
+    assert code == 2 and started == [1000 if force else n], err
+    note = f"weldcpp place: --jobs 1000 capped at {n}, the cores available (--force-jobs to start 1000 workers)"
+    assert (note in err) is not force, err
+
+
+# --- place and show: --out -------------------------------------------------------------------
+
+def test_place_out_empty_a_file_or_unwritable_is_one_line(tmp_path, capsys, monkeypatch):
+    # Was: --out "" wrote into the current folder; --out FILE, FILE/sub and /proc/x were
+    # one line but exit 1 ("afile: File exists"), not naming --out.
+    monkeypatch.chdir(tmp_path)
+    argv = [*PLACE, "--span-m", "0", "--jobs", "0", "--out"]
+    one_line_error([*argv, ""], capsys, "weldcpp place: --out: expected a folder name, got an empty string")
+    (tmp_path / "afile").write_text("mine")
+    one_line_error([*argv, "afile"], capsys, f"--out {tmp_path / 'afile'}: exists and is not a folder")
+    one_line_error([*argv, "afile/sub"], capsys, "weldcpp place: --out afile/sub: cannot create")
+    one_line_error([*argv, "/proc/weldcpp-placement"], capsys, "weldcpp place: --out /proc/weldcpp-placement: cannot "
+                                                               "write in /proc")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["afile"] and (tmp_path / "afile").read_text() == "mine"
+
+
+def test_show_out_unwritable_is_exit_2_and_a_write_fault_exit_1(tmp_path, capsys):
+    # Was: show --out /proc/x.png exit 1, as if the disk had failed.
+    one_line_error(["show", "case1", "--out", "/proc/x.png"], capsys,
+                   "weldcpp show: --out /proc/x.png: cannot write (No such file or directory)")
+    # A write the kernel refuses (RLIMIT_FSIZE: EFBIG, like a full disk) stays a fault, exit 1.
+    import resource
+
+    out = tmp_path / "case1.png"
+    p = subprocess.run([sys.executable, "-m", "weldcpp.cli", "show", "case1", "--out", str(out)], capture_output=True,
+                       text=True, timeout=300, check=False,
+                       preexec_fn=lambda: resource.setrlimit(resource.RLIMIT_FSIZE, (4096, 4096)))
+    assert p.returncode == 1, p.stderr
+    assert p.stderr == f"weldcpp show: --out {out}: cannot write (File too large)\n"
+    assert list(tmp_path.iterdir()) == []  # no half-written picture
+
+
+# --- every command: a bad case file and an unwritable output, on one line ------------------------
+
+def bad_case(tmp_path):
+    """A case file with two errors: the CaseError has one line per error."""
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("id: x\ntitle: t\nscene: {}\nbases: {}\nseams: {}\ncriterion: {number: 1, name: nope}\n")
+    return bad
+
+
+RUN = ["--robot", "ur_like", "--base", "A"]
+
+
+@pytest.mark.parametrize("command, extra", [
+    ("study", ["--out", "{tmp}/out"]), ("check", RUN), ("export", [*RUN, "--seam", "1", "--out", "{tmp}/t.csv"]),
+    ("place", [*RUN, "--out", "{tmp}/p"]), ("view", ["--export", "{tmp}/v.html"]), ("show", ["--out", "{tmp}/s.png"]),
+])
+def test_a_multi_line_case_error_is_one_line_in_every_command(tmp_path, capsys, command, extra):
+    # Was: check, export and place printed the CaseError's 5 lines; view only its first
+    # ("invalid case file:"), without the fields.
+    bad = bad_case(tmp_path)
+    err = one_line_error([command, str(bad), *(x.format(tmp=tmp_path) for x in extra)], capsys,
+                         f"weldcpp {command}: ", str(bad), "scene", "criterion.name")
+    assert "; " in err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["bad.yaml"]  # nothing written
+
+
+@pytest.mark.parametrize("argv, option", [
+    (["export", "case1", *RUN, "--seam", "1", "--out", "/proc/weldcpp.csv"], "--out /proc/weldcpp.csv"),
+    (["export", "case1", *RUN, "--seam", "1", "--out", "{tmp}/t.csv", "--controller-files", "/proc/weldcpp"],
+     "--controller-files /proc/weldcpp"),
+    (["view", "case1", "--export", "/proc/weldcpp.html"], "--export /proc/weldcpp.html"),
+])
+def test_an_unwritable_output_names_the_option_not_the_temporary_file(tmp_path, capsys, argv, option):
+    # Was: "cannot write /proc/.weldcpp.csv.k2j3.tmp.csv: ..." (the hidden temporary file).
+    err = one_line_error([x.format(tmp=tmp_path) for x in argv], capsys, f": {option}: cannot write (")
+    assert ".tmp" not in err

@@ -222,17 +222,14 @@ def test_place_grid_at_the_limit_is_allowed():
 def test_place_jobs_are_capped_at_the_cores(tmp_path, capsys, monkeypatch, force):
     # Was: place --jobs N went uncapped to a Dask LocalCluster of N processes. The cluster
     # is not started here: the client is replaced by one that records the worker count.
-    import importlib
+    from weldcpp import execution
 
-    from weldcpp.execution import ExecutionError
-
-    sweep = importlib.import_module("weldcpp.placement.sweep")  # the package exports its function as sweep
     started = []
 
     def record(jobs, scheduler):
         started.append(jobs)
-        raise ExecutionError("no cluster in this test")
-    monkeypatch.setattr(sweep, "client_for", record)
+        raise execution.ExecutionError("no cluster in this test")
+    monkeypatch.setattr(execution, "client_for", record)
     n = len(os.sched_getaffinity(0))
     argv = [*PLACE, "--out", str(tmp_path / "out"), "--span-m", "0", "--jobs", "1000"]
     code, _, err = run_cli(argv + ["--force-jobs"] * force, capsys)

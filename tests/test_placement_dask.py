@@ -80,7 +80,12 @@ def test_a_running_scheduler_and_worker_give_the_serial_results(case_file, seria
 
 def test_an_unreachable_scheduler_is_a_clear_error(case_file, tmp_path):
     address = f"tcp://127.0.0.1:{_free_port()}"
-    run = subprocess.run([BIN / "weldcpp", "place", case_file, *ARGS, "--scheduler", address, "--out", tmp_path],
+    shown = [a for a in ARGS if a != "--quiet"]  # with the progress bar
+    run = subprocess.run([BIN / "weldcpp", "place", case_file, *shown, "--scheduler", address, "--out", tmp_path],
                          capture_output=True, text=True, timeout=300, check=False)
     assert run.returncode == 2
     assert f"--scheduler {address}: cannot connect" in run.stderr
+    # One line: the connection is tried before the progress bar is drawn (was: the bar's
+    # line, then the error), and before the result store is made (was: left in --out).
+    assert run.stderr.count("\n") == 1 and run.stderr.startswith("weldcpp place: "), run.stderr
+    assert list(tmp_path.iterdir()) == []

@@ -201,6 +201,34 @@ def test_a_second_place_on_the_same_out_stops_at_once(tmp_path, capsys):
     assert outputs(out) == before
 
 
+def test_an_error_after_the_staging_leaves_out_as_it_was(tmp_path, capsys):
+    # A damaged store is found once the staging folder exists. The command's "return 2"
+    # left its with-blocks normally and swapped the empty staging folder in place of --out
+    # (on main for study --placement; in place since it is staged): now it is discarded.
+    from weldcpp import cli
+
+    out = tmp_path / "out"
+    before = earlier_place(out)
+    (out / FILENAME).write_bytes(b"not an SQLite file" * 100)
+    before[out / FILENAME] = (out / FILENAME).read_bytes()
+    code, _, err = place_main([*CHEAP_PLACE, "--out", str(out)], capsys)
+    assert code == 2 and "damaged result store" in err, err
+    assert {p: p.read_bytes() for p in out.rglob("*") if p.is_file()} == before and litter(tmp_path, "out") == []
+    study_out = tmp_path / "study"
+    study_before = earlier_run(study_out)
+    (study_out / FILENAME).write_bytes(b"not an SQLite file" * 100)
+    code = cli.main(["study", *CHEAP, "--placement", "--jobs", "1", "--out", str(study_out)])
+    err = capsys.readouterr().err
+    assert code == 2 and "damaged result store" in err, err
+    assert {p: t for p, t in snapshot_bytes(study_out).items() if p.name != FILENAME} == \
+        {p: t.encode() for p, t in study_before.items()}
+    assert litter(tmp_path, "study") == []
+
+
+def snapshot_bytes(out: Path) -> dict:
+    return {p: p.read_bytes() for p in out.rglob("*") if p.is_file()}
+
+
 def place_with_workers(out, *extra):
     return subprocess.Popen([sys.executable, "-m", "weldcpp.cli", "place", "case3", "--robot", "ur_like", "--base",
                              "C", "--seam", "1", "--span-m", "0.4", "--grid-step", "0.01", "--out", str(out),

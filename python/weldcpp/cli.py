@@ -143,6 +143,31 @@ def _split(values, flag: str = "a list"):
     return names
 
 
+class _Exit(Exception):
+    """Leave a command with ``code``, its message printed, through its with-blocks as an
+    exception: a staged results folder (weldcpp.results_dir) is then discarded. A plain
+    ``return 2`` inside the block would leave it normally, and swap the half-made folder in
+    place of --out (a damaged store after a study's evaluation replaced --out with it)."""
+
+    def __init__(self, code: int):
+        super().__init__(code)
+        self.code = code
+
+
+def _exit_codes(command):
+    """A command that may raise _Exit(code) from inside its with-blocks."""
+    import functools
+
+    @functools.wraps(command)
+    def run(args: argparse.Namespace) -> int:
+        try:
+            return command(args)
+        except _Exit as e:
+            return e.code
+    return run
+
+
+@_exit_codes
 def cmd_study(args: argparse.Namespace) -> int:
     import contextlib
     import time
@@ -164,9 +189,13 @@ def cmd_study(args: argparse.Namespace) -> int:
             # The placement sweep's resume store lives in --out across runs (kept by the swap).
             out_dir = stack.enter_context(results_dir.staged_results(
                 args.out, own=results_dir.STUDY_OUTPUTS + STORE_FILES, keep=STORE_FILES))
+            # A --scheduler is reached before any work: unreachable, it is one line now, not
+            # after minutes of evaluation below a progress bar. A LocalCluster is started
+            # later, for the placement section only.
+            client = _placement_client(stack, jobs, args.scheduler) if args.placement and args.scheduler else None
         except ValueError as e:  # StudyError, a case file that does not validate, a bad --out
             print(f"weldcpp study: {one_line(e)}", file=sys.stderr)
-            return 2
+            raise _Exit(2) from None
         if note:
             print(f"weldcpp study: {note}", file=sys.stderr)
         # One pool of workers for the evaluations and the closest-parameter search: they keep
@@ -192,16 +221,13 @@ def cmd_study(args: argparse.Namespace) -> int:
                 # The store stays in --out itself, not the staging folder, so that an
                 # interrupted sweep resumes (weldcpp.results_dir keeps it across the swap).
                 store = stack.enter_context(ResultStore(Path(args.out) / FILENAME, fresh=args.fresh))
+                client = client or _placement_client(stack, jobs, None)
             except ValueError as e:  # StoreError: a damaged store, named
-                print(f"weldcpp study: {e}", file=sys.stderr)
-                return 2
+                print(f"weldcpp study: {one_line(e)}", file=sys.stderr)
+                raise _Exit(2) from None
             with tqdm(desc="placements", unit="task", file=sys.stderr, disable=args.quiet) as bar:
-                try:
-                    add_placement(result, jobs=jobs, scheduler=args.scheduler, store=store, progress=bar.update,
-                                  out_dir=None if args.no_plots else out_dir)
-                except ValueError as e:  # ExecutionError: an unreachable --scheduler
-                    print(f"weldcpp study: {e}", file=sys.stderr)
-                    return 2
+                add_placement(result, jobs=jobs, scheduler=args.scheduler, store=store, progress=bar.update,
+                              out_dir=None if args.no_plots else out_dir, client=client)
         links_3d = None
         if args.export_3d:  # issue 13: one 3D page per run, linked from study.html
             from .viewer.export_html import export_study
@@ -324,6 +350,7 @@ def cmd_export(args: argparse.Namespace) -> int:
     return 0
 
 
+@_exit_codes
 def cmd_place(args: argparse.Namespace) -> int:
     import contextlib
 
@@ -352,31 +379,46 @@ def cmd_place(args: argparse.Namespace) -> int:
             # as tasks finish), are kept across the swap.
             out_dir = stack.enter_context(results_dir.staged_results(
                 args.out, own=report.OUTPUTS + STORE_FILES, keep=report.OUTPUTS + STORE_FILES))
+            if note:
+                print(f"weldcpp place: {note}", file=sys.stderr)
+            # Before the progress bar and the store: an unreachable --scheduler is one line,
+            # and leaves no store behind.
+            client = _placement_client(stack, jobs, args.scheduler)
             store = stack.enter_context(ResultStore(Path(args.out) / FILENAME, fresh=args.fresh))
-        except ValueError as e:  # StudyError, CaseError, ResultsDirError, StoreError, a bad grid
+        except ValueError as e:  # StudyError, CaseError, ResultsDirError, StoreError, a bad grid, ExecutionError
             print(f"weldcpp place: {one_line(e)}", file=sys.stderr)
-            return 2
-        if note:
-            print(f"weldcpp place: {note}", file=sys.stderr)
+            raise _Exit(2) from None
         others = [r for r in (REFERENCE, CANDIDATE) if r != args.robot]
         try:
             with tqdm(desc="placements", unit="task", file=sys.stderr, disable=args.quiet) as bar:
                 s = sweep(path, args.base, [args.robot, *others], seams=[args.seam] if args.seam else None,
                           cameras=[args.camera], span_m=args.span_m, step_m=args.grid_step,
                           optimise=[args.robot] if args.optimise else [], store=store, jobs=jobs,
-                          scheduler=args.scheduler, progress=bar.update)
-        except ValueError as e:  # ExecutionError: an unreachable --scheduler
+                          client=client, progress=bar.update)
+        except ValueError as e:  # a case error only the sweep finds
             print(f"weldcpp place: {one_line(e)}", file=sys.stderr)
-            return 2
+            raise _Exit(2) from None
         try:
             written = [Path(args.out) / p.name for p in report.write_outputs(s, out_dir)]
         except OSError as e:  # a full disk: nothing of this run reaches --out
-            return write_failure("place", "--out", args.out, e)
+            raise _Exit(write_failure("place", "--out", args.out, e)) from None
     print("\n".join(report.summary_lines(s)))
     print(report.table(s, args.robot))
     print(f"{s.evaluated} tasks evaluated, {s.from_store} from the store ({store.path}); wrote "
           f"{', '.join(str(p) for p in written)}")
     return 0
+
+
+def _placement_client(stack, jobs: int, scheduler: str | None):
+    """The Dask client of the placement tasks (None: --jobs 0, in this process), closed
+    with ``stack``; ExecutionError (one line) for an unreachable --scheduler."""
+    from .execution import client_for, close_client
+
+    if not (jobs > 0 or scheduler):
+        return None
+    client = client_for(jobs, scheduler)
+    stack.callback(close_client, client)
+    return client
 
 
 def _one_run_arguments(p: argparse.ArgumentParser, seam_required: bool) -> None:

@@ -75,14 +75,17 @@ def _case_verdict_fragile(sweeps) -> bool:
 
 
 def add_placement(study, *, jobs: int = 1, scheduler=None, store=None, progress=None, out_dir=None,
-                  span_m: float = nb.SPAN_M, step_m: float = nb.STEP_M) -> None:
+                  span_m: float = nb.SPAN_M, step_m: float = nb.STEP_M, client=None) -> None:
     """Add ``study.placement`` ({"sweeps", "cases", "verdicts"}) and, with ``out_dir``, the
-    heat maps in out_dir/plots/."""
+    heat maps in out_dir/plots/. Tasks run on ``client`` (the caller's, left open), else on
+    a client of ``jobs`` and ``scheduler`` made and closed here."""
     from ..execution import client_for, close_client
     from .tasks import load_case_cached
 
     sweeps, rows, verdicts = [], [], []
-    client = client_for(jobs, scheduler) if jobs > 0 or scheduler else None  # one cluster for every sweep
+    own = client is None
+    if own:
+        client = client_for(jobs, scheduler) if jobs > 0 or scheduler else None  # one cluster for every sweep
     try:
         for case, case_file in study.case_paths.items():
             mine = []
@@ -97,7 +100,7 @@ def add_placement(study, *, jobs: int = 1, scheduler=None, store=None, progress=
             rows += r
             verdicts.append(v)
     finally:
-        if client is not None:
+        if own and client is not None:
             close_client(client)
     study.placement = {"sweeps": sweeps, "cases": rows, "verdicts": verdicts}
 

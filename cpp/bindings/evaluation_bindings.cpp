@@ -28,17 +28,19 @@ class PairNames {
   std::pair<py::object, py::object> of(const CollisionPair& pair) {
     if (pair.link < 0 || !scene_) return {py::none(), py::none()};
     const int other = pair.other_link >= 0 ? pair.other_link : kObjects + pair.object;
-    auto [a, b] = pair_names(*scene_, robot_, pair);
-    return {name(pair.link, a), name(other, b)};
+    auto a = cache_.find(pair.link), b = cache_.find(other);
+    if (a == cache_.end() || b == cache_.end()) {  // pair_names makes std::strings: only on a miss
+      auto [name_a, name_b] = pair_names(*scene_, robot_, pair);
+      cache_.emplace(pair.link, py::str(name_a));
+      b = cache_.emplace(other, py::str(name_b)).first;
+      a = cache_.find(pair.link);  // (an emplace may rehash: earlier iterators are stale)
+    }
+    return {a->second, b->second};
   }
 
  private:
   static constexpr int kObjects = 1 << 20;  // keys of scene objects, after the links'
-  py::object name(int key, const std::string& text) {
-    auto it = cache_.find(key);
-    if (it == cache_.end()) it = cache_.emplace(key, py::str(text)).first;
-    return it->second;
-  }
+
   const Scene* scene_;
   const Robot& robot_;
   std::unordered_map<int, py::object> cache_;

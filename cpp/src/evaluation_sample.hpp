@@ -48,8 +48,7 @@ class SampleChecker {
       // EvaluationRequest::verdicts_only: rules 3 and 2, then the torque (KDL's RNE, the
       // costliest rule left) only where the sample is still feasible.
       poll_stop(request_.stop);
-      v.family = nearest_singularity(q);
-      if (v.family >= 0) v.rules |= kRuleSingular;
+      check_singularity(q, v);
       check_collision(q, v);
       if (v.rules) {
         tau.setConstant(std::numeric_limits<double>::quiet_NaN());
@@ -68,9 +67,14 @@ class SampleChecker {
   // then finish() judges it on the path's dynamic torques.
   void check_cheap(const Vector6d& q, SampleVerdict& v, Vector6d& tau) {
     poll_stop(request_.stop);  // every checked sample of both evaluations passes here
+    check_singularity(q, v);
+    check_torque(q, v, tau);
+  }
+
+  // Rule 3: the nearest singular family closer than the margin, if any.
+  void check_singularity(const Vector6d& q, SampleVerdict& v) const {
     v.family = nearest_singularity(q);
     if (v.family >= 0) v.rules |= kRuleSingular;
-    check_torque(q, v, tau);
   }
 
   // finish_track with this checker's workspace, base and torque model. With lazy torques

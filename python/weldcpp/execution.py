@@ -23,6 +23,12 @@ from . import interrupts
 BATCHES_PER_WORKER = 6
 MAX_BATCH = 64
 
+# Dask configuration of the LocalCluster's workers. Dask's statistical profiler samples
+# every worker thread's stack every 10 ms (under the GIL) for the dashboard's profile page,
+# which these clusters do not serve. Off, 2 workers made about 5 % more placements a
+# minute (benchmarks/bench_placement.txt, issue 12: medians of 3 rounds in one run).
+WORKER_CONFIG = {"distributed.worker.profile.enabled": False}
+
 
 class ExecutionError(ValueError):
     """A bad --jobs or --scheduler, or a scheduler that cannot be reached."""
@@ -48,6 +54,7 @@ def _batches(items: list, size: int) -> list[list]:
 def client_for(jobs: int = 1, scheduler: str | None = None):
     """A dask.distributed Client: of ``scheduler`` (tcp://HOST:PORT) when given, else of a new
     LocalCluster of ``jobs`` single-threaded worker processes (closed with the client)."""
+    import dask
     from dask.distributed import Client, LocalCluster
 
     if scheduler:
@@ -64,7 +71,7 @@ def client_for(jobs: int = 1, scheduler: str | None = None):
     # A SIGINT or SIGTERM while the cluster starts is raised once it has started, and closed
     # (issue 16: interrupted half-way, its workers stayed in "init" and Dask's exit hook
     # printed a traceback after "stopped by SIGTERM").
-    with interrupts.deferred():
+    with interrupts.deferred(), dask.config.set(WORKER_CONFIG):
         # The scheduler's HTTP server on a free port: on 8787, a second cluster (two `place`
         # runs at once) warned "Port 8787 is already in use" over three lines of stderr.
         cluster = LocalCluster(n_workers=jobs, threads_per_worker=1, processes=True, dashboard_address=":0",

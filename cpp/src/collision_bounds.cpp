@@ -229,8 +229,10 @@ constexpr int kStackDepth = 96;
 // With kClear, `lower` is the smallest lower bound over what the traversal cleared: the
 // pruned nodes' and leaves' gaps less the outer radius, or clear_at for a leaf that only the
 // cylinder or triangle tests cleared.
+// With kTouching, `upper` is set as capsule_bound's: from the inner capsule to the touching
+// triangle.
 Bound versus_mesh(const fcl::BVHModel<fcl::OBBRSSd>& bvh, const Placed& prim, const Capsule& outer,
-                  const Capsule& inner, double clear_at, double touch_below, double& lower) {
+                  const Capsule& inner, double clear_at, double touch_below, double& lower, double& upper) {
   const Eigen::Vector3d &p0 = outer.p0, &p1 = outer.p1, &i0 = inner.p0, &i1 = inner.p1;
   const bool prove_touching = touch_below > 0.0;
   const Eigen::Vector3d axis = outer.cylinder ? (p1 - p0).normalized() : Eigen::Vector3d::Zero();
@@ -276,16 +278,20 @@ Bound versus_mesh(const fcl::BVHModel<fcl::OBBRSSd>& bvh, const Placed& prim, co
       // Touching: the points within touch_below of a cylinder hold the cylinder grown by as
       // much in radius, and the one grown by as much in length; those of other shapes hold
       // their inner capsule so grown.
+      auto touched = [&] {
+        upper = std::min(touch_below, std::sqrt(segment_triangle_distance2(i0, i1, a, b, c)) - inner.radius);
+        return Bound::kTouching;
+      };
       if (prove_touching &&
           (outer.cylinder ? triangle_meets_cylinder(a, b, c, p0, p1, outer.radius + touch_below) ||
                                 triangle_meets_cylinder(a, b, c, p0 - touch_below * axis, p1 + touch_below * axis,
                                                         outer.radius)
                           : segment_triangle_distance2(i0, i1, a, b, c) < inner_reach2))
-        return Bound::kTouching;
+        return touched();
       // What is left (a cylinder's rim, a box's edges and corners): the triangle alone.
       const Bound leaf = versus_triangle(prim, a, b, c, clear_at, touch_below);
       if (leaf == Bound::kClear) continue;
-      if (leaf == Bound::kTouching) return Bound::kTouching;
+      if (leaf == Bound::kTouching) return touched();
       if (!prove_touching) return Bound::kUnknown;
       verdict = Bound::kUnknown;
       continue;
@@ -302,9 +308,11 @@ Bound versus_mesh(const fcl::BVHModel<fcl::OBBRSSd>& bvh, const Placed& prim, co
 }  // namespace
 
 Bound capsule_bound(const CollisionShape& prim, const Pose& pose_prim, const CollisionShape& other,
-                    const Pose& pose_other, double clear_at, double touch_below, double* lower) {
-  double unused;
+                    const Pose& pose_other, double clear_at, double touch_below, double* lower, double* upper) {
+  double unused, unused_upper;
   double& proven = lower ? *lower : unused;
+  double& touch_upper = upper ? *upper : unused_upper;
+  touch_upper = touch_below;
   Capsule outer, inner;
   if (prim.is_mesh() || !capsules(prim.geometry(), outer, inner)) return Bound::kUnknown;
   // Both capsules in the other body's frame.
@@ -319,7 +327,7 @@ Bound capsule_bound(const CollisionShape& prim, const Pose& pose_prim, const Col
     Placed placed_prim;
     placed(prim.geometry(), to_other, placed_prim);
     return versus_mesh(static_cast<const fcl::BVHModel<fcl::OBBRSSd>&>(g), placed_prim, outer, inner, clear_at,
-                       touch_below, proven);
+                       touch_below, proven, touch_upper);
   }
   // Primitive against primitive: the outer capsule against the other's box or outer
   // capsule clears; the inner ones prove touching (verdict only); separating axes clear
@@ -337,7 +345,10 @@ Bound capsule_bound(const CollisionShape& prim, const Pose& pose_prim, const Col
     if (prove_touching) {
       auto point_gap = [&](const Eigen::Vector3d& p) { return (p.cwiseAbs() - half).cwiseMax(0.0).norm(); };
       const double d = std::min({point_gap(inner.p0), point_gap(inner.p1), point_gap(0.5 * (inner.p0 + inner.p1))});
-      if (d < inner.radius + touch_below) return Bound::kTouching;
+      if (d < inner.radius + touch_below) {
+        touch_upper = std::min(touch_below, d - inner.radius);
+        return Bound::kTouching;
+      }
     }
     other_outer.p0 = other_outer.p1 = Eigen::Vector3d::Zero();  // a box's core, for the axes: its centre
   } else {
@@ -350,8 +361,11 @@ Bound capsule_bound(const CollisionShape& prim, const Pose& pose_prim, const Col
     }
     if (prove_touching) {
       const double inner_reach = inner.radius + other_inner.radius + touch_below;
-      if (segment_segment_distance2(inner.p0, inner.p1, other_inner.p0, other_inner.p1) < inner_reach * inner_reach)
+      const double inner_d2 = segment_segment_distance2(inner.p0, inner.p1, other_inner.p0, other_inner.p1);
+      if (inner_d2 < inner_reach * inner_reach) {
+        touch_upper = std::min(touch_below, std::sqrt(inner_d2) - inner.radius - other_inner.radius);
         return Bound::kTouching;
+      }
     }
   }
   Placed a, b;

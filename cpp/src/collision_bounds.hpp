@@ -24,8 +24,14 @@ enum class Bound {
 // sphere or cylinder) at pose_other. Touching is looked for only when touch_below > 0. Other
 // shapes, and mesh trees deeper than the traversal's stack, give kUnknown. With kClear,
 // `lower` (when given) is set to a proven lower bound of the distance, >= clear_at: what the
-// proof showed (CollisionData::memo keeps it for the next queries).
+// proof showed (CollisionData::memo keeps it for the next queries). With kTouching, `upper`
+// (when given) is set to u <= touch_below such that the two bodies are at most max(0, u)
+// apart, and stay closer than touch_below while they move by less than touch_below - u: u
+// is the distance from a point of the primitive's inner capsule to the other body less that
+// capsule's radius (a ball the primitive holds), or touch_below where the proof gave no
+// such point (CollisionData::Witness keeps it).
 Bound capsule_bound(const CollisionShape& prim, const Pose& pose_prim, const CollisionShape& other,
-                    const Pose& pose_other, double clear_at, double touch_below, double* lower = nullptr);
+                    const Pose& pose_other, double clear_at, double touch_below, double* lower = nullptr,
+                    double* upper = nullptr);
 
 }  // namespace weldcpp

@@ -120,6 +120,9 @@ struct PairQuery {
   const CheckRequest& request;
   CheckResult& result;
   bool done = false;
+  // Of the last pair that offended: an upper bound u of its distance such that its bodies
+  // stay within max(0, u + motion) of each other (capsule_bound's `upper`, or the distance).
+  double upper = std::numeric_limits<double>::infinity();
 
   // Checks one pair; sets `done` when the query may stop (first offending pair found).
   // `lower` is set to a proven lower bound of the pair's distance when it is farther than the
@@ -150,13 +153,17 @@ struct PairQuery {
     if (!request.exact_min_distance && !wholly_inside) {
       const double clear_at = margin + kInflateSlack;
       const double touch_below = request.verdict_only ? margin - kInflateSlack : 0.0;
-      double proven = clear_at;
-      const Bound bound_test = capsule_bound(a, pa, b, pb, clear_at, touch_below, &proven);
+      double proven = clear_at, touch_upper = touch_below;
+      const Bound bound_test = capsule_bound(a, pa, b, pb, clear_at, touch_below, &proven, &touch_upper);
       if (bound_test == Bound::kClear) {
         lower = proven;
         return;
       }
-      if (bound_test == Bound::kTouching) return offend(pair, touch_below);
+      if (bound_test == Bound::kTouching) {
+        offend(pair, touch_below);
+        upper = touch_upper;
+        return;
+      }
       if (!inflated_contact(a, pa, b, pb, clear_at)) {
         lower = clear_at;
         return;
@@ -178,6 +185,7 @@ struct PairQuery {
   void offend(CollisionPair pair, double d) {
     const double margin = request.margin;
     pair.distance = d;
+    upper = d;
     if (d < result.min_distance) {
       result.min_distance = d;
       result.nearest = pair;
@@ -244,6 +252,7 @@ void check(const Scene& scene, const Robot& robot, const RobotCollisionModel& mo
     memo.scene = scene.stamp();
     memo.model = model.stamp();
     memo.base = base;
+    ++memo.epoch;
     memo.lower.assign(scene_pairs + self_pairs.size(), -std::numeric_limits<double>::infinity());
     memo.q.resize(memo.lower.size());
   }
@@ -318,19 +327,45 @@ void check(const Scene& scene, const Robot& robot, const RobotCollisionModel& mo
   // Verdict only: the last witness first (CollisionData::witness), when it is still a pair
   // the loops below would ask (the scene or the model may differ from the last call's); a
   // witness that no longer offends is skipped there.
+  //
+  // A witness whose distance was bounded from above (CollisionData::Witness::upper) in this
+  // memo's epoch, and whose bodies the joints have since moved by less than the margin less
+  // that bound (with the check's slack for rounding), still offends: it is the verdict, at
+  // the bound plus the motion, without the forward kinematics (issue 11: most states of the
+  // free spin's grid collide, and asking each one cost more than all the rest).
   CollisionData::Witness& w = data.witness;
   bool witness_asked = false;
   if (request.verdict_only && w.shape >= 0) {
     const size_t a = size_t(w.shape), b = size_t(w.other);
-    if (!w.self && a < shapes.size() && b < objects.size() &&
-        !allowed_scene_collision(shapes[a], objects[b], int(b) == mount)) {
+    const bool scene_witness = !w.self && a < shapes.size() && b < objects.size() &&
+                               !allowed_scene_collision(shapes[a], objects[b], int(b) == mount);
+    const bool self_witness = w.self && b < self_pairs.size() && self_pairs[b].first == int(a);
+    if (coherent && w.epoch == memo.epoch && (scene_witness || self_witness)) {
+      const Vector6d& motion = scene_witness ? shapes[a].motion_radius : model.self_pair_motion()[b];
+      const double still = w.upper + (q - w.q).cwiseAbs().dot(motion);
+      if (still <= request.margin - kInflateSlack) {
+        const CollisionPair pair = scene_witness ? CollisionPair{shapes[a].link, -1, int(b)}
+                                                 : CollisionPair{shapes[a].link, shapes[size_t(self_pairs[b].second)].link, -1};
+        query.offend(pair, std::max(0.0, still));
+        return;
+      }
+    }
+    if (scene_witness) {
       scene_pair(a, b);
       witness_asked = true;
-    } else if (w.self && b < self_pairs.size() && self_pairs[b].first == int(a)) {
+    } else if (self_witness) {
       self_pair(b);
       witness_asked = true;
     }
-    if (query.done) return;
+    if (query.done) {
+      if (coherent) {
+        w.upper = query.upper;
+        w.q = q;
+        w.epoch = memo.epoch;
+      }
+      return;
+    }
+    w.epoch = 0;  // it no longer offends: its bound is gone
   }
   auto is_witness = [&](bool self, size_t a, size_t b) {
     return witness_asked && w.self == self && size_t(w.shape) == a && size_t(w.other) == b;
@@ -340,13 +375,13 @@ void check(const Scene& scene, const Robot& robot, const RobotCollisionModel& mo
     for (size_t o = 0; o < objects.size() && !query.done; ++o) {
       if (data.allowed[s * objects.size() + o] || is_witness(false, s, o)) continue;
       scene_pair(s, o);
-      if (query.done) w = {int(s), int(o), false};
+      if (query.done) w = {int(s), int(o), false, query.upper, q, coherent ? memo.epoch : 0};
     }
   for (size_t k = 0; k < self_pairs.size() && !query.done; ++k) {
     const int a = self_pairs[k].first;
     if (is_witness(true, size_t(a), k)) continue;
     self_pair(k);
-    if (query.done) w = {a, int(k), true};  // (other: the index in model.self_pairs())
+    if (query.done) w = {a, int(k), true, query.upper, q, coherent ? memo.epoch : 0};  // (other: the index in model.self_pairs())
   }
 }
 

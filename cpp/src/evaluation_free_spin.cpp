@@ -139,10 +139,18 @@ std::vector<PostureTrack> evaluate_path_free_spin(const EvaluationContext& ctx, 
   // collisions lazily, only on the best run of an optimistic pass, was tried: on the cases'
   // seams the best runs keep meeting new colliding states, and it costs more passes than it
   // saves.)
+  // Each (spin, posture label) has its own collision witness: the DP asks a state's
+  // neighbours one sample on at the same spin and label, a little way off in joint space,
+  // where the pair that collided is likely to collide still, and is often proven to without
+  // a query (CollisionData::Witness).
   enum : std::uint8_t { kUnknown = 0, kFeasible = 1, kInfeasible = 2 };
+  std::vector<CollisionData::Witness> witnesses(size_t(dp.spins) * 8);
   auto feasible = [&](int i, int k, int j) {
     std::uint8_t& s = dp.state[dp.id(i, k, j)];
-    if (s == kUnknown) s = checker.search_feasible(dp.at(i, k)[j].q) ? kFeasible : kInfeasible;
+    if (s == kUnknown) {
+      const IkSolution& sol = dp.at(i, k)[j];
+      s = checker.search_feasible(sol.q, &witnesses[size_t(k) * 8 + sol.label]) ? kFeasible : kInfeasible;
+    }
     return s == kFeasible;
   };
   const Vector6d& vmax = ctx.robot.speed_limits();

@@ -109,18 +109,23 @@ class SampleChecker {
   // torques (see TorqueModel). Cheapest first: the singularity distances (closed form),
   // then the collision query, then the gravity torques (KDL's RNE), which most states of a
   // spin grid never reach because they collide.
-  bool search_feasible(const Vector6d& q) {
+  // `witness`, when given, is the collision witness to start from and to keep instead of
+  // the checker's own (the free spin keeps one per spin and posture label, so that each is
+  // near the joint angles it is asked at next: CollisionData::Witness).
+  bool search_feasible(const Vector6d& q, CollisionData::Witness* witness = nullptr) {
     poll_stop(request_.stop);
-    if (nearest_singularity(q) >= 0 || !collision_free(q)) return false;
+    if (nearest_singularity(q) >= 0 || !collision_free(q, witness)) return false;
     int worst;
     return torque_ratio(gravity_torques(ctx_.robot, data_, q, base_), worst) < 1.0;
   }
 
   // Rule 2 as a yes or no (the free spin's search): the margin check's verdict-only mode,
   // whose pairs are not reported.
-  bool collision_free(const Vector6d& q) {
+  bool collision_free(const Vector6d& q, CollisionData::Witness* witness = nullptr) {
     if (!collision_) return true;
+    if (witness) std::swap(collision_->witness, *witness);
     weldcpp::check(*ctx_.scene, ctx_.robot, *ctx_.collision_model, *collision_, q, base_, verdict_request_, result_);
+    if (witness) std::swap(collision_->witness, *witness);
     return result_.ok;
   }
 

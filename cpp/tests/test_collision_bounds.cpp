@@ -5,6 +5,9 @@
 // side, where the capsules alone cannot decide and the separating axes must.
 #include <gtest/gtest.h>
 
+#include <fcl/geometry/shape/box.h>
+#include <fcl/geometry/shape/cylinder.h>
+#include <fcl/geometry/shape/sphere.h>
 #include <fcl/narrowphase/distance.h>
 
 #include <cmath>
@@ -115,6 +118,60 @@ TEST(CollisionBounds, PrimitiveAgainstMeshAgreesWithFcl) {
   // Without versus_triangle: 5176 clear, 279 touching, 545 undecided.
   EXPECT_LT(unknown, 400);
   std::printf("mesh: clear %d, touching %d, unknown %d\n", clear, touching, unknown);
+}
+
+// The largest distance of a point of the shape from its frame's origin.
+double extent(const CollisionShape& s) {
+  const auto& g = s.geometry();
+  if (g.getNodeType() == fcl::GEOM_SPHERE) return static_cast<const fcl::Sphered&>(g).radius;
+  if (g.getNodeType() == fcl::GEOM_CYLINDER) {
+    const auto& c = static_cast<const fcl::Cylinderd&>(g);
+    return std::hypot(c.radius, 0.5 * c.lz);
+  }
+  return 0.5 * static_cast<const fcl::Boxd&>(g).side.norm();
+}
+
+// capsule_bound's `upper` with kTouching (CollisionData::Witness keeps it): FCL's distance
+// is at most max(0, u), and stays under touch_below after a random rigid motion of the
+// primitive that moves none of its points by touch_below - u or more (a translation and a
+// turn about its origin, their displacements added). Against primitives and meshes; most
+// bounds are below zero (a ball of the inner capsule reaches into the other body), which is
+// what lets the witness skip queries.
+TEST(CollisionBounds, TouchingUpperBoundsHoldUnderMotion) {
+  std::mt19937 rng(13);
+  std::normal_distribution<double> n(0.0, 1.0);
+  std::uniform_real_distribution<double> unit(0.0, 1.0), u(-0.15, 0.15);
+  const double clear_at = 0.01 + 1e-6, touch_below = 0.01 - 1e-6;
+  int touching = 0, deep = 0;
+  for (int k = 0; k < 20000; ++k) {
+    const CollisionShape a = random_shape(rng);
+    CollisionShape b = random_shape(rng);
+    if (k % 4 == 0) {  // a fan of triangles, as in PrimitiveAgainstMeshAgreesWithFcl
+      auto mesh = std::make_shared<weldcpp::TriangleMesh>();
+      mesh->vertices.emplace_back(0, 0, 0);
+      for (int v = 0; v < 6; ++v) mesh->vertices.emplace_back(u(rng), u(rng), 0.3 * u(rng));
+      for (int t = 1; t <= 5; ++t) mesh->triangles.emplace_back(0, t, t + 1);
+      b = CollisionShape::mesh(mesh);
+    }
+    const Pose pa = random_pose(rng, 0.3), pb = k % 4 == 0 ? Pose::Identity() : random_pose(rng, 0.3);
+    double upper = 1e9;
+    if (weldcpp::capsule_bound(a, pa, b, pb, clear_at, touch_below, nullptr, &upper) != Bound::kTouching) continue;
+    ++touching;
+    deep += upper < 0.0;
+    ASSERT_LE(upper, touch_below) << "pair " << k;
+    EXPECT_LE(fcl_distance(a, pa, b, pb), std::max(0.0, upper) + 1e-7) << "pair " << k;
+    // A motion of at most 0.999 (touch_below - upper), split at random between the two.
+    const double budget = 0.999 * (touch_below - upper), share = unit(rng);
+    const Eigen::Vector3d t = Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized() * share * budget;
+    const double angle = (1 - share) * budget / extent(a);
+    Pose moved = pa;
+    moved.linear() = pa.linear() * Eigen::AngleAxisd(angle, Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized());
+    moved.translation() += t;
+    EXPECT_LT(fcl_distance(a, moved, b, pb), touch_below + 1e-7) << "pair " << k << ", moved by " << budget;
+  }
+  EXPECT_GT(touching, 1000);
+  EXPECT_GT(deep, touching / 2);
+  std::printf("touching %d, with a bound below zero %d\n", touching, deep);
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <fcl/geometry/shape/sphere.h>
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <string>
 #include <vector>
@@ -155,7 +156,7 @@ TEST(Coherence, CarriedWorkspaceEqualsAFreshOne) {
       // The walk jumps now and then to random joint angles or back to `home`.
       const Vector6d home = (Vector6d() << 0.0, -1.2, 1.2, 0.0, 0.8, 0.0).finished();
       Vector6d q = home;
-      int offending = 0, clear = 0;
+      int offending = 0, clear = 0, kept = 0;
       for (int k = 0; k < 1500; ++k) {
         const double c = coin(gen);
         if (c < 0.01) {
@@ -173,6 +174,8 @@ TEST(Coherence, CarriedWorkspaceEqualsAFreshOne) {
         weldcpp::check(scene, robot, model, fresh, q, base, *request, want);
         if (request->verdict_only) {
           ASSERT_EQ(got.ok, want.ok) << name << " step " << k;
+          // The verdict from the witness's kept bound, not a query (its anchor is elsewhere).
+          kept += !got.ok && carried.witness.epoch != 0 && carried.witness.q != q;
         } else {
           ASSERT_TRUE(same(got, want, true)) << name << " step " << k;
         }
@@ -185,6 +188,10 @@ TEST(Coherence, CarriedWorkspaceEqualsAFreshOne) {
       int far = 0;
       for (double lower : carried.memo.lower) far += lower > request->margin + 0.05;
       EXPECT_GT(far, 5) << name;
+      if (request->verdict_only) {
+        std::printf("%s: %d of %d offending steps proven by the witness's kept bound\n", name, kept, offending);
+        EXPECT_GT(kept, 500) << name;
+      }
     }
   }
 }

@@ -211,10 +211,17 @@ class CollisionData {
   // or robot shape and the index of its pair in RobotCollisionModel::self_pairs(); -1:
   // none). Consecutive queries of a search are near each other in
   // joint space, so that pair is asked first: only the order of the pairs changes, never
-  // the verdict (issue 11, temporal coherence).
+  // the verdict (issue 11, temporal coherence). When the query that found it also bounded
+  // the pair's distance from above (capsule_bound's `upper`, or FCL's distance), the bound
+  // and the joint angles it holds at are kept: while the joints have moved the pair's bodies
+  // by less than the margin less that bound (RobotShape::motion_radius), the pair still
+  // offends and is not asked again (valid for the memo's epoch below).
   struct Witness {
     int shape = -1, other = -1;
     bool self = false;
+    double upper = std::numeric_limits<double>::infinity();
+    Vector6d q = Vector6d::Zero();
+    std::uint64_t epoch = 0;  // PairMemo::epoch the bound holds in; 0: none
   } witness;
   // Temporal coherence (issue 11, conservative advancement as in FCL): per pair, a proven
   // lower bound of its distance at the joint angles it was last asked at. A pair whose
@@ -225,6 +232,7 @@ class CollisionData {
   // reference path.
   struct PairMemo {
     std::uint64_t scene = 0, model = 0;  // their stamps
+    std::uint64_t epoch = 0;             // counts the starts over (Witness::epoch)
     Pose base = Pose::Identity();
     std::vector<double> lower;      // scene pairs (shape * objects + object), then self pairs
     std::vector<Vector6d> q;        // the joint angles each bound holds at

@@ -14,8 +14,13 @@ WRITE_FAULTS = frozenset({errno.ENOSPC, errno.EDQUOT, errno.EFBIG, errno.EIO})
 
 
 def one_line(e: BaseException) -> str:
-    """A message on one line: a multi-line CaseError's lines joined by "; "."""
-    return "; ".join(part.strip() for part in str(e).splitlines() if part.strip())
+    """A message on one line: a multi-line CaseError's lines joined by "; ", a heading
+    ("x.yaml: invalid case file:") by a space."""
+    out = ""
+    for part in (p.strip() for p in str(e).splitlines()):
+        if part:
+            out += ("" if not out else " " if out.endswith(":") else "; ") + part
+    return out
 
 
 def write_failure(command: str, option: str, target, e: OSError) -> int:

@@ -41,22 +41,24 @@ def test_local_cluster_of_two_workers_equals_serial(case_file, serial):
 
 def _profiler_enabled() -> bool:
     import dask
+    import dask.distributed  # registers distributed's configuration
 
     return dask.config.get("distributed.worker.profile.enabled")
 
 
 def test_the_local_clusters_workers_do_not_run_dasks_profiler():
-    # execution.WORKER_CONFIG: Dask's statistical profiler, on by default, sampled the task's
-    # stack every 10 ms; a placement task took 10-20 % longer (issue 12). This process's
-    # own configuration is left as it was.
+    # execution.WORKER_CONFIG: Dask's statistical profiler, on by default, samples the task's
+    # stack every 10 ms; 2 workers made about 5 % fewer placements a minute with it (issue
+    # 12). This process's own configuration is left as it was.
     from weldcpp.execution import client_for, close_client
 
+    before = _profiler_enabled()
     client = client_for(2)
     try:
         assert client.run(_profiler_enabled) == {w: False for w in client.scheduler_info()["workers"]}
     finally:
         close_client(client)
-    assert _profiler_enabled() is True
+    assert _profiler_enabled() == before
 
 
 def _free_port() -> int:

@@ -9,6 +9,7 @@ The random seams are windows of the cases' torch paths moved by a random rigid m
 mount: near the workpieces, where the bounds have work to do."""
 
 import math
+import re
 
 import numpy as np
 import pytest
@@ -91,19 +92,15 @@ def test_fast_margin_check_equals_the_reference_path(case_id):
     assert flagged > 20 and clear > 20, (flagged, clear)
 
 
-def test_pruned_free_spin_search_equals_the_plain_dp():
-    """The free spin's bound-and-prune passes (cpp/src/evaluation_free_spin.cpp: starts only
-    up to n-1-lb, lb halved until a run of length >= lb is found) against the plain DP of the
-    reference path, which admits every start in one pass. The cases' own seams, where the
-    longest runs are whole, partial (cases 1 and 2: seams longer than the reach) or absent
-    (labels that collide at every spin), so every branch of the passes is taken."""
-    whole = partial = none = 0
+def _free_spin_on_the_cases_seams(robots: list[tuple[int, str, weldcpp.Robot]]):
+    """Per case, robot and base (robots: (index, name, Robot)): the free spin on 40 samples
+    of one of the case's own seams, fast and on the reference path, checked equal; yields
+    the reference's tracks."""
     for f in cases.bundled():
         case = cases.load_case(f)
         scene = case.scene()
         objective = _SPIN_OBJECTIVE.get(case.criterion.name, "longest_run")
-        for k, robot_name in enumerate(("puma_like", "ur_like")):
-            robot = weldcpp.robots.load(robot_name)
+        for k, robot_name, robot in robots:
             for b, base in enumerate(case.bases.values()):
                 seam = case.seams[(k + b) % len(case.seams)]
                 path = case.path(seam, "free")
@@ -114,12 +111,51 @@ def test_pruned_free_spin_search_equals_the_plain_dp():
                 fast = CORE.evaluate_path(robot, poses, times, base.pose, scene, **common)
                 ref = CORE.evaluate_path(robot, poses, times, base.pose, scene, **common, reference_collisions=True)
                 _same(fast, ref, f"{case.id} {robot_name} {base.name} {seam}")
-                for t in ref:
-                    ok = t["rules"] == 0
-                    whole += int(ok.all())
-                    partial += int(ok.any() and not ok.all())
-                    none += int(not ok.any())
+                yield from ref
+
+
+def test_pruned_free_spin_search_equals_the_plain_dp():
+    """The free spin's bound-and-prune passes (cpp/src/evaluation_free_spin.cpp: starts only
+    up to n-1-lb, lb halved until a run of length >= lb is found) against the plain DP of the
+    reference path, which admits every start in one pass. The cases' own seams, where the
+    longest runs are whole, partial (cases 1 and 2: seams longer than the reach) or absent
+    (labels that collide at every spin), so every branch of the passes is taken."""
+    whole = partial = none = 0
+    bundled = [(k, name, weldcpp.robots.load(name)) for k, name in enumerate(("puma_like", "ur_like"))]
+    for t in _free_spin_on_the_cases_seams(bundled):
+        ok = t["rules"] == 0
+        whole += int(ok.all())
+        partial += int(ok.any() and not ok.all())
+        none += int(not ok.any())
     assert whole > 5 and partial > 5 and none > 5, (whole, partial, none)
+
+
+def _with_torque_limits(name: str, scale: float, folder) -> weldcpp.Robot:
+    """A bundled robot with every joint's effort limit times ``scale`` (its URDF rewritten
+    into ``folder``: the bundled robots' collision shapes are primitives, no mesh paths)."""
+    text = weldcpp.robots.urdf_path(name).read_text()
+    text, n = re.subn(r'effort="([0-9.eE+-]+)"', lambda m: f'effort="{float(m.group(1)) * scale!r}"', text)
+    assert n == 6, n
+    path = folder / f"{name}_torque_{scale:g}.urdf"
+    path.write_text(text)
+    return weldcpp.Robot.from_urdf(path)
+
+
+def test_free_spin_torque_memo_equals_rne_at_every_state(tmp_path):
+    """The free spin's search proves holding torques within the limits from the last ones
+    computed at the same spin and posture label (TorqueMemo, gravity_torque_lipschitz)
+    instead of running KDL's RNE; the reference path runs RNE at every state. With the
+    torque limits lowered to 45 % and 75 %, rule 5 decides a good share of the cases' own
+    seams (at the real limits it flags none of them) and the torques cross the limits
+    along runs: the same postures, runs, spins and rules. (A memo that forgets the bound's
+    joint steps changes 8 and 3 postures at these limits; at 60 % it happens to change none.)"""
+    lowered = [(k, name, _with_torque_limits(name, scale, tmp_path))
+               for k, name in enumerate(("puma_like", "ur_like")) for scale in (0.45, 0.75)]
+    torque = total = 0
+    for t in _free_spin_on_the_cases_seams(lowered):
+        torque += int(((t["rules"] & TORQUE_RULE) != 0).sum())
+        total += len(t["rules"])
+    assert torque > 0.1 * total, (torque, total)
 
 
 @pytest.mark.parametrize("case_id", ["case1", "case4", "case5"])

@@ -222,7 +222,8 @@ torque_model : {"static", "dynamic"}
     speeds and accelerations). Both are computed and reported either way.
 reference_collisions : bool
     Tests only: the plain margin check, every pair queried by FCL's distance with no
-    shortcut (the fast path's bounds are checked against it). Slow.
+    shortcut (the fast path's bounds are checked against it), and the free spin's plain
+    search, every state's holding torques by KDL's RNE. Slow.
 verdicts_only : bool
     Verdicts and the ranking's figures only (placement sweeps): a collision's pair may be
     reported with an upper bound of its distance, tau is computed only where rules 1-3

@@ -1,5 +1,6 @@
 #include "weldcpp/dynamics.hpp"
 
+#include <algorithm>
 #include <limits>
 #include <stdexcept>
 
@@ -75,6 +76,51 @@ void joint_accelerations(const std::vector<Vector6d>& q, const std::vector<doubl
     else
       qdd[size_t(i)] = Vector6d::Zero();
   }
+}
+
+}  // namespace weldcpp
+
+namespace weldcpp {
+
+Matrix6d gravity_torque_lipschitz(const Robot& robot) {
+  // Path lengths along the arm chain from the base frame's origin (header: D(j, k) is the
+  // difference of two of them): of each movable joint's axis point and of each body's
+  // centre of mass, with the index of the last movable joint before the body (-1: none).
+  struct Body {
+    int joint;
+    double mass, at;
+  };
+  std::vector<Body> bodies;
+  double axis_at[kDof] = {};
+  double at = 0.0;  // path length to the current segment's base frame origin
+  int joint = -1;
+  for (const KDL::Segment& seg : robot.arm_chain().segments) {
+    const KDL::Joint& kj = seg.getJoint();
+    double to_tip;
+    if (kj.getType() == KDL::Joint::Fixed) {
+      to_tip = seg.pose(0.0).p.Norm();
+    } else {
+      // A revolute joint turns its segment about an axis through JointOrigin(), so the tip's
+      // distance to that point is the same at every q (the max over a few q only guards
+      // against rounding).
+      const KDL::Vector o = kj.JointOrigin();
+      at += o.Norm();
+      axis_at[++joint] = at;
+      to_tip = 0.0;
+      for (double q = 0.0; q < 6.5; q += 1.0) to_tip = std::max(to_tip, (seg.pose(q).p - o).Norm());
+    }
+    at += to_tip;
+    const KDL::RigidBodyInertia& I = seg.getInertia();
+    if (joint >= 0 && I.getMass() > 0.0) bodies.push_back(Body{joint, I.getMass(), at + I.getCOG().Norm()});
+  }
+  Matrix6d L = Matrix6d::Zero();
+  for (int i = 0; i < kDof; ++i)
+    for (int j = 0; j < kDof; ++j) {
+      const int m = std::max(i, j);
+      for (const Body& b : bodies)
+        if (b.joint >= m) L(i, j) += b.mass * (b.at - axis_at[m]);
+    }
+  return L;
 }
 
 }  // namespace weldcpp

@@ -144,12 +144,19 @@ std::vector<PostureTrack> evaluate_path_free_spin(const EvaluationContext& ctx, 
   // where the pair that collided is likely to collide still, and is often proven to without
   // a query (CollisionData::Witness).
   enum : std::uint8_t { kUnknown = 0, kFeasible = 1, kInfeasible = 2 };
+  // The holding torques are kept per (spin, posture label) the same way (TorqueMemo): on
+  // the cases' seams the bound proves most feasible states within the limits, without RNE.
   std::vector<CollisionData::Witness> witnesses(size_t(dp.spins) * 8);
+  std::vector<TorqueMemo> torques(size_t(dp.spins) * 8);
   auto feasible = [&](int i, int k, int j) {
     std::uint8_t& s = dp.state[dp.id(i, k, j)];
     if (s == kUnknown) {
       const IkSolution& sol = dp.at(i, k)[j];
-      s = checker.search_feasible(sol.q, &witnesses[size_t(k) * 8 + sol.label]) ? kFeasible : kInfeasible;
+      const size_t memo = size_t(k) * 8 + sol.label;
+      // The reference path (tests) runs RNE at every state.
+      s = checker.search_feasible(sol.q, &witnesses[memo], request.collision.reference ? nullptr : &torques[memo])
+              ? kFeasible
+              : kInfeasible;
     }
     return s == kFeasible;
   };

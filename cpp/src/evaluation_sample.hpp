@@ -1,6 +1,7 @@
 #pragma once
 // Per-sample checks of the feasibility engine shared by the fixed- and free-spin paths:
 // rules 3 (singularity), 5 (torque) and 2 (collision) at one configuration.
+#include <cmath>
 #include <memory>
 
 #include "weldcpp/dynamics.hpp"
@@ -32,6 +33,32 @@ inline int nearest_solution(const IkSolutions& s, const Vector6d& ref, Vector6d&
   return best;
 }
 
+// The holding torques at one configuration, kept so that configurations near it can be
+// proven within the torque limits without KDL's RNE (the free spin's search, issue 11). The
+// proof is gravity_torque_lipschitz's bound: |tau_i(q)| <= |tau_i(q0)| + |g| sum_j L(i, j)
+// |q_j - q0_j|, with q - q0 taken modulo 2 pi per joint (the torques are periodic in each
+// joint). It only ever says yes: a no is left to RNE, so verdicts are those of RNE itself.
+struct TorqueMemo {
+  Vector6d q = Vector6d::Zero();
+  Vector6d tau_abs = Vector6d::Zero();
+  bool known = false;
+
+  // `lipschitz` is |g| L: the bound's matrix for this base's gravity.
+  bool proves_within_limits(const Vector6d& at, const Matrix6d& lipschitz, const Vector6d& limits) const {
+    if (!known) return false;
+    Vector6d step;
+    for (int j = 0; j < kDof; ++j) step[j] = std::abs(std::remainder(at[j] - q[j], 2 * M_PI));
+    // The slack (1e-9 of the limit) covers the rounding of RNE's own sums: a
+    // torque this close to its limit is left to RNE.
+    return ((tau_abs + lipschitz * step).array() < limits.array() * (1.0 - 1e-9)).all();
+  }
+  void remember(const Vector6d& at, const Vector6d& tau) {
+    q = at;
+    tau_abs = tau.cwiseAbs();
+    known = true;
+  }
+};
+
 class SampleChecker {
  public:
   SampleChecker(const EvaluationContext& ctx, const Pose& base, const EvaluationRequest& request)
@@ -40,6 +67,8 @@ class SampleChecker {
       collision_ = std::make_unique<CollisionData>(ctx.robot, *ctx.collision_model);
     verdict_request_.verdict_only = true;
     verdict_request_.report = Report::First;
+    // |g| is the same at every base (the world's gravity turned into the base frame).
+    torque_lipschitz_ = world_gravity().norm() * gravity_torque_lipschitz(ctx.robot);
   }
 
   // Rules 3, 5 and 2 at q; the torque is written to tau.
@@ -112,11 +141,16 @@ class SampleChecker {
   // `witness`, when given, is the collision witness to start from and to keep instead of
   // the checker's own (the free spin keeps one per spin and posture label, so that each is
   // near the joint angles it is asked at next: CollisionData::Witness).
-  bool search_feasible(const Vector6d& q, CollisionData::Witness* witness = nullptr) {
+  // `torques`, when given, is where the holding torques were last computed nearby: where
+  // they cannot have reached a limit since (TorqueMemo), KDL's RNE is not run.
+  bool search_feasible(const Vector6d& q, CollisionData::Witness* witness = nullptr, TorqueMemo* torques = nullptr) {
     poll_stop(request_.stop);
     if (nearest_singularity(q) >= 0 || !collision_free(q, witness)) return false;
+    if (torques && torques->proves_within_limits(q, torque_lipschitz_, ctx_.robot.torque_limits())) return true;
+    const Vector6d tau = gravity_torques(ctx_.robot, data_, q, base_);
+    if (torques) torques->remember(q, tau);
     int worst;
-    return torque_ratio(gravity_torques(ctx_.robot, data_, q, base_), worst) < 1.0;
+    return torque_ratio(tau, worst) < 1.0;
   }
 
   // Rule 2 as a yes or no (the free spin's search): the margin check's verdict-only mode,
@@ -166,6 +200,7 @@ class SampleChecker {
   std::unique_ptr<CollisionData> collision_;
   CheckRequest verdict_request_;
   CheckResult result_;
+  Matrix6d torque_lipschitz_;
 };
 
 // The tool poses in the base frame.

@@ -2,12 +2,15 @@
 // alone about a vertical axis needs no torque, and the path accelerations (central second
 // differences) converge at second order. The comparison with an independent solver
 // (Pinocchio's rnea) and the closed-form centripetal load are in tests/test_dynamics.py.
+// And the holding torques' Lipschitz bound (issue 11) against KDL's torques, with the free
+// spin's TorqueMemo built on it.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
 
 #include "weldcpp/dynamics.hpp"
+#include "../src/evaluation_sample.hpp"
 
 using namespace weldcpp;
 
@@ -92,6 +95,68 @@ TEST_P(Dynamics, BadInputThrows) {
                std::invalid_argument);
   EXPECT_THROW(inverse_dynamics(robot, data, Vector6d::Zero(), Vector6d::Zero(), bad, Pose::Identity()),
                std::invalid_argument);
+}
+
+TEST_P(Dynamics, HoldingTorquesObeyTheirLipschitzBound) {
+  // gravity_torque_lipschitz against KDL's own holding torques: for pairs of random
+  // configurations, near and far apart, under four gravity directions, every joint's torque
+  // changes by no more than the bound. And the bound is not vacuous: on small steps the
+  // change reaches a fair share of it (a bound off by orders of magnitude would prove
+  // nothing in the free spin's search).
+  RobotData data(robot);
+  const Matrix6d L = gravity_torque_lipschitz(robot);
+  ASSERT_TRUE(L.allFinite());
+  EXPECT_GT(L.minCoeff(), -1e-15);
+  std::mt19937 rng(11);
+  double tightest = 0.0;
+  int checked = 0;
+  for (const Pose& base : bases())
+    for (const double scale : {1e-3, 0.05, 0.5, M_PI})
+      for (int k = 0; k < 300; ++k) {
+        const Vector6d q = random_vector(rng, M_PI), dq = random_vector(rng, scale);
+        const Vector6d change = (gravity_torques(robot, data, q + dq, base) - gravity_torques(robot, data, q, base));
+        const Vector6d bound = world_gravity().norm() * (L * dq.cwiseAbs());
+        for (int i = 0; i < kDof; ++i) {
+          ASSERT_LE(std::abs(change[i]), bound[i] + 1e-9) << "joint " << i + 1 << " q " << q.transpose()
+                                                          << " dq " << dq.transpose();
+          if (scale <= 0.05 && bound[i] > 1e-9) tightest = std::max(tightest, std::abs(change[i]) / bound[i]);
+          ++checked;
+        }
+      }
+  EXPECT_EQ(checked, 4 * 4 * 300 * kDof);
+  EXPECT_GT(tightest, 0.25);
+}
+
+TEST_P(Dynamics, TorqueMemoSaysWithinLimitsOnlyWhereRneDoes) {
+  // The free spin's TorqueMemo: where it proves a configuration within the torque limits
+  // from the torques at another one, KDL's RNE agrees; and near its reference (joint steps up
+  // to 0.02 rad, some wrapped by 2 pi: the torques are periodic) it proves most of them, so
+  // that the search rarely runs RNE. The limits are lowered to 60 % so that a good share of
+  // the configurations exceeds them.
+  RobotData data(robot);
+  const Matrix6d lipschitz = world_gravity().norm() * gravity_torque_lipschitz(robot);
+  const Vector6d limits = 0.6 * robot.torque_limits();
+  std::mt19937 rng(5);
+  int proven = 0, within = 0, beyond = 0;
+  for (const Pose& base : bases())
+    for (int k = 0; k < 500; ++k) {
+      const Vector6d q0 = random_vector(rng, M_PI);
+      Vector6d q = q0 + random_vector(rng, k % 2 ? 0.02 : 0.5);
+      q[k % kDof] += 2 * M_PI * ((k / kDof) % 3 - 1);
+      const Vector6d tau = gravity_torques(robot, data, q, base);
+      const bool ok = (tau.cwiseAbs().array() < limits.array()).all();
+      within += ok;
+      beyond += !ok;
+      evaluation_detail::TorqueMemo memo;
+      EXPECT_FALSE(memo.proves_within_limits(q, lipschitz, limits));  // nothing known yet
+      memo.remember(q0, gravity_torques(robot, data, q0, base));
+      if (memo.proves_within_limits(q, lipschitz, limits)) {
+        ASSERT_TRUE(ok) << "q0 " << q0.transpose() << " q " << q.transpose();
+        ++proven;
+      }
+    }
+  EXPECT_GT(beyond, 200);
+  EXPECT_GT(proven, within / 3);
 }
 
 INSTANTIATE_TEST_SUITE_P(BundledRobots, Dynamics, ::testing::Values("puma_like", "ur_like"));

@@ -18,6 +18,21 @@ Vector6d gravity_torques(const Robot& robot, RobotData& data, const Vector6d& q,
 // Same, for a base placed at `base` in the world (floor, wall, ceiling mounts).
 Vector6d gravity_torques(const Robot& robot, RobotData& data, const Vector6d& q, const Pose& base);
 
+// A Lipschitz bound of the holding torques in joint space, independent of the configuration
+// and of the gravity's direction (issue 11: the free spin's search skips KDL's RNE where it
+// proves rule 5): for any q, q' and any gravity of magnitude |g|,
+//   |tau_i(q') - tau_i(q)| <= |g| sum_j L(i, j) |q'_j - q_j|.
+// Why it holds: tau_i = sum_{k >= i} m_k g . (z_i x (c_k - a_i)) over the bodies k that joint
+// i carries (mass m_k, centre of mass c_k; z_i, a_i: joint i's axis and a point on it).
+// Turning joint j moves the term of body k only if j <= k; the term's rate is then at most
+// m_k |g| |c_k - a_j| for j >= i (c_k turns about axis j) and m_k |g| |c_k - a_i| for j < i
+// (z_i and c_k - a_i turn rigidly). So |d tau_i / d q_j| <= |g| sum_{k >= max(i, j)} m_k
+// D(max(i, j), k), with D(j, k) >= |c_k - a_j| at every configuration: the length of the
+// chain's path from joint j's origin to body k's centre of mass (each step's length does not
+// depend on q), integrated along the straight line from q to q'. Built from the arm chain's
+// inertias, exactly those KDL's RNE uses.
+Matrix6d gravity_torque_lipschitz(const Robot& robot);
+
 // Inverse dynamics: the torque each motor applies, in N·m, for the arm at q to move with
 // joint speeds qd (rad/s) and accelerations qdd (rad/s^2) under gravity, by KDL's recursive
 // Newton-Euler solver (ChainIdSolver_RNE) on the bodies of the statics (the spec's masses,

@@ -252,7 +252,7 @@ void check(const Scene& scene, const Robot& robot, const RobotCollisionModel& mo
     memo.scene = scene.stamp();
     memo.model = model.stamp();
     memo.base = base;
-    ++memo.epoch;
+    memo.epoch = ++data.epochs;
     memo.lower.assign(scene_pairs + self_pairs.size(), -std::numeric_limits<double>::infinity());
     memo.q.resize(memo.lower.size());
   }

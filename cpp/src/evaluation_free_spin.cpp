@@ -139,14 +139,17 @@ std::vector<PostureTrack> evaluate_path_free_spin(const EvaluationContext& ctx, 
   // collisions lazily, only on the best run of an optimistic pass, was tried: on the cases'
   // seams the best runs keep meeting new colliding states, and it costs more passes than it
   // saves.)
+  enum : std::uint8_t { kUnknown = 0, kFeasible = 1, kInfeasible = 2 };
   // Each (spin, posture label) has its own collision witness: the DP asks a state's
   // neighbours one sample on at the same spin and label, a little way off in joint space,
   // where the pair that collided is likely to collide still, and is often proven to without
   // a query (CollisionData::Witness).
-  enum : std::uint8_t { kUnknown = 0, kFeasible = 1, kInfeasible = 2 };
+  // So does the memo of the pairs' lower bounds (CollisionData::PairMemo): one sample on,
+  // most pairs are still proven clear, and with no pair to ask no forward kinematics runs.
   // The holding torques are kept per (spin, posture label) the same way (TorqueMemo): on
   // the cases' seams the bound proves most feasible states within the limits, without RNE.
   std::vector<CollisionData::Witness> witnesses(size_t(dp.spins) * 8);
+  std::vector<CollisionData::PairMemo> memos(size_t(dp.spins) * 8);
   std::vector<TorqueMemo> torques(size_t(dp.spins) * 8);
   auto feasible = [&](int i, int k, int j) {
     std::uint8_t& s = dp.state[dp.id(i, k, j)];
@@ -154,7 +157,8 @@ std::vector<PostureTrack> evaluate_path_free_spin(const EvaluationContext& ctx, 
       const IkSolution& sol = dp.at(i, k)[j];
       const size_t memo = size_t(k) * 8 + sol.label;
       // The reference path (tests) runs RNE at every state.
-      s = checker.search_feasible(sol.q, &witnesses[memo], request.collision.reference ? nullptr : &torques[memo])
+      s = checker.search_feasible(sol.q, &witnesses[memo], &memos[memo],
+                                  request.collision.reference ? nullptr : &torques[memo])
               ? kFeasible
               : kInfeasible;
     }

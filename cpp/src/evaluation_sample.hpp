@@ -138,14 +138,16 @@ class SampleChecker {
   // torques (see TorqueModel). Cheapest first: the singularity distances (closed form),
   // then the collision query, then the gravity torques (KDL's RNE), which most states of a
   // spin grid never reach because they collide.
-  // `witness`, when given, is the collision witness to start from and to keep instead of
-  // the checker's own (the free spin keeps one per spin and posture label, so that each is
-  // near the joint angles it is asked at next: CollisionData::Witness).
+  // `witness` and `memo`, when given, are the collision witness and pair memo to start from
+  // and to keep instead of the checker's own (the free spin keeps one of each per spin and
+  // posture label, so that each is near the joint angles it is asked at next:
+  // CollisionData::Witness, PairMemo).
   // `torques`, when given, is where the holding torques were last computed nearby: where
   // they cannot have reached a limit since (TorqueMemo), KDL's RNE is not run.
-  bool search_feasible(const Vector6d& q, CollisionData::Witness* witness = nullptr, TorqueMemo* torques = nullptr) {
+  bool search_feasible(const Vector6d& q, CollisionData::Witness* witness = nullptr,
+                       CollisionData::PairMemo* memo = nullptr, TorqueMemo* torques = nullptr) {
     poll_stop(request_.stop);
-    if (nearest_singularity(q) >= 0 || !collision_free(q, witness)) return false;
+    if (nearest_singularity(q) >= 0 || !collision_free(q, witness, memo)) return false;
     if (torques && torques->proves_within_limits(q, torque_lipschitz_, ctx_.robot.torque_limits())) return true;
     const Vector6d tau = gravity_torques(ctx_.robot, data_, q, base_);
     if (torques) torques->remember(q, tau);
@@ -155,10 +157,13 @@ class SampleChecker {
 
   // Rule 2 as a yes or no (the free spin's search): the margin check's verdict-only mode,
   // whose pairs are not reported.
-  bool collision_free(const Vector6d& q, CollisionData::Witness* witness = nullptr) {
+  bool collision_free(const Vector6d& q, CollisionData::Witness* witness = nullptr,
+                      CollisionData::PairMemo* memo = nullptr) {
     if (!collision_) return true;
     if (witness) std::swap(collision_->witness, *witness);
+    if (memo) std::swap(collision_->memo, *memo);
     weldcpp::check(*ctx_.scene, ctx_.robot, *ctx_.collision_model, *collision_, q, base_, verdict_request_, result_);
+    if (memo) std::swap(collision_->memo, *memo);
     if (witness) std::swap(collision_->witness, *witness);
     return result_.ok;
   }

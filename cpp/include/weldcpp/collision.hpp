@@ -230,14 +230,17 @@ class CollisionData {
   // still clears the margin cannot offend, and is not asked again; when no pair needs
   // asking, not even the forward kinematics run. Valid for one scene, model and base pose:
   // `check` starts over when any of them changes. Not used for exact distances or the
-  // reference path.
+  // reference path. A caller may keep several memos and swap them in (the free spin keeps
+  // one per spin and posture label, each with its witness): each start over takes a new
+  // epoch from `epochs`, so that a witness never holds in another memo's epoch.
   struct PairMemo {
     std::uint64_t scene = 0, model = 0;  // their stamps
-    std::uint64_t epoch = 0;             // counts the starts over (Witness::epoch)
+    std::uint64_t epoch = 0;             // this start over's number (Witness::epoch); 0: none
     Pose base = Pose::Identity();
     std::vector<double> lower;      // scene pairs (shape * objects + object), then self pairs
     std::vector<Vector6d> q;        // the joint angles each bound holds at
   } memo;
+  std::uint64_t epochs = 0;  // the last epoch given out
 };
 
 // Is anything of the robot at joint angles q, with its base at `base` in the world, within

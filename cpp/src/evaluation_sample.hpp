@@ -17,14 +17,24 @@ inline Vector6d unwrap_near(const Vector6d& x, const Vector6d& ref) {
   return out;
 }
 
-// The IK solution nearest to `ref` (max-norm over joints, unwrapped); -1 if none.
+// The IK solution nearest to `ref` (max-norm over joints, unwrapped); -1 if none; the first
+// of equally near ones. A solution is left as soon as one joint is as far as the nearest so
+// far (the free spin's DP asks this at every transition): the same numbers as unwrapping
+// it whole, joint by joint as unwrap_near does.
 inline int nearest_solution(const IkSolutions& s, const Vector6d& ref, Vector6d& q, double& distance) {
   int best = -1;
   distance = std::numeric_limits<double>::infinity();
   for (int k = 0; k < s.count; ++k) {
-    const Vector6d u = unwrap_near(s[k].q, ref);
-    const double d = (u - ref).cwiseAbs().maxCoeff();
-    if (d < distance) {
+    const Vector6d& x = s[k].q;
+    Vector6d u;
+    double d = 0.0;
+    int j = 0;
+    for (; j < kDof; ++j) {
+      u[j] = x[j] + 2 * M_PI * std::round((ref[j] - x[j]) / (2 * M_PI));
+      d = std::max(d, std::abs(u[j] - ref[j]));
+      if (!(d < distance)) break;
+    }
+    if (j == kDof) {
       distance = d;
       best = k;
       q = u;

@@ -3,8 +3,11 @@
 // found.
 #include <gtest/gtest.h>
 
+#include <random>
+
 #include "weldcpp/dynamics.hpp"
 #include "weldcpp/evaluation.hpp"
+#include "../src/evaluation_sample.hpp"
 
 using namespace weldcpp;
 
@@ -111,4 +114,46 @@ TEST(Evaluation, FindsABoxInTheWay) {
     EXPECT_TRUE(t.verdicts[0].rules & kRuleCollision);
     EXPECT_GE(t.verdicts[0].pair.object, 0);
   }
+}
+
+TEST(Evaluation, NearestSolutionEqualsUnwrappingEverySolutionWhole) {
+  // nearest_solution leaves a solution at its first joint as far as the nearest so far; the
+  // oracle unwraps every solution whole (unwrap_near) and takes the first of the nearest.
+  // Bit for bit: index, unwrapped angles and distance, with ties (repeated solutions) and
+  // references several turns away.
+  using namespace weldcpp::evaluation_detail;
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> angle(-M_PI, M_PI), turns(-3.0, 3.0);
+  std::uniform_int_distribution<int> count(0, 8);
+  int several = 0;  // trials where solutions compete
+  for (int trial = 0; trial < 20000; ++trial) {
+    IkSolutions s;
+    s.count = count(rng);
+    for (int k = 0; k < s.count; ++k)
+      for (int j = 0; j < kDof; ++j) s.solutions[size_t(k)].q[j] = angle(rng);
+    if (s.count > 2 && trial % 3 == 0) s.solutions[2] = s.solutions[0];  // a tie
+    Vector6d ref;
+    for (int j = 0; j < kDof; ++j) ref[j] = angle(rng) + 2 * M_PI * std::round(turns(rng));
+    int want = -1;
+    double want_d = std::numeric_limits<double>::infinity();
+    Vector6d want_q = Vector6d::Zero();
+    for (int k = 0; k < s.count; ++k) {
+      const Vector6d u = unwrap_near(s[k].q, ref);
+      const double d = (u - ref).cwiseAbs().maxCoeff();
+      if (d < want_d) {
+        want_d = d;
+        want = k;
+        want_q = u;
+      }
+    }
+    Vector6d q = Vector6d::Zero();
+    double d = 0.0;
+    ASSERT_EQ(nearest_solution(s, ref, q, d), want) << "trial " << trial;
+    ASSERT_EQ(d, want_d) << "trial " << trial;
+    if (want >= 0) {
+      ASSERT_TRUE((q.array() == want_q.array()).all()) << "trial " << trial;
+      several += s.count > 1;
+    }
+  }
+  EXPECT_GT(several, 10000);
 }

@@ -60,6 +60,16 @@ struct Dp {
   std::vector<double> peak, cost;
   std::vector<int> back;    // predecessor (spin * 8 + solution), -1 where the run starts
   std::vector<Vector6d> q;  // unwrapped joint angles along the run
+  // The candidates within one step of each (sample, spin): next_spins, listed once.
+  std::vector<std::array<int, 6>> next;
+  std::vector<std::int8_t> next_count;
+  // Per state and candidate c of `next`: where the step goes, asked once over all the
+  // passes of bound and prune (a label takes 5 passes on average over the cases' seams): the
+  // solution followed by continuity, kNoStep where none is or rules 1 or 4 reject the step
+  // (both depend on the joint angles modulo 2 pi only: a state's q differs from one pass to
+  // the next by whole turns at most, as it is the same IK solution unwrapped), kUnasked.
+  static constexpr std::int8_t kUnasked = -2, kNoStep = -1;
+  std::vector<std::int8_t> step_to;
 
   size_t id(int i, int k, int j) const { return (size_t(i) * spins + k) * 8 + j; }
   // The sample, spin and solution of a state id (the inverse of id()).
@@ -78,6 +88,7 @@ struct Dp {
     if (p != peak[id]) return p < peak[id];
     return c < cost[id];
   }
+  size_t slot(int i, int k) const { return size_t(i) * spins + k; }
   // The candidates at sample i + 1 within one step of candidate k at sample i.
   int next_spins(int i, int k, std::array<int, 6>& out) const {
     int count = 0;
@@ -132,6 +143,12 @@ std::vector<PostureTrack> evaluate_path_free_spin(const EvaluationContext& ctx, 
   dp.cost.assign(states, kInf);
   dp.back.assign(states, -1);
   dp.q.resize(states);
+  dp.next.resize(size_t(dp.n) * dp.spins);
+  dp.next_count.assign(size_t(dp.n) * dp.spins, 0);
+  for (int i = 0; i + 1 < dp.n; ++i)
+    for (int k = 0; k < dp.spins; ++k)
+      dp.next_count[dp.slot(i, k)] = std::int8_t(dp.next_spins(i, k, dp.next[dp.slot(i, k)]));
+  dp.step_to.assign(states * 6, Dp::kUnasked);
 
   SampleChecker checker(ctx, base, request);
   // The DP needs a yes or no per state, memoised (SampleChecker::search_feasible: the
@@ -176,7 +193,6 @@ std::vector<PostureTrack> evaluate_path_free_spin(const EvaluationContext& ctx, 
   std::vector<size_t> touched, reached, reached_next, order;
 
   std::vector<PostureTrack> tracks;
-  std::array<int, 6> next{};
   for (PostureLabel label = 0; label < 8; ++label) {
     const std::vector<size_t>& mine = label_states[label];
     if (mine.empty()) continue;
@@ -236,16 +252,30 @@ std::vector<PostureTrack> evaluate_path_free_spin(const EvaluationContext& ctx, 
           }
           if (i + 1 == dp.n) continue;
           const double dt = times[size_t(i) + 1] - times[size_t(i)];
-          const int count = dp.next_spins(i, k, next);
-          for (int c = 0; c < count; ++c) {
+          const std::array<int, 6>& next = dp.next[dp.slot(i, k)];
+          for (int c = 0; c < dp.next_count[dp.slot(i, k)]; ++c) {
             const int k2 = next[size_t(c)];
+            std::int8_t& step_to = dp.step_to[id * 6 + size_t(c)];
+            if (step_to == Dp::kNoStep) continue;
             Vector6d q2 = Vector6d::Zero();
-            double jump;
-            const int j2 = nearest_solution(dp.at(i + 1, k2), dp.q[id], q2, jump);
-            if (j2 < 0 || jump > request.jump_tol_rad) continue;  // rule 1 on this step
+            int j2 = step_to;
+            if (step_to == Dp::kUnasked) {
+              double jump;
+              j2 = nearest_solution(dp.at(i + 1, k2), dp.q[id], q2, jump);
+              if (j2 < 0 || jump > request.jump_tol_rad) {  // rule 1 on this step
+                step_to = Dp::kNoStep;
+                continue;
+              }
+            } else {
+              q2 = unwrap_near(dp.at(i + 1, k2)[j2].q, dp.q[id]);  // as nearest_solution unwraps it
+            }
             const Vector6d dq = q2 - dp.q[id];
             const double ratio = (dq.cwiseAbs() / dt).cwiseQuotient(vmax).maxCoeff();
-            if (!lowest_ratio && ratio >= 1.0) continue;  // rule 4 on this step
+            if (!lowest_ratio && ratio >= 1.0) {  // rule 4 on this step
+              step_to = Dp::kNoStep;
+              continue;
+            }
+            step_to = std::int8_t(j2);
             const double p = lowest_ratio ? std::max(dp.peak[id], ratio) : 0.0;
             const size_t to = dp.id(i + 1, k2, j2);
             const double cst = dp.cost[id] + dq.norm();

@@ -145,11 +145,17 @@ def write_report(study: Study, out_dir: str | Path, *, jobs: int = 1, plots: boo
     if plots:
         tasks = plot_tasks(study, out_dir)
         if jobs > 1:
+            # The case pictures first (3D, about twice a profile's time) and two plots a
+            # chunk, so that no worker is left with a long tail (issue 11: 0.5 s less
+            # than chunks of 9 in list order on 2 workers); written in list order.
+            order = sorted(range(len(tasks)), key=lambda i: tasks[i][0] is not _plot_case)
+            drawn = [None] * len(tasks)
             with worker_pool(jobs) as pool:  # stops its workers on an interrupt
-                for p in interrupts.checked(pool.map(_call, tasks, chunksize=max(1, len(tasks) // (4 * jobs)))):
-                    written.append(Path(p))
+                for i, p in zip(order, interrupts.checked(pool.map(_call, [tasks[i] for i in order], chunksize=2))):
+                    drawn[i] = Path(p)
                     if progress:
                         progress(1)
+            written += drawn
         else:
             for t in interrupts.checked(tasks):
                 written.append(Path(_call(t)))

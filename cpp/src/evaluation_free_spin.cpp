@@ -64,7 +64,7 @@ struct Dp {
   std::vector<std::array<int, 6>> next;
   std::vector<std::int8_t> next_count;
   // Per state and candidate c of `next`: where the step goes, asked once over all the
-  // passes of bound and prune (a label takes 5 passes on average over the cases' seams): the
+  // passes of bound and prune (a label takes 5.5 on average over the cases' seams): the
   // solution followed by continuity, kNoStep where none is or rules 1 or 4 reject the step
   // (both depend on the joint angles modulo 2 pi only: a state's q differs from one pass to
   // the next by whole turns at most, as it is the same IK solution unwrapped), kUnasked.

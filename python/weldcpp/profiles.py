@@ -18,7 +18,7 @@ class _ProfileFigure:
     joints' lines, the limit lines, labels and grid stay; each plot sets the lines' data,
     the limits of the axes, the legend and the title, and adds (then removes) the 80 % line
     and the shading of the infeasible samples. It draws what a fresh figure would
-    (tests/test_report.py compares them), without building one per plot: the study draws
+    (tests/test_plots.py compares them), without building one per plot: the study draws
     some 60 of them, and building was a third of each (issue 11)."""
 
     def __init__(self):

@@ -92,10 +92,10 @@ def test_fast_margin_check_equals_the_reference_path(case_id):
     assert flagged > 20 and clear > 20, (flagged, clear)
 
 
-def _free_spin_on_the_cases_seams(robots: list[tuple[int, str, weldcpp.Robot]]):
+def _free_spin_on_the_cases_seams(robots: list[tuple[int, str, weldcpp.Robot]], **extra):
     """Per case, robot and base (robots: (index, name, Robot)): the free spin on 40 samples
     of one of the case's own seams, fast and on the reference path, checked equal; yields
-    the reference's tracks."""
+    the reference's tracks. ``extra``: more arguments of evaluate_path (free_spin=False: a fixed spin)."""
     for f in cases.bundled():
         case = cases.load_case(f)
         scene = case.scene()
@@ -107,7 +107,7 @@ def _free_spin_on_the_cases_seams(robots: list[tuple[int, str, weldcpp.Robot]]):
                 idx = np.linspace(0, len(path.poses) - 1, min(40, len(path.poses))).round().astype(int)
                 poses, times = path.contact_tips[idx], path.times[idx]
                 common = {"mount": base.mounted_on, "threads": 1, "free_spin": True, "spin_step_deg": 30.0,
-                          "spin_objective": objective}
+                          "spin_objective": objective, **extra}
                 fast = CORE.evaluate_path(robot, poses, times, base.pose, scene, **common)
                 ref = CORE.evaluate_path(robot, poses, times, base.pose, scene, **common, reference_collisions=True)
                 _same(fast, ref, f"{case.id} {robot_name} {base.name} {seam}")
@@ -156,6 +156,22 @@ def test_free_spin_torque_memo_equals_rne_at_every_state(tmp_path):
         torque += int(((t["rules"] & TORQUE_RULE) != 0).sum())
         total += len(t["rules"])
     assert torque > 0.1 * total, (torque, total)
+
+
+def test_singularity_memos_equal_the_distances_at_every_state():
+    """The free spin's search (one SingularityMemo per spin and posture label) and the
+    fixed-spin tracks (the checker's own) prove states clear of the singular families from
+    distances computed nearby (IkSolver::wrist_point_levers); the reference path computes
+    them at every state. With a 25-degree margin, rule 3 decides a good share of the cases'
+    own seams: the same postures, runs, spins and rules, free and fixed."""
+    bundled = [(k, name, weldcpp.robots.load(name)) for k, name in enumerate(("puma_like", "ur_like"))]
+    singular = total = 0
+    for fixed in (False, True):
+        extra = {"singularity_margin_deg": 25.0} | ({"free_spin": False} if fixed else {})
+        for t in _free_spin_on_the_cases_seams(bundled, **extra):
+            singular += int(((t["rules"] & CORE.RULES["singularity"]) != 0).sum())
+            total += len(t["rules"])
+    assert singular > 0.05 * total, (singular, total)
 
 
 @pytest.mark.parametrize("case_id", ["case1", "case4", "case5"])

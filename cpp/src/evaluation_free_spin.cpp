@@ -163,19 +163,22 @@ std::vector<PostureTrack> evaluate_path_free_spin(const EvaluationContext& ctx, 
   // a query (CollisionData::Witness).
   // So does the memo of the pairs' lower bounds (CollisionData::PairMemo): one sample on,
   // most pairs are still proven clear, and with no pair to ask no forward kinematics runs.
-  // The holding torques are kept per (spin, posture label) the same way (TorqueMemo): on
-  // the cases' seams the bound proves most feasible states within the limits, without RNE.
+  // The holding torques and the singularity distances are kept per (spin, posture label)
+  // the same way (TorqueMemo, SingularityMemo): on the cases' seams their bounds prove most
+  // states within the torque limits and clear of the singular families without computing.
   std::vector<CollisionData::Witness> witnesses(size_t(dp.spins) * 8);
   std::vector<CollisionData::PairMemo> memos(size_t(dp.spins) * 8);
   std::vector<TorqueMemo> torques(size_t(dp.spins) * 8);
+  std::vector<SingularityMemo> singularities(size_t(dp.spins) * 8);
   auto feasible = [&](int i, int k, int j) {
     std::uint8_t& s = dp.state[dp.id(i, k, j)];
     if (s == kUnknown) {
       const IkSolution& sol = dp.at(i, k)[j];
       const size_t memo = size_t(k) * 8 + sol.label;
-      // The reference path (tests) runs RNE at every state.
+      // The reference path (tests) computes the torques and singularities at every state.
       s = checker.search_feasible(sol.q, &witnesses[memo], &memos[memo],
-                                  request.collision.reference ? nullptr : &torques[memo])
+                                  request.collision.reference ? nullptr : &torques[memo],
+                                  request.collision.reference ? nullptr : &singularities[memo])
               ? kFeasible
               : kInfeasible;
     }

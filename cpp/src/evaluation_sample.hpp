@@ -69,6 +69,35 @@ struct TorqueMemo {
   }
 };
 
+// The singularity distances at one configuration, kept so that configurations near it can
+// be proven clear of every family without computing theirs (issue 11), by the rates of
+// IkSolver::wrist_point_levers: each distance at q is at least its value at q0 less its
+// largest change since, with q - q0 modulo 2 pi per joint. It only ever says clear: near a
+// family the distances are computed, so verdicts and families are singularity()'s own.
+struct SingularityMemo {
+  Vector6d q = Vector6d::Zero();
+  SingularityDistances at;
+  bool known = false;
+
+  bool proves_clear(const Vector6d& now, double margin_deg, const std::array<double, kDof>& levers) const {
+    if (!known) return false;
+    constexpr double kDeg = 180.0 / M_PI;
+    // The slack (1e-9 degrees) covers the rounding of singularity()'s own arithmetic.
+    const double floor = margin_deg + 1e-9;
+    Vector6d step;
+    for (int j = 0; j < kDof; ++j) step[j] = std::abs(std::remainder(now[j] - q[j], 2 * M_PI));
+    if (at.wrist_deg - step[4] * kDeg < floor || at.elbow_deg - step[2] * kDeg < floor) return false;
+    double moved = 0.0;  // how far the wrist point can have moved, in metres
+    for (int j = 0; j < kDof; ++j) moved += levers[size_t(j)] * step[j];
+    return moved < at.shoulder_reach_m && at.shoulder_deg - kDeg * moved / (at.shoulder_reach_m - moved) >= floor;
+  }
+  void remember(const Vector6d& at_q, const SingularityDistances& d) {
+    q = at_q;
+    at = d;
+    known = true;
+  }
+};
+
 class SampleChecker {
  public:
   SampleChecker(const EvaluationContext& ctx, const Pose& base, const EvaluationRequest& request)
@@ -110,9 +139,11 @@ class SampleChecker {
     check_torque(q, v, tau);
   }
 
-  // Rule 3: the nearest singular family closer than the margin, if any.
-  void check_singularity(const Vector6d& q, SampleVerdict& v) const {
-    v.family = nearest_singularity(q);
+  // Rule 3: the nearest singular family closer than the margin, if any. Along a track the
+  // checker's own SingularityMemo is near (one checker follows one posture at a time); the
+  // reference path (tests) computes the distances at every sample.
+  void check_singularity(const Vector6d& q, SampleVerdict& v) {
+    v.family = nearest_singularity(q, request_.collision.reference ? nullptr : &singularity_);
     if (v.family >= 0) v.rules |= kRuleSingular;
   }
 
@@ -155,9 +186,10 @@ class SampleChecker {
   // `torques`, when given, is where the holding torques were last computed nearby: where
   // they cannot have reached a limit since (TorqueMemo), KDL's RNE is not run.
   bool search_feasible(const Vector6d& q, CollisionData::Witness* witness = nullptr,
-                       CollisionData::PairMemo* memo = nullptr, TorqueMemo* torques = nullptr) {
+                       CollisionData::PairMemo* memo = nullptr, TorqueMemo* torques = nullptr,
+                       SingularityMemo* singularity = nullptr) {
     poll_stop(request_.stop);
-    if (nearest_singularity(q) >= 0 || !collision_free(q, witness, memo)) return false;
+    if (nearest_singularity(q, singularity) >= 0 || !collision_free(q, witness, memo)) return false;
     if (torques && torques->proves_within_limits(q, torque_lipschitz_, ctx_.robot.torque_limits())) return true;
     const Vector6d tau = gravity_torques(ctx_.robot, data_, q, base_);
     if (torques) torques->remember(q, tau);
@@ -193,9 +225,12 @@ class SampleChecker {
   bool lazy_torques() const { return request_.verdicts_only && request_.all_rules && !request_.whole_seam; }
 
   // Rule 3: the singularity family (0 shoulder, 1 elbow, 2 wrist) nearest to q among those
-  // closer than the margin, or -1.
-  std::int8_t nearest_singularity(const Vector6d& q) const {
+  // closer than the margin, or -1; -1 without computing the distances where `memo` proves
+  // q clear of every family, else the memo keeps q's distances.
+  std::int8_t nearest_singularity(const Vector6d& q, SingularityMemo* memo) const {
+    if (memo && memo->proves_clear(q, request_.singularity_margin_deg, ctx_.ik.wrist_point_levers())) return -1;
     const SingularityDistances s = ctx_.ik.singularity(q);
+    if (memo) memo->remember(q, s);
     const double d[3] = {s.shoulder_deg, s.elbow_deg, s.wrist_deg};
     std::int8_t family = -1;
     for (int f = 0; f < 3; ++f)
@@ -216,6 +251,7 @@ class SampleChecker {
   CheckRequest verdict_request_;
   CheckResult result_;
   Matrix6d torque_lipschitz_;
+  SingularityMemo singularity_;
 };
 
 // The tool poses in the base frame.

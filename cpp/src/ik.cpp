@@ -75,6 +75,10 @@ IkSolver::IkSolver(const Robot& robot) : dh_(extract_dh(robot)) {
   undo_row4_ = Eigen::AngleAxisd(-r[3].alpha, Eigen::Vector3d::UnitX()) * Eigen::Translation3d(0, 0, -r[3].d);
   for (int i = 0; i < kDof; ++i) cos_alpha_[size_t(i)] = std::cos(r[i].alpha), sin_alpha_[size_t(i)] = std::sin(r[i].alpha);
   elbow_phi_ = std::atan2(-std::sin(r[2].alpha) * r[3].d, r[2].a);
+  // Joint j + 1 turns about z of DH frame j through its origin; the wrist point is the
+  // origin of frame 5, rows j + 1 to 5 on from there (wrist_point_levers in ik.hpp).
+  for (int j = 1; j < 5; ++j)
+    for (int row = j; row < 5; ++row) wrist_point_levers_[size_t(j)] += std::hypot(r[row].a, r[row].d);
 }
 
 void IkSolver::solve(const Pose& tool_in_base, IkSolutions& out) const {

@@ -43,6 +43,7 @@ SingularityDistances IkSolver::singularity(const Vector6d& q) const {
   const double rho = x1.dot(p);  // axis 1 is the z axis of frame 0
   const double h = p.z() - r[0].d;
   s.shoulder_deg = std::atan2(std::abs(rho), std::abs(h)) * kDeg;
+  s.shoulder_reach_m = std::hypot(rho, h);
   return s;
 }
 

@@ -157,3 +157,55 @@ TEST(Evaluation, NearestSolutionEqualsUnwrappingEverySolutionWhole) {
   }
   EXPECT_GT(several, 10000);
 }
+
+TEST(Evaluation, SingularityDistancesChangeNoFasterThanTheirRates) {
+  // IkSolver::wrist_point_levers against singularity() itself, on both bundled robots: from
+  // random configurations, steps near and far (some wrapped by whole turns), no distance
+  // falls by more than its rate allows; and SingularityMemo says clear only where no
+  // family is within the margin (6 and 20 degrees), while near its reference it says so
+  // for most configurations that are clear.
+  using namespace weldcpp::evaluation_detail;
+  constexpr double kDeg = 180.0 / M_PI;
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> angle(-M_PI, M_PI);
+  for (const char* name : {"ur_like", "puma_like"}) {
+    const Robot robot = Robot::from_urdf_file(std::string(WELDCPP_URDF_DIR) + "/" + name + ".urdf");
+    const IkSolver ik(robot);
+    const auto& levers = ik.wrist_point_levers();
+    EXPECT_EQ(levers[0], 0.0);
+    EXPECT_EQ(levers[5], 0.0);
+    EXPECT_GT(levers[1], 0.1);
+    int bounded = 0, clear = 0, proven = 0, singular = 0;
+    for (int trial = 0; trial < 20000; ++trial) {
+      Vector6d q0, dq;
+      const double scale = trial % 2 ? 0.03 : 0.6;
+      for (int j = 0; j < kDof; ++j) q0[j] = angle(rng), dq[j] = scale * angle(rng) / M_PI;
+      dq[trial % kDof] += 2 * M_PI * ((trial / kDof) % 3 - 1);
+      const Vector6d q = q0 + dq;
+      const SingularityDistances a = ik.singularity(q0), b = ik.singularity(q);
+      double moved = 0.0;
+      for (int j = 0; j < kDof; ++j) moved += levers[size_t(j)] * std::abs(std::remainder(dq[j], 2 * M_PI));
+      ASSERT_GE(b.wrist_deg, a.wrist_deg - std::abs(std::remainder(dq[4], 2 * M_PI)) * kDeg - 1e-9) << name;
+      ASSERT_GE(b.elbow_deg, a.elbow_deg - std::abs(std::remainder(dq[2], 2 * M_PI)) * kDeg - 1e-9) << name;
+      if (moved < a.shoulder_reach_m) {
+        ASSERT_GE(b.shoulder_deg, a.shoulder_deg - kDeg * moved / (a.shoulder_reach_m - moved) - 1e-9)
+            << name << " trial " << trial;
+        ++bounded;
+      }
+      const double margin = trial % 3 ? 6.0 : 20.0;
+      SingularityMemo memo;
+      EXPECT_FALSE(memo.proves_clear(q, margin, levers));  // nothing known yet
+      memo.remember(q0, a);
+      const bool is_clear = b.min() >= margin;
+      if (memo.proves_clear(q, margin, levers)) {
+        ASSERT_TRUE(is_clear) << name << " trial " << trial;
+        proven += scale < 0.1;
+      }
+      clear += is_clear && scale < 0.1;
+      singular += !is_clear;
+    }
+    EXPECT_GT(bounded, 5000) << name;
+    EXPECT_GT(singular, 1000) << name;
+    EXPECT_GT(proven, clear / 2) << name << ": " << proven << " of " << clear;
+  }
+}

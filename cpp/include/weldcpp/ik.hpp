@@ -47,6 +47,9 @@ struct IkSolutions {
 //            where the shoulder's two IK branches meet and the Jacobian loses rank.
 struct SingularityDistances {
   double shoulder_deg = 90, elbow_deg = 90, wrist_deg = 90;
+  // |(rho, h)|, in metres: how far the wrist point is from the shoulder in the arm's plane
+  // (what bounds how fast shoulder_deg can change nearby: IkSolver::wrist_point_levers).
+  double shoulder_reach_m = 0;
   double min() const { return std::min(shoulder_deg, std::min(elbow_deg, wrist_deg)); }
 };
 
@@ -74,6 +77,18 @@ class IkSolver {
   SingularityDistances singularity(const Vector6d& q) const;
   bool is_singular(const Vector6d& q, double margin_deg = 6.0) const;
 
+  // How fast the singularity distances can change (issue 11: a configuration near one whose
+  // distances are known is proven clear of every family without computing its own). In
+  // radians of distance per radian of joint motion: wrist_deg moves with joint 5 alone and
+  // elbow_deg with joint 3 alone, at rate 1 at most (distances of an angle to a multiple
+  // of pi). shoulder_deg is the angle of w = (rho, h), which joint 1 does not change (it
+  // turns the arm's plane with the wrist point in it); turning joint j >= 2 moves the wrist
+  // point by at most |dq_j| times its lever D_j, a bound of the point's distance from axis
+  // j at every configuration (the sum of |(a_r, d_r)| over the DH rows from j to the wrist
+  // point), so the angle of w turns by at most sum_j D_j |dq_j| / (|w| - that sum).
+  // wrist_point_levers()[j] is D_j (0 for joints 1 and 6).
+  const std::array<double, kDof>& wrist_point_levers() const { return wrist_point_levers_; }
+
  private:
   void solve_spherical_wrist(const Pose& T06, IkSolutions& out) const;
   void solve_parallel_axes(const Pose& T06, IkSolutions& out) const;
@@ -88,6 +103,7 @@ class IkSolver {
   // angle offset (the free spin asks the distances of every state it checks).
   std::array<double, kDof> cos_alpha_{}, sin_alpha_{};
   double elbow_phi_ = 0.0;
+  std::array<double, kDof> wrist_point_levers_{};
 };
 
 }  // namespace weldcpp

@@ -106,8 +106,9 @@ class SampleChecker {
       collision_ = std::make_unique<CollisionData>(ctx.robot, *ctx.collision_model);
     verdict_request_.verdict_only = true;
     verdict_request_.report = Report::First;
-    // |g| is the same at every base (the world's gravity turned into the base frame).
-    torque_lipschitz_ = world_gravity().norm() * gravity_torque_lipschitz(ctx.robot);
+    // |g| of the gravity gravity_torques uses, the world's turned into the base frame (a
+    // base's rotation is checked to a tolerance, not exact, so its norm is taken as it is).
+    torque_lipschitz_ = (base.linear().transpose() * world_gravity()).norm() * gravity_torque_lipschitz(ctx.robot);
   }
 
   // Rules 3, 5 and 2 at q; the torque is written to tau.

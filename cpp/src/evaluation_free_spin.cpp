@@ -157,30 +157,18 @@ std::vector<PostureTrack> evaluate_path_free_spin(const EvaluationContext& ctx, 
   // seams the best runs keep meeting new colliding states, and it costs more passes than it
   // saves.)
   enum : std::uint8_t { kUnknown = 0, kFeasible = 1, kInfeasible = 2 };
-  // Each (spin, posture label) has its own collision witness: the DP asks a state's
-  // neighbours one sample on at the same spin and label, a little way off in joint space,
-  // where the pair that collided is likely to collide still, and is often proven to without
-  // a query (CollisionData::Witness).
-  // So does the memo of the pairs' lower bounds (CollisionData::PairMemo): one sample on,
-  // most pairs are still proven clear, and with no pair to ask no forward kinematics runs.
-  // The holding torques and the singularity distances are kept per (spin, posture label)
-  // the same way (TorqueMemo, SingularityMemo): on the cases' seams their bounds prove most
+  // Each (spin, posture label) keeps its own SearchMemo: the DP asks a state's neighbours
+  // one sample on at the same spin and label, a little way off in joint space, where the
+  // pair that collided is likely to collide still (and is often proven to without a
+  // query), most pairs are still proven clear (with no pair to ask, no forward kinematics
+  // run), and the bounds of the holding torques and the singularity distances prove most
   // states within the torque limits and clear of the singular families without computing.
-  std::vector<CollisionData::Witness> witnesses(size_t(dp.spins) * 8);
-  std::vector<CollisionData::PairMemo> memos(size_t(dp.spins) * 8);
-  std::vector<TorqueMemo> torques(size_t(dp.spins) * 8);
-  std::vector<SingularityMemo> singularities(size_t(dp.spins) * 8);
+  std::vector<SearchMemo> memos(size_t(dp.spins) * 8);
   auto feasible = [&](int i, int k, int j) {
     std::uint8_t& s = dp.state[dp.id(i, k, j)];
     if (s == kUnknown) {
       const IkSolution& sol = dp.at(i, k)[j];
-      const size_t memo = size_t(k) * 8 + sol.label;
-      // The reference path (tests) computes the torques and singularities at every state.
-      s = checker.search_feasible(sol.q, &witnesses[memo], &memos[memo],
-                                  request.collision.reference ? nullptr : &torques[memo],
-                                  request.collision.reference ? nullptr : &singularities[memo])
-              ? kFeasible
-              : kInfeasible;
+      s = checker.search_feasible(sol.q, &memos[size_t(k) * 8 + sol.label]) ? kFeasible : kInfeasible;
     }
     return s == kFeasible;
   };

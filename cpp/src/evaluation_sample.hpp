@@ -43,6 +43,14 @@ inline int nearest_solution(const IkSolutions& s, const Vector6d& ref, Vector6d&
   return best;
 }
 
+// |a - b| per joint, each taken modulo 2 pi (the shorter way round): how far the joints
+// turned from b to a for anything periodic in them (the torques, the singularity distances).
+inline Vector6d turned(const Vector6d& a, const Vector6d& b) {
+  Vector6d step;
+  for (int j = 0; j < kDof; ++j) step[j] = std::abs(std::remainder(a[j] - b[j], 2 * M_PI));
+  return step;
+}
+
 // The holding torques at one configuration, kept so that configurations near it can be
 // proven within the torque limits without KDL's RNE (the free spin's search, issue 11). The
 // proof is gravity_torque_lipschitz's bound: |tau_i(q)| <= |tau_i(q0)| + |g| sum_j L(i, j)
@@ -56,8 +64,7 @@ struct TorqueMemo {
   // `lipschitz` is |g| L: the bound's matrix for this base's gravity.
   bool proves_within_limits(const Vector6d& at, const Matrix6d& lipschitz, const Vector6d& limits) const {
     if (!known) return false;
-    Vector6d step;
-    for (int j = 0; j < kDof; ++j) step[j] = std::abs(std::remainder(at[j] - q[j], 2 * M_PI));
+    const Vector6d step = turned(at, q);
     // The slack (1e-9 of the limit) covers the rounding of RNE's own sums: a
     // torque this close to its limit is left to RNE.
     return ((tau_abs + lipschitz * step).array() < limits.array() * (1.0 - 1e-9)).all();
@@ -84,8 +91,7 @@ struct SingularityMemo {
     constexpr double kDeg = 180.0 / M_PI;
     // The slack (1e-9 degrees) covers the rounding of singularity()'s own arithmetic.
     const double floor = margin_deg + 1e-9;
-    Vector6d step;
-    for (int j = 0; j < kDof; ++j) step[j] = std::abs(std::remainder(now[j] - q[j], 2 * M_PI));
+    const Vector6d step = turned(now, q);
     if (at.wrist_deg - step[4] * kDeg < floor || at.elbow_deg - step[2] * kDeg < floor) return false;
     double moved = 0.0;  // how far the wrist point can have moved, in metres
     for (int j = 0; j < kDof; ++j) moved += levers[size_t(j)] * step[j];
@@ -96,6 +102,17 @@ struct SingularityMemo {
     at = d;
     known = true;
   }
+};
+
+// What the free spin's search keeps per (spin, posture label), so that each is near the
+// joint angles it is asked at next (the DP asks a state's neighbours one sample on, at the
+// same spin and label): the collision witness and pair memo (CollisionData::Witness,
+// PairMemo), the holding torques and the singularity distances.
+struct SearchMemo {
+  CollisionData::Witness witness;
+  CollisionData::PairMemo pairs;
+  TorqueMemo torques;
+  SingularityMemo singularity;
 };
 
 class SampleChecker {
@@ -179,18 +196,16 @@ class SampleChecker {
   // Rules 3, 2 and 5 as a yes or no, for the free spin's search; rule 5 on the static
   // torques (see TorqueModel). Cheapest first: the singularity distances (closed form),
   // then the collision query, then the gravity torques (KDL's RNE), which most states of a
-  // spin grid never reach because they collide.
-  // `witness` and `memo`, when given, are the collision witness and pair memo to start from
-  // and to keep instead of the checker's own (the free spin keeps one of each per spin and
-  // posture label, so that each is near the joint angles it is asked at next:
-  // CollisionData::Witness, PairMemo).
-  // `torques`, when given, is where the holding torques were last computed nearby: where
-  // they cannot have reached a limit since (TorqueMemo), KDL's RNE is not run.
-  bool search_feasible(const Vector6d& q, CollisionData::Witness* witness = nullptr,
-                       CollisionData::PairMemo* memo = nullptr, TorqueMemo* torques = nullptr,
-                       SingularityMemo* singularity = nullptr) {
+  // spin grid never reach because they collide. `memo`, when given, is used and kept
+  // instead of the checker's own witness and pair memo, and proves singularities and
+  // torques clear where it can (not on the reference path, which computes them at every
+  // state).
+  bool search_feasible(const Vector6d& q, SearchMemo* memo = nullptr) {
     poll_stop(request_.stop);
-    if (nearest_singularity(q, singularity) >= 0 || !collision_free(q, witness, memo)) return false;
+    const bool plain = request_.collision.reference;
+    SingularityMemo* singularity = memo && !plain ? &memo->singularity : nullptr;
+    TorqueMemo* torques = memo && !plain ? &memo->torques : nullptr;
+    if (nearest_singularity(q, singularity) >= 0 || !collision_free(q, memo)) return false;
     if (torques && torques->proves_within_limits(q, torque_lipschitz_, ctx_.robot.torque_limits())) return true;
     const Vector6d tau = gravity_torques(ctx_.robot, data_, q, base_);
     if (torques) torques->remember(q, tau);
@@ -199,15 +214,18 @@ class SampleChecker {
   }
 
   // Rule 2 as a yes or no (the free spin's search): the margin check's verdict-only mode,
-  // whose pairs are not reported.
-  bool collision_free(const Vector6d& q, CollisionData::Witness* witness = nullptr,
-                      CollisionData::PairMemo* memo = nullptr) {
+  // whose pairs are not reported; with `memo`'s witness and pair memo swapped in.
+  bool collision_free(const Vector6d& q, SearchMemo* memo = nullptr) {
     if (!collision_) return true;
-    if (witness) std::swap(collision_->witness, *witness);
-    if (memo) std::swap(collision_->memo, *memo);
+    if (memo) {
+      std::swap(collision_->witness, memo->witness);
+      std::swap(collision_->memo, memo->pairs);
+    }
     weldcpp::check(*ctx_.scene, ctx_.robot, *ctx_.collision_model, *collision_, q, base_, verdict_request_, result_);
-    if (memo) std::swap(collision_->memo, *memo);
-    if (witness) std::swap(collision_->witness, *witness);
+    if (memo) {
+      std::swap(collision_->witness, memo->witness);
+      std::swap(collision_->memo, memo->pairs);
+    }
     return result_.ok;
   }
 

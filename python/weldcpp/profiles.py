@@ -34,7 +34,6 @@ class _ProfileFigure:
             ax.set_ylabel(f"{what} [% of limit]")
             ax.grid(alpha=0.3)
         self.axes[1].set_xlabel("arc length s [m]")
-        self.lock = threading.Lock()  # one plot at a time on the shared figure
 
     def draw(self, profile: dict, title: str, out: Path, speed_margin_pct: float | None, dpi: int) -> None:
         s = np.asarray(profile["s"])
@@ -69,7 +68,7 @@ class _ProfileFigure:
 
 
 _FIGURE: _ProfileFigure | None = None
-_FIGURE_LOCK = threading.Lock()
+_FIGURE_LOCK = threading.Lock()  # one plot at a time on the shared figure
 
 
 def draw_profiles(profile: dict, title: str, out: str | Path, speed_margin_pct: float | None = None,
@@ -77,10 +76,9 @@ def draw_profiles(profile: dict, title: str, out: str | Path, speed_margin_pct: 
     """``profile``: {"s": (N,), "qd_pct": (N, 6), "tau_pct": (N, 6), "rules": (N,), ...}
     (weldcpp.study.profile_of). ``speed_margin_pct`` draws criterion 3's 80 % line."""
     global _FIGURE
+    out = Path(out)
     with _FIGURE_LOCK:
         if _FIGURE is None:
             _FIGURE = _ProfileFigure()
-    out = Path(out)
-    with _FIGURE.lock:
         _FIGURE.draw(profile, title, out, speed_margin_pct, dpi)
     return out

@@ -162,7 +162,8 @@ struct CheckRequest {
   bool verdict_only = false;
   // The plain path the fast one is tested against: every pair goes to FCL's distance query
   // with no cut-off, none is skipped by a box, bound or intersection test (slow; tests only).
-  // The free spin's search then also runs RNE at every state (TorqueMemo unused).
+  // The free spin's search and the tracks then also compute the holding torques and the
+  // singularity distances at every state (SearchMemo's bounds unused).
   bool reference = false;
   // The scene object the base is mounted on (the base may touch it); "" for none.
   std::string mount;

@@ -15,6 +15,7 @@ import time
 from pathlib import Path
 
 import matplotlib.image
+import numpy as np
 import pytest
 import weldcpp
 from weldcpp import cli
@@ -144,6 +145,10 @@ def test_two_runs_and_jobs_2_give_identical_results(runs):
     assert (runs["jobs2"] / "study.md").read_text() == (runs["jobs1"] / "study.md").read_text()
     assert sorted(p.name for p in (runs["jobs2"] / "plots").iterdir()) == \
         sorted(p.name for p in (runs["jobs1"] / "plots").iterdir())
+    # --jobs 2 draws the plots in the evaluations' workers while the closest-parameter
+    # search runs (weldcpp.report.Plotting), on shared figures: the same pictures.
+    for png in (runs["jobs1"] / "plots").iterdir():
+        assert np.array_equal(matplotlib.image.imread(png), matplotlib.image.imread(runs["jobs2"] / "plots" / png.name))
 
 
 def leftovers(out: Path):

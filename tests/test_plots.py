@@ -1,14 +1,16 @@
-"""The study's profile plots (weldcpp.profiles): every plot is drawn on one figure per
-process (issue 11), which must draw what a fresh figure draws, whatever was drawn on it
-before: the same pixels, for profiles that differ in length, range, NaN runs, shading and
-the 80 % line."""
+"""The study's plots drawn on shared figures (issue 11), which must draw what a fresh
+figure draws, whatever was drawn on it before: the same pixels.
+- Profiles (weldcpp.profiles), one figure per process: for profiles that differ in
+  length, range, NaN runs, shading and the 80 % line.
+- Case pictures (weldcpp.plot.draw_case_pictures), one figure per case: for pictures that
+  differ in the bases' colours, notes and title."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 from matplotlib.image import imread
-from weldcpp import profiles
+from weldcpp import plot, profiles, study
 
 
 def _profile(rng, n: int, infeasible: bool, failure: str | None) -> dict:
@@ -51,3 +53,25 @@ def test_a_profile_of_the_wrong_shape_is_refused_and_leaves_the_figure_clean(tmp
     profiles.draw_profiles(good, "good", tmp_path / "fresh.png")
     profiles._FIGURE = None
     assert np.array_equal(imread(tmp_path / "after.png"), imread(tmp_path / "fresh.png"))
+
+
+@pytest.mark.parametrize("case_id", ["case3", "case5"])  # plates only; meshes
+def test_a_case_s_pictures_on_one_figure_are_those_drawn_alone(tmp_path, case_id):
+    case = study._load(study.case_ids()[case_id])
+    names = list(case.bases)
+    pictures = [
+        plot.CasePicture(tmp_path / "a.png", {n: (0.1 * k, 0.8, 0.2, 1.0) for k, n in enumerate(names)},
+                         {n: f"{0.5 * k:.3g}" for k, n in enumerate(names)}, "first robot"),
+        plot.CasePicture(tmp_path / "b.png", {names[0]: "red"}, {names[-1]: "0.123 m, the longest note"}, None),
+        plot.CasePicture(tmp_path / "c.png"),
+    ]
+    assert plot.draw_case_pictures(case, pictures, dpi=60) == [p.out for p in pictures]
+    for p in pictures:
+        alone = tmp_path / f"alone_{p.out.name}"
+        plot.draw_case(case, alone, dpi=60, base_colours=p.base_colours, base_notes=p.base_notes, title=p.title)
+        shared, fresh = imread(p.out), imread(alone)
+        # bbox_inches="tight": a longer note widens the picture; each must crop as alone.
+        assert shared.shape == fresh.shape, p.out.name
+        assert np.array_equal(shared, fresh), f"{p.out.name}: {int((shared != fresh).any(axis=2).sum())} pixels differ"
+    # The pictures differ from each other (a figure that kept the first bases would not).
+    assert not np.array_equal(imread(tmp_path / "a.png"), imread(tmp_path / "c.png"))

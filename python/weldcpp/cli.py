@@ -198,22 +198,35 @@ def cmd_study(args: argparse.Namespace) -> int:
             raise _Exit(2) from None
         if note:
             print(f"weldcpp study: {note}", file=sys.stderr)
-        # One pool of workers for the evaluations and the closest-parameter search: they keep
-        # the cases and scenes they have loaded; they stop with this process (weldcpp.workers).
-        with contextlib.ExitStack() as pools:  # closed before the plots start their own
+        # One pool of workers for the evaluations, the plots and the closest-parameter
+        # search: they keep the cases and scenes they have loaded; they stop with this
+        # process (weldcpp.workers).
+        drawn = not args.no_plots  # the plots' files once drawn in the pool, else whether to draw them
+        with contextlib.ExitStack() as pools:  # closed before the placement sweep starts its own
             pool = pools.enter_context(workers.worker_pool(jobs)) if jobs > 1 else None
             with tqdm(total=len(specs), desc="evaluating", unit="run", file=sys.stderr,
                       disable=args.quiet) as bar:
                 result = study.run_study(args.cases or None, *names, jobs=jobs, spin_step_deg=args.spin_step_deg,
                                          relaxed=False, progress=bar.update, torque_model=args.torque_model,
                                          pool=pool)
-            if not args.no_relaxed:
-                from . import relaxed
+            with contextlib.ExitStack() as bars:
+                plotting = None
+                if pool is not None and drawn:
+                    # The plots need the evaluations only: queued first, the closest-parameter
+                    # search behind them, both cores stay busy to the end (issue 11).
+                    tasks = report.plot_tasks(result, out_dir)
+                    plot_bar = bars.enter_context(tqdm(total=sum(len(t.outs) for t in tasks), desc="plotting",
+                                                       unit="plot", file=sys.stderr, disable=args.quiet))
+                    plotting = report.Plotting(tasks, pool, progress=plot_bar.update)
+                if not args.no_relaxed:
+                    from . import relaxed
 
-                with tqdm(total=len(relaxed.targets(result)), desc="closest parameters", unit="seam",
-                          file=sys.stderr, disable=args.quiet) as bar:
-                    relaxed.add_relaxed(result, jobs=jobs, progress=bar.update, pool=pool)
-                study.compare(result.summary)
+                    with tqdm(total=len(relaxed.targets(result)), desc="closest parameters", unit="seam",
+                              file=sys.stderr, disable=args.quiet) as bar:
+                        relaxed.add_relaxed(result, jobs=jobs, progress=bar.update, pool=pool)
+                    study.compare(result.summary)
+                if plotting is not None:
+                    drawn = plotting.files()
         if args.placement:
             from .placement.study_section import add_placement
 
@@ -235,11 +248,11 @@ def cmd_study(args: argparse.Namespace) -> int:
             with tqdm(total=len(result.runs), desc="3D pages", unit="page", file=sys.stderr,
                       disable=args.quiet) as bar:
                 links_3d = export_study(result, out_dir, progress=bar.update)
-        n_plots = len(report.plot_tasks(result, out_dir)) if not args.no_plots else 0
+        n_plots = sum(len(t.outs) for t in report.plot_tasks(result, out_dir)) if drawn is True else 0
         with tqdm(total=n_plots, desc="plotting", unit="plot", file=sys.stderr,
                   disable=args.quiet or not n_plots) as bar:
-            written = report.write_report(result, out_dir, jobs=jobs, plots=not args.no_plots,
-                                          progress=bar.update, links_3d=links_3d)
+            written = report.write_report(result, out_dir, jobs=jobs, plots=drawn, progress=bar.update,
+                                          links_3d=links_3d)
     print(report.relative_text(result))
     print(f"{len(specs)} runs, {len(result.records)} posture records; {len(written)} files in {args.out}/ "
           f"(study.json, study.md, study.html, tables/, plots/{', 3d/' if args.export_3d else ''})")

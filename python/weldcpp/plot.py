@@ -3,12 +3,14 @@ with their axes (x red, y green, z blue)."""
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from pathlib import Path
 
 import matplotlib
 import numpy as np
 
 # A Figure without pyplot draws to files on any machine and leaves the user's backend alone.
+from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from mpl_toolkits.mplot3d.art3d import Line3DCollection, Poly3DCollection
 
@@ -58,12 +60,31 @@ def _clip_to(faces: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
     return np.clip(faces, lo, hi)
 
 
+@dataclass(frozen=True)
+class CasePicture:
+    """One picture of a case: its file, and the bases' colours and notes (base name ->
+    matplotlib colour, text), e.g. by a study's result; ``title`` replaces the default
+    second title line."""
+
+    out: str | Path
+    base_colours: dict | None = None
+    base_notes: dict | None = None
+    title: str | None = None
+
+
 def draw_case(case: Case, out: str | Path, dpi: int = 120, base_colours: dict | None = None,
               base_notes: dict | None = None, title: str | None = None) -> Path:
-    """Draw a case into a PNG file ``out``; returns its path. ``base_colours`` and
-    ``base_notes`` (base name -> matplotlib colour, text) colour and annotate the bases, e.g.
-    by a study's result; ``title`` replaces the default second title line."""
-    base_colours, base_notes = base_colours or {}, base_notes or {}
+    """Draw a case into a PNG file ``out``; returns its path. ``base_colours``,
+    ``base_notes`` and ``title`` as in :class:`CasePicture`."""
+    return draw_case_pictures(case, [CasePicture(out, base_colours, base_notes, title)], dpi)[0]
+
+
+def draw_case_pictures(case: Case, pictures: list[CasePicture], dpi: int = 120) -> list[Path]:
+    """Draw several pictures of one case that differ in the bases' colours, notes and title
+    only (the study's one per robot): the scene and seams are built once, then each picture
+    adds its bases and title, is saved, and removes its bases again. Each file has the
+    pixels that :func:`draw_case` gives it alone (tests/test_plots.py): building the
+    scene, its axes and their ticks was a third of a picture (issue 11)."""
     seam_pts = {n: case.path(n).poses[:, :3, 3] for n in case.seams}
     key_pts = np.concatenate(list(seam_pts.values()) + [np.array([b.pose[:3, 3] for b in case.bases.values()])])
     lo, hi = key_pts.min(axis=0) - 0.3, key_pts.max(axis=0) + 0.3
@@ -72,6 +93,7 @@ def draw_case(case: Case, out: str | Path, dpi: int = 120, base_colours: dict | 
     lo, hi = centre - half, centre + half
 
     fig = Figure(figsize=(8, 7))
+    FigureCanvasAgg(fig)  # one renderer for every picture: its text layouts are cached
     ax = fig.add_subplot(projection="3d")
     # Draw in call order (scene, then seams, then bases): mplot3d's depth sort would bury
     # the seams, which lie on the faces, under the plates.
@@ -96,15 +118,6 @@ def draw_case(case: Case, out: str | Path, dpi: int = 120, base_colours: dict | 
         # Label at the seam's start; a chain that starts like another seam gets its label later.
         ax.text(*pts[min(len(pts) - 1, len(pts) // 8)], f" {name}", color="darkred", fontsize=9)
 
-    for b in case.bases.values():
-        origin, R = b.pose[:3, 3], b.pose[:3, :3]
-        axes = [[origin, origin + 0.15 * half * R[:, k]] for k in range(3)]
-        ax.add_collection3d(Line3DCollection(axes, colors=["red", "green", "blue"], linewidths=2))
-        colour = base_colours.get(b.name, "blue")
-        ax.scatter(*origin, color=colour, s=25 if b.name not in base_colours else 120, edgecolors="black")
-        label = f"{b.name} {base_notes[b.name]}" if b.name in base_notes else b.name
-        ax.text(*(origin + 0.04 * (R[:, 0] + R[:, 2])), label, color=colour, fontsize=11, weight="bold")
-
     ax.set_xlim(lo[0], hi[0])
     ax.set_ylim(lo[1], hi[1])
     ax.set_zlim(lo[2], hi[2])
@@ -113,8 +126,31 @@ def draw_case(case: Case, out: str | Path, dpi: int = 120, base_colours: dict | 
     ax.set_ylabel("y [m]")
     ax.set_zlabel("z [m]")
     ax.view_init(elev=case.spec.picture.elev_deg, azim=case.spec.picture.azim_deg)
-    second = title or "seams red (arrows: travel), bases blue (axes x, y, z: red, green, blue)"
-    ax.set_title(f"{case.id}: {case.title}\n{second}", fontsize=10)
-    out = Path(out)
-    fig.savefig(out, dpi=dpi, bbox_inches="tight")
+    out = []
+    for pic in pictures:
+        bases = _draw_bases(ax, case, half, pic.base_colours or {}, pic.base_notes or {})
+        try:
+            second = pic.title or "seams red (arrows: travel), bases blue (axes x, y, z: red, green, blue)"
+            ax.set_title(f"{case.id}: {case.title}\n{second}", fontsize=10)
+            fig.savefig(pic.out, dpi=dpi, bbox_inches="tight")
+        finally:
+            for artist in bases:
+                artist.remove()
+        out.append(Path(pic.out))
     return out
+
+
+def _draw_bases(ax, case: Case, half: float, base_colours: dict, base_notes: dict) -> list:
+    """Each base's axes (x red, y green, z blue), its dot and its label; returns the artists."""
+    artists = []
+    for b in case.bases.values():
+        origin, R = b.pose[:3, 3], b.pose[:3, :3]
+        axes = [[origin, origin + 0.15 * half * R[:, k]] for k in range(3)]
+        artists.append(ax.add_collection3d(Line3DCollection(axes, colors=["red", "green", "blue"], linewidths=2)))
+        colour = base_colours.get(b.name, "blue")
+        artists.append(ax.scatter(*origin, color=colour, s=25 if b.name not in base_colours else 120,
+                                  edgecolors="black"))
+        label = f"{b.name} {base_notes[b.name]}" if b.name in base_notes else b.name
+        artists.append(ax.text(*(origin + 0.04 * (R[:, 0] + R[:, 2])), label, color=colour, fontsize=11,
+                               weight="bold"))
+    return artists

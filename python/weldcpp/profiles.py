@@ -8,6 +8,7 @@ import threading
 from pathlib import Path
 
 import numpy as np
+from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 _PANELS = (("qd_pct", "joint speed"), ("tau_pct", "static torque"))
@@ -23,6 +24,10 @@ class _ProfileFigure:
 
     def __init__(self):
         self.fig = Figure(figsize=(9, 6))
+        # Its own Agg canvas: savefig on a bare Figure makes a new canvas and renderer per
+        # file, which loses matplotlib's text-layout cache (keyed by the renderer); kept,
+        # a plot takes 15 % less (issue 11).
+        FigureCanvasAgg(self.fig)
         # A fixed layout with room for the legend on the right and two title lines:
         # bbox_inches="tight" would draw each figure twice.
         self.fig.subplots_adjust(left=0.08, right=0.88, bottom=0.09, top=0.89, hspace=0.08)

@@ -5,8 +5,12 @@ a finished study."""
 
 from __future__ import annotations
 
+import contextlib
 import json
 import math
+from collections.abc import Callable
+from dataclasses import dataclass
+from functools import partial
 from pathlib import Path
 
 from . import interrupts
@@ -45,29 +49,45 @@ def profile_choices(study: Study) -> dict[tuple, tuple]:
     return {k: v[1] for k, v in sorted(out.items())}
 
 
-def _plot_profile(task) -> str:
+@dataclass(frozen=True)
+class PlotTask:
+    """One call drawing plots: ``fn(args)`` writes ``outs`` (each atomically) and returns them."""
+
+    fn: Callable
+    args: tuple
+    outs: tuple[Path, ...]
+
+    def __call__(self) -> list[Path]:
+        return self.fn(self.args)
+
+
+def _plot_profile(args) -> list[Path]:
     from .profiles import draw_profiles
 
-    out, profile, title, margin = task
+    out, profile, title, margin = args
     with atomic_path(out) as tmp:
         draw_profiles(profile, title, tmp, speed_margin_pct=margin)
-    return str(out)
+    return [Path(out)]
 
 
-def _plot_case(task) -> str:
+def _plot_case(args) -> list[Path]:
+    """A case's pictures, one per robot, drawn on one figure (weldcpp.plot.draw_case_pictures)."""
     import matplotlib
 
-    from .plot import draw_case
+    from .plot import CasePicture, draw_case_pictures
 
-    out, case_file, colours_values, notes, title = task
+    case_file, pictures = args
     cmap = matplotlib.colormaps["RdYlGn"]
-    colours = {b: cmap(0.05 + 0.9 * v) for b, v in colours_values.items()}
-    with atomic_path(out) as tmp:
-        draw_case(_load(case_file), tmp, base_colours=colours, base_notes=notes, title=title)
-    return str(out)
+    with contextlib.ExitStack() as files:
+        tmps = [files.enter_context(atomic_path(out)) for out, *_ in pictures]
+        draw_case_pictures(_load(case_file), [
+            CasePicture(tmp, {b: cmap(0.05 + 0.9 * v) for b, v in colours_values.items()}, notes, title)
+            for tmp, (_, colours_values, notes, title) in zip(tmps, pictures)])
+    return [Path(out) for out, *_ in pictures]
 
 
-def plot_tasks(study: Study, out_dir: str | Path) -> list:
+def plot_tasks(study: Study, out_dir: str | Path) -> list[PlotTask]:
+    """The study's plots: one task per profile plot, one per case for its pictures."""
     out_dir = Path(out_dir)
     paths = study.case_paths
     tasks = []
@@ -76,26 +96,75 @@ def plot_tasks(study: Study, out_dir: str | Path) -> list:
         crit = next(r["criterion"] for r in study.runs if r["case"] == case)
         margin = SPEED_MARGIN_PCT if crit == "max_cartesian_speed" else None
         title = f"{case}, {robot}, base {base}, seam {seam}, camera {key[4]}: best posture {p['label']}"
-        tasks.append((_plot_profile, (out_dir / "plots" / f"{case}_{robot}_{base}_seam{seam}.png", p, title, margin)))
+        out = out_dir / "plots" / f"{case}_{robot}_{base}_seam{seam}.png"
+        tasks.append(PlotTask(_plot_profile, (out, p, title, margin), (out,)))
     # Case pictures: one per (case, robot); a base's colour is its criterion value (camera
     # kept) over the best of both robots' bases in that case (red 0, green the best).
     for case in paths:
         entries = [e for e in study.bases if e["case"] == case]
         top = max((e["kept"]["value"] for e in entries), default=0.0)
+        pictures = []
         for robot in sorted({e["robot"] for e in entries}):
             mine = [e for e in entries if e["robot"] == robot]
             values = {e["base"]: (e["kept"]["value"] / top if top > 0 else 0.0) for e in mine}
             unit = next(s["unit"] for s in study.summary if s["case"] == case)
             notes = {e["base"]: f"{e['kept']['value']:.3g}" for e in mine}
             title = f"{robot}: bases coloured by the criterion, camera kept ({unit}; red 0, green the best)"
-            tasks.append((_plot_case, (out_dir / "plots" / f"{case}_{robot}_bases.png", paths[case], values, notes,
-                                       title)))
+            pictures.append((out_dir / "plots" / f"{case}_{robot}_bases.png", values, notes, title))
+        if pictures:
+            tasks.append(PlotTask(_plot_case, (paths[case], pictures), tuple(p[0] for p in pictures)))
     return tasks
 
 
-def _call(task):
-    fn, args = task
-    return fn(args)
+def _draw(tasks: list[PlotTask]) -> list[list[Path]]:
+    return [t() for t in tasks]
+
+
+def _report_done(progress, n: int, future) -> None:
+    """A chunk's callback (in the pool's thread): its n files count once they are written."""
+    if not future.cancelled() and future.exception() is None:
+        progress(n)
+
+
+class Plotting:
+    """The plot tasks drawn in a pool of worker processes, which may go on with other work
+    meanwhile (the study's closest-parameter search, queued behind them: issue 11). The
+    longest tasks (the case pictures) go first and two tasks make a chunk, so that no
+    worker is left with a long tail; :meth:`files` waits for them and returns the files in
+    task order. ``progress(n)`` is called as each chunk's n files are written."""
+
+    def __init__(self, tasks: list[PlotTask], pool, progress=None):
+        self.tasks = tasks
+        order = sorted(range(len(tasks)), key=lambda i: tasks[i].fn is not _plot_case)
+        self._chunks = [order[k:k + 2] for k in range(0, len(order), 2)]
+        self._futures = [pool.submit(_draw, [tasks[i] for i in c]) for c in self._chunks]
+        if progress:
+            for f, c in zip(self._futures, self._chunks):
+                f.add_done_callback(partial(_report_done, progress, sum(len(tasks[i].outs) for i in c)))
+
+    def files(self) -> list[Path]:
+        drawn = [None] * len(self.tasks)
+        for f, c in zip(interrupts.checked(self._futures), self._chunks):
+            for i, paths in zip(c, f.result()):
+                drawn[i] = paths
+        return [p for paths in drawn for p in paths]
+
+
+def draw_plots(study: Study, out_dir: str | Path, jobs: int = 1, progress=None, pool=None) -> list[Path]:
+    """Draw the study's plots (in ``pool``, or a pool of ``jobs`` workers, when jobs > 1);
+    returns the files in :func:`plot_tasks` order."""
+    tasks = plot_tasks(study, out_dir)
+    if jobs <= 1:
+        files = []
+        for t in interrupts.checked(tasks):
+            files += t()
+            if progress:
+                progress(len(t.outs))
+        return files
+    if pool is not None:
+        return Plotting(tasks, pool, progress).files()
+    with worker_pool(jobs) as own:  # stops its workers on an interrupt
+        return Plotting(tasks, own, progress).files()
 
 
 # --- the report ------------------------------------------------------------------------
@@ -135,32 +204,18 @@ def markdown(study: Study, tables: dict[str, list[Table]], plots: list[str]) -> 
     return "\n".join(lines).rstrip() + "\n"
 
 
-def write_report(study: Study, out_dir: str | Path, *, jobs: int = 1, plots: bool = True, progress=None,
-                 links_3d: dict[tuple, str] | None = None) -> list[Path]:
+def write_report(study: Study, out_dir: str | Path, *, jobs: int = 1, plots: bool | list[Path] = True,
+                 progress=None, links_3d: dict[tuple, str] | None = None) -> list[Path]:
     """Write every output of ``study`` into ``out_dir``; returns the files written.
+    ``plots``: draw them (True), leave them out (False), or the files of plots drawn already
+    (:class:`Plotting`), which study.md and study.html then show.
     ``links_3d``: run key -> its 3D page relative to ``out_dir`` (study.html links them)."""
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    written = []
-    if plots:
-        tasks = plot_tasks(study, out_dir)
-        if jobs > 1:
-            # The case pictures first (3D, about twice a profile's time) and two plots a
-            # chunk, so that no worker is left with a long tail (issue 11: 0.5 s less
-            # than chunks of 9 in list order on 2 workers); written in list order.
-            order = sorted(range(len(tasks)), key=lambda i: tasks[i][0] is not _plot_case)
-            drawn = [None] * len(tasks)
-            with worker_pool(jobs) as pool:  # stops its workers on an interrupt
-                for i, p in zip(order, interrupts.checked(pool.map(_call, [tasks[i] for i in order], chunksize=2))):
-                    drawn[i] = Path(p)
-                    if progress:
-                        progress(1)
-            written += drawn
-        else:
-            for t in interrupts.checked(tasks):
-                written.append(Path(_call(t)))
-                if progress:
-                    progress(1)
+    if isinstance(plots, list):  # drawn already (Plotting, alongside other work)
+        written = list(plots)
+    else:
+        written = draw_plots(study, out_dir, jobs, progress) if plots else []
     tables = all_tables(study.to_json())
     for tabs in tables.values():
         for t in tabs:

@@ -2,8 +2,10 @@
 // nearest IK solution (continuity, not labels: three-parallel-axes arms can be cuspidal,
 // spec/robots.md), checked at every sample.
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 
@@ -165,6 +167,69 @@ void finish_track(const Robot& robot, const std::vector<double>& t, PostureTrack
 
 namespace {
 
+// The IK solutions of a path's samples, solved in order only as far as some posture asks.
+// A screening (EvaluationRequest::whole_seam) follows each posture from the first sample to
+// its first failure, which is mostly within a few samples (issue 11: the closest-parameter
+// search's candidates mostly collide at the first one), so solving every sample up front
+// was most of a screen's time. Postures ask from their threads: the solved prefix grows
+// under a lock and is read without one below `solved_`, which is published after the
+// solutions it covers. Each sample is solved once, by the same IkSolver::solve as
+// evaluate_path's up-front loop: the same solutions.
+class SolvedPrefix {
+ public:
+  SolvedPrefix(const IkSolver& ik, const std::vector<Pose>& local, const std::atomic<bool>* stop)
+      : ik_(ik), local_(local), stop_(stop), solutions_(local.size()) {}
+
+  const IkSolutions& at(size_t i) {
+    if (i >= solved_.load(std::memory_order_acquire)) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      for (size_t k = solved_.load(std::memory_order_relaxed); k <= i; ++k) {
+        poll_stop(stop_);
+        ik_.solve(local_[k], solutions_[k]);
+        solved_.store(k + 1, std::memory_order_release);
+      }
+    }
+    return solutions_[i];
+  }
+
+ private:
+  const IkSolver& ik_;
+  const std::vector<Pose>& local_;
+  const std::atomic<bool>* stop_;
+  std::vector<IkSolutions> solutions_;
+  std::atomic<size_t> solved_{0};
+  std::mutex mutex_;
+};
+
+// Screening (EvaluationRequest::whole_seam): posture p of the first sample, from there up
+// to its first failure of rules 1, 2, 3 or 5; every later sample is flagged rule 1.
+void screen_posture(SolvedPrefix& solutions, int p, const std::vector<double>& times, const EvaluationRequest& request,
+                    SampleChecker& checker, PostureTrack& tr) {
+  const size_t n = times.size();
+  const Vector6d nan = Vector6d::Constant(std::numeric_limits<double>::quiet_NaN());
+  tr.start_label = solutions.at(0)[p].label;
+  tr.q.assign(n, nan);
+  tr.tau.assign(n, nan);
+  tr.verdicts.assign(n, SampleVerdict{});
+  const std::uint8_t stop = kRuleReach | kRuleCollision | kRuleSingular | kRuleTorque;
+  Vector6d q = solutions.at(0)[p].q;
+  for (size_t i = 0; i < n; ++i) {
+    double jump = 0;
+    const Vector6d prev = q;
+    if (i > 0 && (nearest_solution(solutions.at(i), prev, q, jump) < 0 || jump > request.jump_tol_rad)) {
+      for (size_t k = i; k < n; ++k) tr.verdicts[k].rules |= kRuleReach;
+      break;
+    }
+    tr.q[i] = q;
+    checker.check(q, tr.verdicts[i], tr.tau[i]);
+    if (tr.verdicts[i].rules & stop) {
+      for (size_t k = i + 1; k < n; ++k) tr.verdicts[k].rules |= kRuleReach;
+      break;
+    }
+  }
+  checker.finish(times, tr);
+}
+
 // One posture (solution p at the seed sample) followed along the path and checked.
 void track_posture(const std::vector<IkSolutions>& solutions, size_t seed, int p, const std::vector<double>& times,
                    const EvaluationRequest& request, SampleChecker& checker, PostureTrack& tr) {
@@ -175,28 +240,6 @@ void track_posture(const std::vector<IkSolutions>& solutions, size_t seed, int p
   tr.tau.assign(n, nan);
   tr.verdicts.assign(n, SampleVerdict{});
   tr.q[seed] = solutions[seed][p].q;
-  if (request.whole_seam) {
-    // Screening (EvaluationRequest::whole_seam): from the first sample, up to the first
-    // failure of rules 1, 2, 3 or 5.
-    const std::uint8_t stop = kRuleReach | kRuleCollision | kRuleSingular | kRuleTorque;
-    Vector6d q = tr.q[0];
-    for (size_t i = 0; i < n; ++i) {
-      double jump = 0;
-      const Vector6d prev = q;
-      if (i > 0 && (nearest_solution(solutions[i], prev, q, jump) < 0 || jump > request.jump_tol_rad)) {
-        for (size_t k = i; k < n; ++k) tr.verdicts[k].rules |= kRuleReach;
-        break;
-      }
-      tr.q[i] = q;
-      checker.check(q, tr.verdicts[i], tr.tau[i]);
-      if (tr.verdicts[i].rules & stop) {
-        for (size_t k = i + 1; k < n; ++k) tr.verdicts[k].rules |= kRuleReach;
-        break;
-      }
-    }
-    checker.finish(times, tr);
-    return;
-  }
   // Followed from the seed to the end, then from the seed back to the start.
   for (const int dir : {+1, -1}) {
     Vector6d prev = tr.q[seed];
@@ -228,6 +271,19 @@ std::vector<PostureTrack> evaluate_path(const EvaluationContext& ctx, const std:
   require_path(poses, times);
   const size_t n = poses.size();
   const std::vector<Pose> local = in_base_frame(poses, base);
+  if (request.whole_seam) {
+    SolvedPrefix solutions(ctx.ik, local, request.stop);
+    std::vector<PostureTrack> tracks(size_t(solutions.at(0).count));
+    parallel_for(
+        std::ptrdiff_t(tracks.size()),
+        [&](std::ptrdiff_t begin, std::ptrdiff_t end) {
+          SampleChecker checker(ctx, base, request);
+          for (std::ptrdiff_t p = begin; p < end; ++p)
+            screen_posture(solutions, int(p), times, request, checker, tracks[size_t(p)]);
+        },
+        1, request.threads);
+    return tracks;
+  }
   // IK once per sample, shared by every posture.
   std::vector<IkSolutions> solutions(n);
   for (size_t i = 0; i < n; ++i) {
@@ -235,7 +291,7 @@ std::vector<PostureTrack> evaluate_path(const EvaluationContext& ctx, const std:
     ctx.ik.solve(local[i], solutions[i]);
   }
 
-  const size_t seed = request.whole_seam ? 0 : seed_sample(solutions, local);
+  const size_t seed = seed_sample(solutions, local);
   std::vector<PostureTrack> tracks(size_t(solutions[seed].count));
   // Postures are independent: split over the cores, each thread with its own workspace.
   parallel_for(

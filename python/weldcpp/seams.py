@@ -8,6 +8,7 @@ unit travel directions ``t`` and the normals ``n1``, ``n2`` there, all as ``(N, 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Union
 
 import numpy as np
@@ -23,6 +24,11 @@ _GAP_TOL = 1e-6
 
 class SeamError(ValueError):
     """A seam whose geometry is degenerate (zero length, bad normals, broken chain)."""
+
+
+def _frozen(a: np.ndarray) -> np.ndarray:
+    a.flags.writeable = False
+    return a
 
 
 def _unit(v, what: str) -> np.ndarray:
@@ -74,7 +80,7 @@ class Line:
         for k, v in (("start", start), ("end", end), ("n1", n1), ("n2", n2)):
             object.__setattr__(self, k, v)
 
-    @property
+    @cached_property
     def length(self) -> float:
         return float(np.linalg.norm(self.end - self.start))
 
@@ -122,11 +128,11 @@ class Arc:
             object.__setattr__(self, k, v)
         _check_normals(self.evaluate(0.0)[1][0], n1, n2)
 
-    @property
+    @cached_property
     def radius(self) -> float:
         return float(np.linalg.norm(self.start - self.center))
 
-    @property
+    @cached_property
     def length(self) -> float:
         return self.radius * abs(self.sweep)
 
@@ -137,12 +143,20 @@ class Arc:
         theta = np.sign(self.sweep) * u / self.radius
         return Rotation.from_rotvec(theta[:, None] * self.axis)
 
+    @cached_property
+    def _at_start(self) -> np.ndarray:
+        """(4, 3): the radius, the travel direction and the normals at the start, which
+        evaluate turns about the axis (a constant of the arc, computed once). Writeable:
+        scipy's Rotation.apply takes no read-only buffer; nothing else sees it."""
+        radial = self.start - self.center
+        t0 = np.sign(self.sweep) * np.cross(self.axis, radial) / self.radius
+        return np.stack([radial, t0, self.n1, self.n2])
+
     def evaluate(self, u):
         u = np.atleast_1d(np.asarray(u, dtype=float))
         R = self._rotations(u)
-        radial = self.start - self.center
-        t0 = np.sign(self.sweep) * np.cross(self.axis, radial) / self.radius
-        return self.center + R.apply(radial), R.apply(t0), R.apply(self.n1), R.apply(self.n2)
+        radial, t0, n1, n2 = (R.apply(v) for v in self._at_start)
+        return self.center + radial, t0, n1, n2
 
 
 Segment = Union[Line, Arc]
@@ -166,15 +180,17 @@ class Seam:
                                 f"(gap {gap:.3g} m)")
         object.__setattr__(self, "segments", segs)
 
-    @property
+    # Computed once (a frozen seam does not change); a path's sampling reads them per
+    # segment and per sample. Read-only arrays: they are shared.
+    @cached_property
     def lengths(self) -> np.ndarray:
-        return np.array([s.length for s in self.segments])
+        return _frozen(np.array([s.length for s in self.segments]))
 
-    @property
+    @cached_property
     def starts(self) -> np.ndarray:
         """Arc length at the start of each segment."""
-        return np.concatenate([[0.0], np.cumsum(self.lengths)[:-1]])
+        return _frozen(np.concatenate([[0.0], np.cumsum(self.lengths)[:-1]]))
 
-    @property
+    @cached_property
     def length(self) -> float:
         return float(self.lengths.sum())

@@ -12,6 +12,17 @@ import numpy as np
 CAMERAS = ("front", "behind", "free")
 
 
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Row-wise cross products of (N, 3) arrays: np.cross's products and differences (the
+    same floats), without its axis handling, which was a quarter of a path's sampling
+    (issue 11: the closest-parameter search samples a path per candidate)."""
+    out = np.empty(np.broadcast_shapes(a.shape, b.shape))
+    out[:, 0] = a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1]
+    out[:, 1] = a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2]
+    out[:, 2] = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
+    return out
+
+
 def torch_frames(t, n1, n2, tilt: float, drag: float, camera: str = "front") -> np.ndarray:
     """Rotation matrices ``(N, 3, 3)`` (columns: tool x, y, z in the world) of the torch.
 
@@ -25,7 +36,7 @@ def torch_frames(t, n1, n2, tilt: float, drag: float, camera: str = "front") -> 
     t, n1, n2 = (np.atleast_2d(np.asarray(a, dtype=float)) for a in (t, n1, n2))
     # spec/welding.md, work angle: e1 lies in surface 1 (normal to n1 and t) and points
     # away from the joint, i.e. to the side surface 2 faces (e1 = n2 for square plates).
-    e1 = np.cross(t, n1)
+    e1 = _cross(t, n1)
     e1 *= np.sign(np.einsum("ij,ij->i", e1, n2))[:, None]
     e1 /= np.linalg.norm(e1, axis=1, keepdims=True)
     w = np.cos(tilt) * e1 + np.sin(tilt) * n1
@@ -38,7 +49,7 @@ def torch_frames(t, n1, n2, tilt: float, drag: float, camera: str = "front") -> 
     x /= np.linalg.norm(x, axis=1, keepdims=True)
     if camera == "behind":
         x = -x
-    y = np.cross(z, x)
+    y = _cross(z, x)
     return np.stack([x, y, z], axis=2)
 
 

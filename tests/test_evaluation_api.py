@@ -110,3 +110,29 @@ def test_bad_arguments():
         weldcpp.evaluate("case1", robot="kuka")
     with pytest.raises(ValueError, match="outside its range"):
         weldcpp.evaluate("case1", tilt_deg=70)
+
+
+def _longest_run_by_loop(ok):
+    """The first longest run of True, by walking the samples (the oracle)."""
+    best, start = None, None
+    for i, good in enumerate(ok):
+        if not good:
+            start = None
+            continue
+        start = i if start is None else start
+        if best is None or i - start > best[1] - best[0]:
+            best = (start, i)
+    return best
+
+
+def test_longest_run_is_the_first_longest_run_of_feasible_samples():
+    from weldcpp.evaluation import _longest_run
+
+    rng = np.random.default_rng(11)
+    cases = [np.zeros(0, bool), np.zeros(5, bool), np.ones(7, bool), np.array([True]), np.array([False, True])]
+    for _ in range(3000):  # ties between equal runs, runs at both ends, single samples
+        n = int(rng.integers(1, 40))
+        cases.append(rng.random(n) < rng.uniform(0.1, 0.95))
+    for ok in cases:
+        assert _longest_run(ok) == _longest_run_by_loop(ok), ok.astype(int).tolist()
+    assert _longest_run(np.array([1, 1, 0, 1, 1, 0, 1], bool)) == (0, 1)  # the first of two equal runs

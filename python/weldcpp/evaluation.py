@@ -119,16 +119,15 @@ class EvaluationResult:
 
 
 def _longest_run(ok: np.ndarray) -> tuple[int, int] | None:
-    """The first longest run of True in ``ok``, as (first, last) sample indices."""
-    best, start = None, None
-    for i, good in enumerate(ok):
-        if good and start is None:
-            start = i
-        if good and (best is None or i - start > best[1] - best[0]):
-            best = (start, i)
-        if not good:
-            start = None
-    return best
+    """The first longest run of True in ``ok``, as (first, last) sample indices. Vectorised
+    (issue 11: a Python loop over the samples of every posture of every screen of the
+    closest-parameter search); tests/test_evaluation_api.py checks it against a loop."""
+    edges = np.diff(np.concatenate(([0], np.asarray(ok, dtype=np.int8), [0])))
+    starts, ends = np.flatnonzero(edges == 1), np.flatnonzero(edges == -1) - 1
+    if not starts.size:
+        return None
+    k = int(np.argmax(ends - starts))  # the first of the longest
+    return int(starts[k]), int(ends[k])
 
 
 def _first_failure(d: dict, s: np.ndarray, ignore: int = 0) -> Failure | None:

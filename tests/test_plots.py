@@ -23,22 +23,39 @@ def _profile(rng, n: int, infeasible: bool, failure: str | None) -> dict:
             "failure": failure}
 
 
-def test_the_shared_figure_draws_what_a_fresh_one_draws(tmp_path):
+def _plain_savefig(monkeypatch):
+    """Draw profiles the plain matplotlib way (the oracle): a legend drawn every time and
+    Figure.savefig, instead of the kept legend pixels and the RGB writer."""
+    def render(self, dpi, key):
+        self.axes[0].legend(**profiles._LEGEND)
+
+    monkeypatch.setattr(profiles._ProfileFigure, "_render", render)
+    monkeypatch.setattr(profiles, "_write_png", lambda canvas, out, dpi: canvas.figure.savefig(out, dpi=dpi))
+
+
+def test_the_shared_figure_draws_what_a_fresh_one_draws(tmp_path, monkeypatch):
     rng = np.random.default_rng(7)
-    plots = [(_profile(rng, 800, True, "collision at 0.31 m"), None), (_profile(rng, 122, False, None), 80.0),
-             (_profile(rng, 1500, True, None), 80.0), (_profile(rng, 57, False, "torque"), None)]
+    variants = [(True, "collision at 0.31 m", None), (False, None, 80.0), (True, None, 80.0), (False, "torque", None)]
+    # Each legend (80 % line or not, shading or not) twice: the second time from its kept pixels.
+    plots = [(_profile(rng, n, bad, failure), margin) for n in (800, 122, 1500, 57)
+             for bad, failure, margin in variants]
+    profiles._FIGURE = None
     for k, (p, margin) in enumerate(plots):  # one after the other on the shared figure
         profiles.draw_profiles(p, f"plot {k}", tmp_path / f"shared{k}.png", speed_margin_pct=margin)
+    assert len(profiles._FIGURE._legends) == len(variants)
+    _plain_savefig(monkeypatch)
     for k, (p, margin) in enumerate(plots):
         profiles._FIGURE = None  # a fresh figure for this plot alone
         profiles.draw_profiles(p, f"plot {k}", tmp_path / f"fresh{k}.png", speed_margin_pct=margin)
     profiles._FIGURE = None
     for k in range(len(plots)):
         shared, fresh = imread(tmp_path / f"shared{k}.png"), imread(tmp_path / f"fresh{k}.png")
-        assert shared.shape == fresh.shape == (600, 900, 4)
+        assert shared.shape == (600, 900, 3) and fresh.shape == (600, 900, 4)  # RGB: the plots are opaque
+        assert (fresh[..., 3] == 1).all()
+        fresh = fresh[..., :3]
         assert np.array_equal(shared, fresh), f"plot {k}: {int((shared != fresh).any(axis=2).sum())} pixels differ"
     # The plots differ from each other (a figure that kept its first plot would not).
-    assert not np.array_equal(imread(tmp_path / "shared0.png"), imread(tmp_path / "shared1.png"))
+    assert not np.array_equal(imread(tmp_path / "shared0.png"), imread(tmp_path / "shared4.png"))
 
 
 def test_a_profile_of_the_wrong_shape_is_refused_and_leaves_the_figure_clean(tmp_path):

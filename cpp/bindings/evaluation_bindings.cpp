@@ -1,6 +1,8 @@
 // Python binding of the feasibility engine: one call per (robot, scene, base, path).
 #include <pybind11/stl.h>
 
+#include <algorithm>
+#include <limits>
 #include <optional>
 #include <unordered_map>
 
@@ -18,6 +20,13 @@ namespace {
 static_assert(sizeof(Vector6d) == kDof * sizeof(double), "Vector6d is six packed doubles");
 py::array_t<double> rows_of(const std::vector<Vector6d>& v) {
   return py::array_t<double>({py::ssize_t(v.size()), py::ssize_t(kDof)}, v.empty() ? nullptr : v.data()->data());
+}
+
+// (n, 6) rows of NaN: what the engine did not compute (PostureTrack::tau_dyn left empty).
+py::array_t<double> nan_rows(py::ssize_t n) {
+  py::array_t<double> a({n, py::ssize_t(kDof)});
+  std::fill_n(a.mutable_data(), n * kDof, std::numeric_limits<double>::quiet_NaN());
+  return a;
 }
 
 // The names of a pair's two sides as Python strings, each made once per evaluation (a
@@ -72,7 +81,7 @@ py::dict to_dict(const PostureTrack& t, PairNames& names) {
   d["qd"] = rows_of(t.qd);
   d["tau"] = rows_of(t.tau);
   d["qdd"] = rows_of(t.qdd);
-  d["tau_dyn"] = rows_of(t.tau_dyn);
+  d["tau_dyn"] = t.tau_dyn.empty() ? nan_rows(n) : rows_of(t.tau_dyn);  // empty: not computed
   d["spin"] = t.spin.empty() ? py::object(py::none()) : py::object(py::array_t<double>(py::ssize_t(t.spin.size()), t.spin.data()));
   d["rules"] = rules;
   d["speed_joint"] = speed_joint;

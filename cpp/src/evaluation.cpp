@@ -87,8 +87,12 @@ void finish_track(const Robot& robot, const std::vector<double>& t, PostureTrack
   // issue 15: accelerations on the same samples, then the dynamic torques; with the dynamic
   // model, rule 5 is judged on them (SampleChecker left it to this step).
   joint_accelerations(track.q, t, track.qdd);
-  track.tau_dyn.assign(n, nan);
   const bool dynamics = dynamic_torques || torque_model == TorqueModel::kDynamic;
+  // Not computed: left empty (PostureTrack::tau_dyn), not n rows of NaN to fill and copy.
+  if (dynamics)
+    track.tau_dyn.assign(n, nan);
+  else
+    track.tau_dyn.clear();
   for (size_t i = 0; i < n && dynamics; ++i) {
     if (!ok(i)) continue;
     track.tau_dyn[i] = inverse_dynamics(robot, data, track.q[i], track.qd[i], track.qdd[i], base);

@@ -68,8 +68,8 @@ struct EvaluationRequest {
   // Verdicts and the ranking's figures only (a placement sweep, weldcpp.placement): the
   // collision query stops at its first proof (CheckRequest::verdict_only: the pair it
   // reports may carry an upper bound of its distance, not FCL's exact one), and the
-  // dynamic torques are not computed (tau_dyn NaN, their figures 0) unless rule 5 judges
-  // them (TorqueModel::kDynamic). With all_rules, the static torques are computed only
+  // dynamic torques are not computed (tau_dyn empty, NaN rows in Python; their figures 0)
+  // unless rule 5 judges them (TorqueModel::kDynamic). With all_rules, the static torques are computed only
   // where rules 1-3 hold (elsewhere tau is NaN and rule 5 unflagged): rule 5 comes last in
   // the order failures are named, and the figures are taken over feasible samples, unless
   // no sample is feasible, when every torque is computed after all. So feasibility,
@@ -96,7 +96,8 @@ struct PostureTrack {
   std::vector<Vector6d> qd;            // joint speeds, rad/s (central differences)
   std::vector<Vector6d> tau;           // static holding torques, N·m
   std::vector<Vector6d> qdd;           // joint accelerations, rad/s^2 (joint_accelerations)
-  std::vector<Vector6d> tau_dyn;       // dynamic torques, N·m (inverse_dynamics at q, qd, qdd)
+  std::vector<Vector6d> tau_dyn;       // dynamic torques, N·m (inverse_dynamics at q, qd, qdd);
+                                       // empty where not computed (verdicts_only, static model)
   std::vector<double> spin;            // free spin: the turn about tool z applied to each given pose (rad)
   std::vector<SampleVerdict> verdicts;
   // Summary (spec/welding.md "Figures"), over the longest contiguous feasible interval

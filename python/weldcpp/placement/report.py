@@ -101,8 +101,7 @@ def heat_map(s: PlacementSweep, out: str | Path) -> Path:
     lu, lv = s.mount.labels
     fig, axes = plt.subplots(1, len(names), figsize=(5.2 * len(names) + 1, 4.6), squeeze=False,
                              constrained_layout=True)
-    cmap = matplotlib.colormaps["viridis"].copy()
-    cmap.set_bad("lightgrey")
+    cmap = matplotlib.colormaps["viridis"].with_extremes(bad="lightgrey")  # set_bad is to be deprecated
     hu = (s.u[1] - s.u[0]) / 2 if len(s.u) > 1 else 0.025
     hv = (s.v[1] - s.v[0]) / 2 if len(s.v) > 1 else 0.025
     image = None

@@ -270,8 +270,13 @@ def main() -> None:
     print(f"\nGoal (issue 6): >= 5x faster than the glue: {ratio:.1f}x on both cores "
           f"({t_glue / t_ours_1:.1f}x on one), {met(ratio >= 5)}; "
           f"< 40 µs per sample for all postures: {us:.1f} µs, {met(us < 40)}")
-    print(f"Goal (issue 11): <= 1.5 µs per (sample, posture) on one thread: {per_pair(t_ours_1):.2f} µs in full, "
-          f"{per_pair(t_lean_1):.2f} µs verdicts only, {met(per_pair(t_ours_1) <= 1.5)}")
+    # The rules' verdicts are the check issue 11 names (reach, tracking, collision, singularity,
+    # speed, static torque); the full report adds FCL's exact distance of every pair within
+    # the margin and the dynamic torques (a second KDL RNE per sample and posture).
+    lean_us, full_us, lean_x = per_pair(t_lean_1), per_pair(t_ours_1), t_glue / t_lean_1
+    print(f"Goal (issue 11): <= 1.5 µs per (sample, posture) on one thread: the rules' verdicts {lean_us:.2f} µs, "
+          f"{met(lean_us <= 1.5)}; the full report {full_us:.2f} µs, {met(full_us <= 1.5)}; "
+          f">= 25x the glue: {lean_x:.1f}x (verdicts), {met(lean_x >= 25)}")
     assert all((a["rules"] == 0).tolist() == (b["rules"] == 0).tolist() for a, b in zip(lean, tracks))
     print("\nGlue, by stage (best of 10 each) | µs per (sample, posture)\n|---|---|")
     for what, t in stages.items():

@@ -88,11 +88,19 @@ def slow_scene(tmp):
     return scene
 
 
+def sigint_raises():
+    """Ctrl-C raises KeyboardInterrupt in this process, whatever it inherited: a test run
+    started in the background by a shell without job control (nohup ... &) ignores SIGINT,
+    and Python then leaves it ignored, so the timer's SIGINT would never arrive."""
+    signal.signal(signal.SIGINT, signal.default_int_handler)
+
+
 def test_ctrl_c_stops_a_long_check_batch(tmp_path):
     # A SIGINT 0.5 s into a call that would run for minutes: KeyboardInterrupt from the
     # call, well within the forked child's time limit (a hang otherwise: the GIL released
     # and no one polling signals).
     def call():
+        sigint_raises()
         robot = weldcpp.robots.load("ur_like")
         scene = slow_scene(str(tmp_path))
         q = np.tile([0.1, -1.0, 1.2, -0.5, 1.1, 0.3], (2_000_000, 1))
@@ -108,6 +116,7 @@ def test_ctrl_c_stops_a_long_check_batch(tmp_path):
 
 def test_ctrl_c_stops_a_long_evaluation(tmp_path):
     def call():
+        sigint_raises()
         robot = weldcpp.robots.load("ur_like")
         scene = slow_scene(str(tmp_path))
         q = np.array([0.1, -1.0, 1.2, -0.5, 1.1, 0.3])
@@ -137,6 +146,7 @@ def test_ctrl_c_stops_add_mesh_and_load_mesh_and_the_scene_stays_as_it_was(tmp_p
     path = big_mesh(str(tmp_path))
 
     def call():
+        sigint_raises()
         out = []
         for use_scene in (True, False):
             scene = weldcpp.Scene()
@@ -158,6 +168,7 @@ def test_ctrl_c_stops_add_mesh_and_load_mesh_and_the_scene_stays_as_it_was(tmp_p
 _INTERRUPTED_LOAD = r"""
 import os, signal, sys, threading
 import weldcpp
+signal.signal(signal.SIGINT, signal.default_int_handler)  # as sigint_raises() above
 threading.Timer(0.3, os.kill, (os.getpid(), signal.SIGINT)).start()
 try:
     weldcpp.Scene().add_mesh("m", sys.argv[1])

@@ -12,21 +12,12 @@ from __future__ import annotations
 
 import argparse
 import os
-import time
 from functools import partial
 
 import weldcpp
+from common import best_s
 from weldcpp import cases
 from weldcpp.evaluation import _SPIN_OBJECTIVE
-
-
-def best_s(f, repeats: int) -> float:
-    best = float("inf")
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        f()
-        best = min(best, time.perf_counter() - t0)
-    return best
 
 
 def main() -> None:

@@ -23,17 +23,9 @@ import tempfile
 import time
 from pathlib import Path
 
+from common import best_s
 from matplotlib.backend_bases import FigureCanvasBase
 from weldcpp import plot, profiles, report, study
-
-
-def best_cpu_s(f, repeats: int) -> float:
-    best = float("inf")
-    for _ in range(repeats):
-        t0 = time.process_time()
-        f()
-        best = min(best, time.process_time() - t0)
-    return best
 
 
 def plain_profile(task, out: Path) -> None:
@@ -87,10 +79,10 @@ def main() -> None:
                                    title=title)
 
         ours_profiles()  # warm-up: matplotlib's fonts and caches
-        rows = [("profile plot", len(prof), best_cpu_s(ours_profiles, args.repeat),
-                 best_cpu_s(plain_profiles, args.repeat)),
-                ("case picture", pictures, best_cpu_s(ours_cases, args.repeat),
-                 best_cpu_s(plain_cases, args.repeat))]
+        rows = [("profile plot", len(prof), best_s(ours_profiles, args.repeat, time.process_time),
+                 best_s(plain_profiles, args.repeat, time.process_time)),
+                ("case picture", pictures, best_s(ours_cases, args.repeat, time.process_time),
+                 best_s(plain_cases, args.repeat, time.process_time))]
     print("| what | plots | weldcpp ms a plot | plain matplotlib ms a plot | ratio (plain / weldcpp) |")
     print("|---|---|---|---|---|")
     for what, n, ours, plain in rows:

@@ -26,6 +26,16 @@ def once_us(f, items: int, repeats: int = 5) -> float:
     return best / items * 1e6
 
 
+def best_s(f, repeats: int, clock=time.perf_counter) -> float:
+    """The best of `repeats` calls of f(), in s of `clock` (time.process_time: CPU time)."""
+    best = float("inf")
+    for _ in range(repeats):
+        t0 = clock()
+        f()
+        best = min(best, clock() - t0)
+    return best
+
+
 def table(rows: list[tuple[str, float, float]], ours: str, peer: str) -> str:
     lines = [f"| what | {ours} µs | {peer} µs | ratio ({peer} / {ours}) |", "|---|---|---|---|"]
     for what, a, b in rows:

@@ -171,6 +171,31 @@ void finish_track(const Robot& robot, const std::vector<double>& t, PostureTrack
 
 namespace {
 
+// A posture's track before it is followed: n samples, none tracked or flagged yet.
+void start_track(PostureLabel label, size_t n, PostureTrack& tr) {
+  const Vector6d nan = Vector6d::Constant(std::numeric_limits<double>::quiet_NaN());
+  tr.start_label = label;
+  tr.q.assign(n, nan);
+  tr.tau.assign(n, nan);
+  tr.verdicts.assign(n, SampleVerdict{});
+}
+
+// Each of `count` postures followed by follow(p, checker, track): postures are independent,
+// split over the cores, each thread with its own workspace.
+template <class Follow>
+std::vector<PostureTrack> follow_postures(const EvaluationContext& ctx, const Pose& base,
+                                          const EvaluationRequest& request, int count, Follow&& follow) {
+  std::vector<PostureTrack> tracks(static_cast<size_t>(count));
+  parallel_for(
+      std::ptrdiff_t(tracks.size()),
+      [&](std::ptrdiff_t begin, std::ptrdiff_t end) {
+        SampleChecker checker(ctx, base, request);
+        for (std::ptrdiff_t p = begin; p < end; ++p) follow(int(p), checker, tracks[size_t(p)]);
+      },
+      1, request.threads);
+  return tracks;
+}
+
 // The IK solutions of a path's samples, solved in order only as far as some posture asks.
 // A screening (EvaluationRequest::whole_seam) follows each posture from the first sample to
 // its first failure, which is mostly within a few samples (issue 11: the closest-parameter
@@ -210,11 +235,7 @@ class SolvedPrefix {
 void screen_posture(SolvedPrefix& solutions, int p, const std::vector<double>& times, const EvaluationRequest& request,
                     SampleChecker& checker, PostureTrack& tr) {
   const size_t n = times.size();
-  const Vector6d nan = Vector6d::Constant(std::numeric_limits<double>::quiet_NaN());
-  tr.start_label = solutions.at(0)[p].label;
-  tr.q.assign(n, nan);
-  tr.tau.assign(n, nan);
-  tr.verdicts.assign(n, SampleVerdict{});
+  start_track(solutions.at(0)[p].label, n, tr);
   const std::uint8_t stop = kRuleReach | kRuleCollision | kRuleSingular | kRuleTorque;
   Vector6d q = solutions.at(0)[p].q;
   for (size_t i = 0; i < n; ++i) {
@@ -238,11 +259,7 @@ void screen_posture(SolvedPrefix& solutions, int p, const std::vector<double>& t
 void track_posture(const std::vector<IkSolutions>& solutions, size_t seed, int p, const std::vector<double>& times,
                    const EvaluationRequest& request, SampleChecker& checker, PostureTrack& tr) {
   const size_t n = solutions.size();
-  const Vector6d nan = Vector6d::Constant(std::numeric_limits<double>::quiet_NaN());
-  tr.start_label = solutions[seed][p].label;
-  tr.q.assign(n, nan);
-  tr.tau.assign(n, nan);
-  tr.verdicts.assign(n, SampleVerdict{});
+  start_track(solutions[seed][p].label, n, tr);
   tr.q[seed] = solutions[seed][p].q;
   // Followed from the seed to the end, then from the seed back to the start.
   for (const int dir : {+1, -1}) {
@@ -277,16 +294,10 @@ std::vector<PostureTrack> evaluate_path(const EvaluationContext& ctx, const std:
   const std::vector<Pose> local = in_base_frame(poses, base);
   if (request.whole_seam) {
     SolvedPrefix solutions(ctx.ik, local, request.stop);
-    std::vector<PostureTrack> tracks(size_t(solutions.at(0).count));
-    parallel_for(
-        std::ptrdiff_t(tracks.size()),
-        [&](std::ptrdiff_t begin, std::ptrdiff_t end) {
-          SampleChecker checker(ctx, base, request);
-          for (std::ptrdiff_t p = begin; p < end; ++p)
-            screen_posture(solutions, int(p), times, request, checker, tracks[size_t(p)]);
-        },
-        1, request.threads);
-    return tracks;
+    return follow_postures(ctx, base, request, solutions.at(0).count, [&](int p, SampleChecker& checker,
+                                                                          PostureTrack& tr) {
+      screen_posture(solutions, p, times, request, checker, tr);
+    });
   }
   // IK once per sample, shared by every posture.
   std::vector<IkSolutions> solutions(n);
@@ -296,17 +307,10 @@ std::vector<PostureTrack> evaluate_path(const EvaluationContext& ctx, const std:
   }
 
   const size_t seed = seed_sample(solutions, local);
-  std::vector<PostureTrack> tracks(size_t(solutions[seed].count));
-  // Postures are independent: split over the cores, each thread with its own workspace.
-  parallel_for(
-      std::ptrdiff_t(tracks.size()),
-      [&](std::ptrdiff_t begin, std::ptrdiff_t end) {
-        SampleChecker checker(ctx, base, request);
-        for (std::ptrdiff_t p = begin; p < end; ++p)
-          track_posture(solutions, seed, int(p), times, request, checker, tracks[size_t(p)]);
-      },
-      1, request.threads);
-  return tracks;
+  return follow_postures(ctx, base, request, solutions[seed].count, [&](int p, SampleChecker& checker,
+                                                                        PostureTrack& tr) {
+    track_posture(solutions, seed, p, times, request, checker, tr);
+  });
 }
 
 }  // namespace weldcpp

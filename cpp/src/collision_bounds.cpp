@@ -221,6 +221,27 @@ Bound versus_triangle(const Placed& p, const Eigen::Vector3d& a, const Eigen::Ve
   return Bound::kUnknown;
 }
 
+// The segment q0q1 against the box of half-extents `extent` centred on the origin (both in
+// the box's frame), on the separating axes that the box-to-box gap above misses: the
+// segment's direction crossed with each of the box's axes. The whole segment projects to one
+// point on such an axis, so the gap there is the distance between the segment's line and the
+// box's slab, a lower bound of their distance (a projection shortens every distance). For a
+// link that crosses a long sliver of a mesh at an angle, the segment's own box in the node's
+// frame is wide, and these axes hold the common perpendicular. Returns the largest squared
+// gap (0 when none separates).
+double skew_gap2(const Eigen::Vector3d& q0, const Eigen::Vector3d& q1, const Eigen::Vector3d& extent) {
+  const Eigen::Vector3d d = q1 - q0;
+  const Eigen::Vector3d axes[3] = {{0.0, d.z(), -d.y()}, {-d.z(), 0.0, d.x()}, {d.y(), -d.x(), 0.0}};
+  double best = 0.0;
+  for (const Eigen::Vector3d& u : axes) {
+    const double n2 = u.squaredNorm();
+    if (n2 < 1e-18) continue;  // the segment runs along this axis of the box: the box gap holds it
+    const double gap = std::abs(u.dot(q0)) - u.cwiseAbs().dot(extent);
+    if (gap > 0.0) best = std::max(best, gap * gap / n2);
+  }
+  return best;
+}
+
 // Deep enough for any BVH of a few million triangles built by FCL's median split; a deeper
 // tree only makes the bound give up (false), never answer wrong.
 constexpr int kStackDepth = 96;
@@ -255,7 +276,8 @@ Bound versus_mesh(const fcl::BVHModel<fcl::OBBRSSd>& bvh, const Placed& prim, co
     const Eigen::Vector3d q1 = obb.axis.transpose() * (p1 - obb.To);
     const Eigen::Vector3d gap =
         (q0.cwiseMin(q1) - obb.extent).cwiseMax(-obb.extent - q0.cwiseMax(q1)).cwiseMax(0.0);
-    const double node_gap2 = gap.squaredNorm();
+    double node_gap2 = gap.squaredNorm();
+    if (node_gap2 < reach2) node_gap2 = std::max(node_gap2, skew_gap2(q0, q1, obb.extent));
     if (node_gap2 >= reach2) {
       nearest_gap2 = std::min(nearest_gap2, node_gap2);
       continue;

@@ -131,6 +131,58 @@ double extent(const CollisionShape& s) {
   return 0.5 * static_cast<const fcl::Boxd&>(g).side.norm();
 }
 
+// A primitive near a pipe tessellated as an STL export does (benchmarks/bench_collision.py's
+// "sliver" style): each wall triangle runs the whole 0.8 m length and is under 1 cm wide, so
+// a link crossing it at an angle is pruned by the separating axes of skew_gap2 (the
+// segment's box in a sliver's frame is wide). The verdicts, and the proven lower bound kept
+// by the memo, against FCL's mesh-primitive distance, from 0 to 5 cm off the wall.
+TEST(CollisionBounds, PrimitiveNearSliversAgreesWithFcl) {
+  std::mt19937 rng(14);
+  std::normal_distribution<double> n(0.0, 1.0);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  auto mesh = std::make_shared<weldcpp::TriangleMesh>();
+  const int sections = 120;
+  for (int i = 0; i < sections; ++i) {
+    const double th = 2 * M_PI * i / sections;
+    mesh->vertices.emplace_back(0.15 * std::cos(th), 0.15 * std::sin(th), -0.4);
+    mesh->vertices.emplace_back(0.15 * std::cos(th), 0.15 * std::sin(th), 0.4);
+  }
+  for (int i = 0; i < sections; ++i) {
+    const int j = (i + 1) % sections;
+    mesh->triangles.emplace_back(2 * i, 2 * j, 2 * j + 1);
+    mesh->triangles.emplace_back(2 * i, 2 * j + 1, 2 * i + 1);
+  }
+  const CollisionShape pipe = CollisionShape::mesh(mesh);
+  const double clear_at = 0.01 + 1e-6, touch_below = 0.01 - 1e-6;
+  Tally t{clear_at, touch_below};
+  int lower_checked = 0, clear_near = 0;
+  for (int k = 0; k < 3000; ++k) {
+    const CollisionShape a = random_shape(rng);
+    // Its origin off the wall by its own extent and up to 5 cm more, along a random normal.
+    const double th = 2 * M_PI * unit(rng), z = 0.7 * (unit(rng) - 0.5);
+    const double off = 0.15 + extent(a) * unit(rng) + 0.05 * unit(rng);
+    Pose pa = Pose::Identity();
+    pa.linear() = Eigen::Quaterniond(n(rng), n(rng), n(rng), n(rng)).normalized().toRotationMatrix();
+    pa.translation() << off * std::cos(th), off * std::sin(th), z;
+    const double d = fcl_distance(a, pa, pipe, Pose::Identity());
+    for (const double touch : {0.0, touch_below}) {
+      double lower = -1.0;
+      const Bound verdict = weldcpp::capsule_bound(a, pa, pipe, Pose::Identity(), clear_at, touch, &lower);
+      t.add(verdict, d, touch, k);
+      if (verdict != Bound::kClear) continue;
+      EXPECT_GE(lower, clear_at) << "pair " << k;
+      EXPECT_LE(lower, d + 1e-7) << "pair " << k;
+      ++lower_checked;
+      clear_near += d < 0.03;
+    }
+  }
+  EXPECT_GT(lower_checked, 1000);
+  EXPECT_GT(clear_near, 300);  // cleared within 2 cm of the margin
+  EXPECT_GT(t.touching, 200);
+  std::printf("slivers: clear %d (within 3 cm: %d), touching %d, unknown %d\n", t.clear, clear_near, t.touching,
+              t.unknown);
+}
+
 // capsule_bound's `upper` with kTouching (CollisionData::Witness keeps it): FCL's distance
 // is at most max(0, u), and stays under touch_below after a random rigid motion of the
 // primitive that moves none of its points by touch_below - u or more (a translation and a

@@ -109,6 +109,10 @@ py::dict to_dict(const PostureTrack& t, PairNames& names) {
 
 }  // namespace
 
+// Paths shorter than this run on the calling thread (run_released): at most a few
+// milliseconds even with the free spin, before a Ctrl-C could matter.
+constexpr size_t kShortPathSamples = 8;
+
 void bind_evaluation(py::module_& m) {
   py::dict rules;
   rules["reach"] = int(kRuleReach);
@@ -178,7 +182,9 @@ void bind_evaluation(py::module_& m) {
               tracks = free_spin ? evaluate_path_free_spin(ctx, path, t, base, request)
                                  : evaluate_path(ctx, path, t, base, request);
             },
-            /*long_call=*/true);
+            // A path of a few samples (weldcpp.evaluation.starts_feasible asks one) is over in
+            // well under a millisecond, less than a thread start costs on a loaded machine.
+            /*long_call=*/path.size() >= kShortPathSamples);
         py::list out;
         PairNames names(ctx.scene, *robot.model);
         for (const auto& tr : tracks) out.append(to_dict(tr, names));

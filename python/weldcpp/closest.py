@@ -9,7 +9,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .evaluation import _BITS, EvaluationResult, _bundled_robot, _case_of, _rank_key, evaluate
+from .evaluation import _BITS, EvaluationResult, _bundled_robot, _case_of, _rank_key, evaluate, starts_feasible
 
 KEPT = ("front", "behind")
 # The free spin costs 5-18 fixed spins per evaluation (benchmarks/bench_free_spin.txt): by
@@ -114,7 +114,11 @@ def closest_feasible(case, robot: str = "ur_like", base: str = "A", seam: str = 
         _, dist, cam, tilt, drag, trans = candidate
         # Screened first (each posture checked up to its first failure, verdicts only: no
         # exact pair distances or dynamic torques, the rules as usual), evaluated in full
-        # where a posture welds the whole seam.
+        # where a posture welds the whole seam. Before the screen, its first sample alone
+        # (starts_feasible, a necessary condition): most candidates fail there.
+        overrides = {"tilt_deg": tilt, "drag_deg": drag, "corner_transition_m": trans}
+        if not starts_feasible(c, robot, base, seam, cam, **overrides, **kw):
+            return None
         res = evaluate(c, robot, base, seam, cam, tilt_deg=tilt, drag_deg=drag, corner_transition_m=trans,
                        whole_seam=True, verdicts_only=True, **kw)
         if not any(not (p.rules & others).any() for p in res.postures):

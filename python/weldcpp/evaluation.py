@@ -416,7 +416,8 @@ def starts_feasible(case, robot: str = "ur_like", base: str = "A", seam: str = "
     a screen's postures all start at the first sample, which is checked there as in a
     one-sample path (no neighbour: the speed rule alone may differ, and it is left out).
     weldcpp.closest asks it first: most of a search's candidates fail at the first sample
-    (982 of 1,523 screens of the default study), where it costs a twentieth of a screen."""
+    (982 of 1,523 screens of the default study), and the engine's call on one sample took
+    0.1 ms (median) where such a screen's took 0.5 ms, its result's assembly aside."""
     c = _case_of(case)
     engine = _Engine.of(c, _tracked_robot(robot), _base_of(c, base), base_pose, collisions, spin_step_deg, threads,
                         spin_objective, True, "static", True)

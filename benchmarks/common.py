@@ -18,12 +18,7 @@ def per_call_us(f, calls: int, repeats: int = 5) -> float:
 
 def once_us(f, items: int, repeats: int = 5) -> float:
     """Best of `repeats` runs of one call f() that handles `items` items, in µs per item."""
-    best = float("inf")
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        f()
-        best = min(best, time.perf_counter() - t0)
-    return best / items * 1e6
+    return best_s(f, repeats) / items * 1e6
 
 
 def best_s(f, repeats: int, clock=time.perf_counter) -> float:

@@ -150,9 +150,10 @@ class Plotting:
         return [p for paths in drawn for p in paths]
 
 
-def draw_plots(study: Study, out_dir: str | Path, jobs: int = 1, progress=None, pool=None) -> list[Path]:
-    """Draw the study's plots (in ``pool``, or a pool of ``jobs`` workers, when jobs > 1);
-    returns the files in :func:`plot_tasks` order."""
+def draw_plots(study: Study, out_dir: str | Path, jobs: int = 1, progress=None) -> list[Path]:
+    """Draw the study's plots (in a pool of ``jobs`` workers when jobs > 1; the study's CLI
+    draws them in its own pool with :class:`Plotting`); returns the files in
+    :func:`plot_tasks` order."""
     tasks = plot_tasks(study, out_dir)
     if jobs <= 1:
         files = []
@@ -161,8 +162,6 @@ def draw_plots(study: Study, out_dir: str | Path, jobs: int = 1, progress=None, 
             if progress:
                 progress(len(t.outs))
         return files
-    if pool is not None:
-        return Plotting(tasks, pool, progress).files()
     with worker_pool(jobs) as own:  # stops its workers on an interrupt
         return Plotting(tasks, own, progress).files()
 

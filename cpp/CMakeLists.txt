@@ -10,6 +10,11 @@ add_library(weldcpp_core
   src/ik.cpp
   src/ik_spherical_wrist.cpp
   src/ik_parallel_axes.cpp
+  src/ik_general.cpp
+  src/ik_position_3r.cpp
+  src/ik_search_1d.cpp
+  src/ik_search_2d.cpp
+  src/ik_newton.cpp
   src/singularity.cpp
   src/collision_mesh.cpp
   src/collision_shape.cpp

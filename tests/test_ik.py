@@ -157,12 +157,22 @@ def test_ur5e_matches_ur_analytic_ik():
             assert angle_diff(theirs, s).max(axis=1).min() < 1e-7
 
 
-def test_neither_family_is_a_clear_error():
+def test_neither_family_goes_to_the_general_solver():
+    # spec/robots.md "Every 6R arm": an arm of neither closed-form family gets the general
+    # solver, which says why (the closed forms' unmet condition, the axis pattern found).
     rows = list(TEST_DH["ur5e"])
     rows[3] = (0.1333, 0.05, math.pi / 2)  # a_4 != 0: no longer of either family
     robot = weldcpp.Robot.from_urdf_string(urdf_from_dh("odd", rows), tool="flange")
-    with pytest.raises(ValueError, match="neither a spherical-wrist 6R arm nor a 6R arm with three parallel axes.*a_4 = 0"):
-        robot.ik(np.eye(4))
+    assert robot.ik_family == "general"
+    assert robot.ik_method == "search_1d_joint4"  # axes 5 and 6 still meet (a_5 = 0)
+    assert "a_4 = 0" in robot.ik_method_reason and "axes 5 and 6 intersect" in robot.ik_method_reason
+    assert robot.ik_max_solutions == 16
+    q = np.array([0.3, -1.1, 1.2, 0.4, -0.9, 2.0])
+    X = robot.fk(q)
+    sol = robot.ik(X)
+    assert angle_diff(sol.q, q).max(axis=1).min() < 1e-9
+    for s in sol.q:
+        np.testing.assert_allclose(robot.fk(s), X, atol=1e-9)
     with pytest.raises(ValueError, match=r"pose: expected a \(4, 4\) pose"):
         load("ur5e").ik(np.eye(3))
     with pytest.raises(ValueError, match=r"poses: expected shape \(N, 4, 4\)"):

@@ -55,7 +55,7 @@ class PairNames {
   std::unordered_map<int, py::object> cache_;
 };
 
-py::dict to_dict(const PostureTrack& t, PairNames& names) {
+py::dict to_dict(const PostureTrack& t, PairNames& names, const IkSolver& ik) {
   const py::ssize_t n = py::ssize_t(t.verdicts.size());
   py::array_t<std::uint8_t> rules(n);
   py::array_t<std::int8_t> speed_joint(n), torque_joint(n), family(n);
@@ -76,7 +76,7 @@ py::dict to_dict(const PostureTrack& t, PairNames& names) {
     pair_b[size_t(i)] = b;
   }
   py::dict d;
-  d["label"] = posture_name(t.start_label);
+  d["label"] = ik.posture_name(t.start_label);
   d["q"] = rows_of(t.q);
   d["qd"] = rows_of(t.qd);
   d["tau"] = rows_of(t.tau);
@@ -187,7 +187,7 @@ void bind_evaluation(py::module_& m) {
             /*long_call=*/path.size() >= kShortPathSamples);
         py::list out;
         PairNames names(ctx.scene, *robot.model);
-        for (const auto& tr : tracks) out.append(to_dict(tr, names));
+        for (const auto& tr : tracks) out.append(to_dict(tr, names, ctx.ik));
         return out;
       },
       py::arg("robot"), py::arg("poses"), py::arg("times"), py::arg("base_pose"), py::arg("scene") = py::none(),

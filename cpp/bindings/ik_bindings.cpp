@@ -15,12 +15,12 @@ struct IkResult {
   py::array_t<bool> singular;
 };
 
-IkResult to_result(const IkSolutions& s) {
+IkResult to_result(const IkSolutions& s, const IkSolver& ik) {
   IkResult r{py::array_t<double>({py::ssize_t(s.count), py::ssize_t(kDof)}), {},
              py::array_t<bool>(py::ssize_t(s.count))};
   for (int k = 0; k < s.count; ++k) {
     for (int i = 0; i < kDof; ++i) r.q.mutable_at(k, i) = s[k].q[i];
-    r.labels.push_back(posture_name(s[k].label));
+    r.labels.push_back(ik.posture_name(s[k].label));
     r.singular.mutable_at(k) = s[k].singular;
   }
   return r;
@@ -31,6 +31,7 @@ py::dict singularity_dict(const SingularityDistances& s) {
   d["shoulder"] = s.shoulder_deg;
   d["elbow"] = s.elbow_deg;
   d["wrist"] = s.wrist_deg;
+  d["jacobian"] = s.jacobian_deg;
   return d;
 }
 
@@ -40,7 +41,8 @@ void bind_ik(py::module_& m) {
   m.def(
       "posture_name",
       [](int label) {
-        if (label < 0 || label > 7) throw py::value_error("label: expected a posture label in 0..7, got " + std::to_string(label));
+        if (label < 0 || label > 7)
+          throw py::value_error("label: expected a closed-form posture label in 0..7, got " + std::to_string(label));
         return posture_name(PostureLabel(label));
       },
       py::arg("label"),
@@ -48,8 +50,8 @@ void bind_ik(py::module_& m) {
 
   py::class_<IkResult>(m, "IkResult", "All IK solutions of one pose.")
       .def_readonly("q", &IkResult::q, "(k, 6) joint angles in (-pi, pi]")
-      .def_readonly("labels", &IkResult::labels, "(k,) posture names such as 'S+E-W+'")
-      .def_readonly("singular", &IkResult::singular, "(k,) True where branches coincide (degenerate pose)")
+      .def_readonly("labels", &IkResult::labels, "(k,) posture names: 'S+E-W+' (closed forms) or 'P3' (general arms: index in the canonical order)")
+      .def_readonly("singular", &IkResult::singular, "(k,) True where branches coincide (closed forms) or within about 1e-3 rad of a singularity (general)")
       .def("__len__", [](const IkResult& r) { return r.labels.size(); })
       .def("__repr__", [](const IkResult& r) { return "<IkResult " + std::to_string(r.labels.size()) + " solutions>"; });
 
@@ -58,9 +60,27 @@ void bind_ik(py::module_& m) {
       .def_property_readonly(
           "ik_family",
           [](RobotHandle& r) {
-            return r.ik().family() == IkFamily::SphericalWrist ? "spherical_wrist" : "parallel_axes";
+            switch (r.ik().family()) {
+              case IkFamily::SphericalWrist:
+                return "spherical_wrist";
+              case IkFamily::ParallelAxes:
+                return "parallel_axes";
+              default:
+                return "general";
+            }
           },
-          "The closed-form IK family detected from the URDF's joint axes.")
+          "The IK family detected from the URDF's joint axes: 'spherical_wrist', 'parallel_axes' (closed forms) or "
+          "'general'.")
+      .def_property_readonly(
+          "ik_method", [](RobotHandle& r) { return r.ik().method(); },
+          "The method the IK uses: 'closed_form_spherical_wrist', 'closed_form_parallel_axes', 'search_1d_joint4', "
+          "'search_1d_joint6' or 'search_2d_joints56'.")
+      .def_property_readonly(
+          "ik_method_reason", [](RobotHandle& r) { return r.ik().method_reason(); },
+          "Why that method: the axis pattern found in the URDF.")
+      .def_property_readonly(
+          "ik_max_solutions", [](RobotHandle& r) { return r.ik().max_solutions(); },
+          "How many IK solutions a pose can have here: 8 (closed forms) or 16 (general arms); ik_batch's slots.")
       .def(
           "dh",
           [](RobotHandle& r) {
@@ -88,10 +108,10 @@ ndarray, shape (6, 4)
             const Pose X = to_pose(pose, "pose");
             IkSolutions s;
             r.ik().solve(X, s);
-            return to_result(s);
+            return to_result(s, r.ik());
           },
           py::arg("pose"), R"doc(
-Every closed-form IK solution of a tool pose.
+Every IK solution of a tool pose (closed form, or the general solver for other arms).
 
 Parameters
 ----------
@@ -104,6 +124,30 @@ IkResult
     ``.q`` (k, 6), ``.labels`` (k,), ``.singular`` (k,); k = 0 when unreachable.
 )doc")
       .def(
+          "ik_general",
+          [](RobotHandle& r, const ArrayLike& pose) {
+            const Pose X = to_pose(pose, "pose");
+            IkSolutions s;
+            {
+              py::gil_scoped_release release;
+              r.ik().solve_general(X, s);
+            }
+            return to_result(s, r.ik());
+          },
+          py::arg("pose"), R"doc(
+Every IK solution of a tool pose by the general solver, whatever the arm (for a closed-form
+arm, a second answer to compare with ``ik``). Labels are canonical indices ('P0', ...).
+
+Parameters
+----------
+pose : array_like, shape (4, 4)
+    The pose of the tool frame in the base frame.
+
+Returns
+-------
+IkResult
+)doc")
+      .def(
           "ik_batch",
           [](RobotHandle& r, const ArrayLike& poses_in) {
             // Every pose checked (a rigid motion) before the GIL is released: the closed
@@ -111,8 +155,9 @@ IkResult
             const std::vector<Pose> poses = to_poses(as_array(poses_in, "poses"), "poses");
             const py::ssize_t n = py::ssize_t(poses.size());
             const IkSolver& solver = r.ik();
-            py::array_t<double> q({n, py::ssize_t(8), py::ssize_t(kDof)});
-            py::array_t<bool> valid({n, py::ssize_t(8)});
+            const py::ssize_t slots = solver.max_solutions();
+            py::array_t<double> q({n, slots, py::ssize_t(kDof)});
+            py::array_t<bool> valid({n, slots});
             double* qo = q.mutable_data();
             bool* vo = valid.mutable_data();
             run_released(
@@ -122,13 +167,14 @@ IkResult
                 for (py::ssize_t i = begin; i < end; ++i) {
                   if ((i & 255) == 0) poll_stop(stop);
                   solver.solve(poses[size_t(i)], s);
-                  std::fill(qo + i * 48, qo + (i + 1) * 48, std::nan(""));
-                  std::fill(vo + i * 8, vo + (i + 1) * 8, false);
+                  const py::ssize_t row = slots * kDof;
+                  std::fill(qo + i * row, qo + (i + 1) * row, std::nan(""));
+                  std::fill(vo + i * slots, vo + (i + 1) * slots, false);
                   for (int k = 0; k < s.count; ++k) {
                     const int slot = s[k].label;
-                    Eigen::Map<Vector6d> qk(qo + i * 48 + slot * kDof);
+                    Eigen::Map<Vector6d> qk(qo + i * row + slot * kDof);
                     qk = s[k].q;
-                    vo[i * 8 + slot] = true;
+                    vo[i * slots + slot] = true;
                   }
                 }
               });
@@ -145,9 +191,11 @@ poses : array_like, shape (N, 4, 4)
 
 Returns
 -------
-q : ndarray, shape (N, 8, 6)
-    Slot k holds the solution with posture label k (see posture_name), NaN where absent.
-valid : ndarray of bool, shape (N, 8)
+q : ndarray, shape (N, S, 6)
+    S = ik_max_solutions (8 for the closed forms, 16 for general arms). Slot k holds the
+    solution with posture label k (closed forms: see posture_name; general arms: the k-th in
+    the pose's canonical order), NaN where absent.
+valid : ndarray of bool, shape (N, S)
 )doc")
       .def(
           "singularity",
@@ -157,24 +205,28 @@ valid : ndarray of bool, shape (N, 8)
             check_rows(q, n, "q");  // a NaN joint has no distance to a singularity
             const IkSolver& solver = r.ik();
             if (n < 0) return singularity_dict(solver.singularity(row(q, -1)));
-            py::array_t<double> sh(n), el(n), wr(n);
+            py::array_t<double> sh(n), el(n), wr(n), jac(n);
             for (py::ssize_t i = 0; i < n; ++i) {
               const auto s = solver.singularity(row(q, i));
               sh.mutable_at(i) = s.shoulder_deg;
               el.mutable_at(i) = s.elbow_deg;
               wr.mutable_at(i) = s.wrist_deg;
+              jac.mutable_at(i) = s.jacobian_deg;
             }
             py::dict d;
             d["shoulder"] = sh;
             d["elbow"] = el;
             d["wrist"] = wr;
+            d["jacobian"] = jac;
             return d;
           },
           py::arg("q"), R"doc(
-Distance to each singular family in degrees: {'shoulder', 'elbow', 'wrist'} (floats for
-q of shape (6,), arrays for (N, 6)). The shoulder family's equivalent angle is the angle
-between axis 1 and the wrist point seen from the shoulder, in the arm's plane
-(cpp/include/weldcpp/ik.hpp documents each family).
+Distance to each singular family in degrees: {'shoulder', 'elbow', 'wrist', 'jacobian'}
+(floats for q of shape (6,), arrays for (N, 6)). The shoulder family's equivalent angle is
+the angle between axis 1 and the wrist point seen from the shoulder, in the arm's plane.
+'jacobian' is a general arm's one family: acos(1 - sigma^2) for the smallest singular value
+sigma of the Jacobian with its linear rows divided by L_arm (90 for the closed forms, whose
+three families are 90 for a general arm). cpp/include/weldcpp/ik.hpp documents each family.
 )doc")
       .def(
           "is_singular",

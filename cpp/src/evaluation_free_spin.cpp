@@ -49,16 +49,18 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 struct Dp {
   int n = 0, grid = 0, spins = 0;  // spins = grid + 2: the grid, then exact front and behind
+  // Solutions per (sample, spin): 8 for the closed forms, 16 for a general arm (IkSolver).
+  int slots = 8;
   double step = 0;
   std::vector<double> drift;
   std::vector<IkSolutions> solutions;  // [sample * spins + spin]
   std::vector<std::uint8_t> state;     // memo of rules 2, 3, 5 (see feasible below)
-  // Per state [(sample * spins + spin) * 8 + solution], the best run ending there: its
+  // Per state [(sample * spins + spin) * slots + solution], the best run ending there: its
   // first sample (earlier is longer, hence better), its peak step speed ratio (lowest
   // objective only), then its joint motion.
   std::vector<int> start;
   std::vector<double> peak, cost;
-  std::vector<int> back;    // predecessor (spin * 8 + solution), -1 where the run starts
+  std::vector<int> back;    // predecessor (spin * slots + solution), -1 where the run starts
   std::vector<Vector6d> q;  // unwrapped joint angles along the run
   // The candidates within one step of each (sample, spin): next_spins, listed once.
   std::vector<std::array<int, 6>> next;
@@ -71,11 +73,11 @@ struct Dp {
   static constexpr std::int8_t kUnasked = -2, kNoStep = -1;
   std::vector<std::int8_t> step_to;
 
-  size_t id(int i, int k, int j) const { return (size_t(i) * spins + k) * 8 + j; }
+  size_t id(int i, int k, int j) const { return (size_t(i) * spins + k) * slots + j; }
   // The sample, spin and solution of a state id (the inverse of id()).
-  int sample_of(size_t id) const { return int(id / 8 / size_t(spins)); }
-  int spin_of(size_t id) const { return int(id / 8 % size_t(spins)); }
-  static int solution_of(size_t id) { return int(id % 8); }
+  int sample_of(size_t id) const { return int(id / slots / size_t(spins)); }
+  int spin_of(size_t id) const { return int(id / slots % size_t(spins)); }
+  int solution_of(size_t id) const { return int(id % slots); }
   const IkSolutions& at(int i, int k) const { return solutions[size_t(i) * spins + k]; }
   double heading(int i, int k) const {
     return k < grid ? k * step : drift[size_t(i)] + (k == grid ? 0.0 : M_PI);
@@ -120,6 +122,8 @@ std::vector<PostureTrack> evaluate_path_free_spin(const EvaluationContext& ctx, 
   const std::vector<Pose> local = in_base_frame(poses, base);
   Dp dp;
   dp.n = int(poses.size());
+  dp.slots = ctx.ik.max_solutions();
+  const int S = dp.slots;
   dp.grid = int(std::ceil(360.0 / request.spin_step_deg - 1e-9));
   dp.spins = dp.grid + 2;
   dp.step = 2 * M_PI / dp.grid;
@@ -135,7 +139,7 @@ std::vector<PostureTrack> evaluate_path_free_spin(const EvaluationContext& ctx, 
       ctx.ik.solve(local[size_t(i)] * Eigen::AngleAxisd(dp.spin(i, k), Eigen::Vector3d::UnitZ()),
                    dp.solutions[size_t(i) * dp.spins + k]);
   }
-  const size_t states = size_t(dp.n) * dp.spins * 8;
+  const size_t states = size_t(dp.n) * dp.spins * S;
   dp.state.assign(states, 0);
   const int never = std::numeric_limits<int>::max();
   dp.start.assign(states, never);
@@ -163,12 +167,12 @@ std::vector<PostureTrack> evaluate_path_free_spin(const EvaluationContext& ctx, 
   // query), most pairs are still proven clear (with no pair to ask, no forward kinematics
   // run), and the bounds of the holding torques and the singularity distances prove most
   // states within the torque limits and clear of the singular families without computing.
-  std::vector<SearchMemo> memos(size_t(dp.spins) * 8);
+  std::vector<SearchMemo> memos(size_t(dp.spins) * S);
   auto feasible = [&](int i, int k, int j) {
     std::uint8_t& s = dp.state[dp.id(i, k, j)];
     if (s == kUnknown) {
       const IkSolution& sol = dp.at(i, k)[j];
-      s = checker.search_feasible(sol.q, &memos[size_t(k) * 8 + sol.label]) ? kFeasible : kInfeasible;
+      s = checker.search_feasible(sol.q, &memos[size_t(k) * S + sol.label]) ? kFeasible : kInfeasible;
     }
     return s == kFeasible;
   };
@@ -177,26 +181,26 @@ std::vector<PostureTrack> evaluate_path_free_spin(const EvaluationContext& ctx, 
   // The states of each label, in (sample, spin, solution) order: a pass visits only these
   // (as possible starts) and the states its runs reach, not the whole grid, and resets only
   // what it touched.
-  std::array<std::vector<size_t>, 8> label_states;
+  std::vector<std::vector<size_t>> label_states(size_t(dp.slots));
   for (int i = 0; i < dp.n; ++i)
     for (int k = 0; k < dp.spins; ++k)
       for (int j = 0; j < dp.at(i, k).count; ++j) label_states[dp.at(i, k)[j].label].push_back(dp.id(i, k, j));
   std::vector<size_t> touched, reached, reached_next, order;
 
   std::vector<PostureTrack> tracks;
-  for (PostureLabel label = 0; label < 8; ++label) {
+  for (PostureLabel label = 0; label < S; ++label) {
     const std::vector<size_t>& mine = label_states[label];
     if (mine.empty()) continue;
     // The label's first appearance (any spin): where the posture is followed from when it
     // has no feasible run at all.
     const int first = dp.sample_of(mine.front()), first_k = dp.spin_of(mine.front()),
-              first_j = Dp::solution_of(mine.front());
+              first_j = dp.solution_of(mine.front());
     // Runs start at any feasible state of this label and grow by the transitions the
     // objective allows; the best run over all states wins.
     int best_i = -1, best_s = 0;
     auto beats_best = [&](int i, size_t id) {
       if (best_i < 0) return true;
-      const size_t b = dp.id(best_i, best_s / 8, best_s % 8);
+      const size_t b = dp.id(best_i, best_s / S, best_s % S);
       const int len = i - dp.start[id], best_len = best_i - dp.start[b];
       if (len != best_len) return len > best_len;
       if (dp.peak[id] != dp.peak[b]) return dp.peak[id] < dp.peak[b];
@@ -220,14 +224,14 @@ std::vector<PostureTrack> evaluate_path_free_spin(const EvaluationContext& ctx, 
       for (int i = 0; i < dp.n; ++i) {
         order.assign(reached.begin(), reached.end());
         const bool may_start = request.whole_seam ? i == 0 : i <= last_start;
-        const size_t end_of_i = size_t(i + 1) * size_t(dp.spins) * 8;
+        const size_t end_of_i = size_t(i + 1) * size_t(dp.spins) * S;
         for (; cursor < mine.size() && mine[cursor] < end_of_i; ++cursor)
           if (may_start && dp.start[mine[cursor]] == never) order.push_back(mine[cursor]);
         std::sort(order.begin(), order.end());
         reached_next.clear();
         bool alive = false;  // a run reaches sample i (whole_seam: a run from the first sample)
         for (const size_t id : order) {
-          const int k = dp.spin_of(id), j = Dp::solution_of(id);
+          const int k = dp.spin_of(id), j = dp.solution_of(id);
           if (dp.start[id] == never) {  // a start of this label (order holds no other unreached state)
             if (!feasible(i, k, j)) continue;
             dp.start[id] = i;
@@ -239,7 +243,7 @@ std::vector<PostureTrack> evaluate_path_free_spin(const EvaluationContext& ctx, 
           alive = true;
           if (beats_best(i, id)) {
             best_i = i;
-            best_s = k * 8 + j;
+            best_s = k * S + j;
           }
           if (i + 1 == dp.n) continue;
           const double dt = times[size_t(i) + 1] - times[size_t(i)];
@@ -278,7 +282,7 @@ std::vector<PostureTrack> evaluate_path_free_spin(const EvaluationContext& ctx, 
             dp.start[to] = dp.start[id];
             dp.peak[to] = p;
             dp.cost[to] = cst;
-            dp.back[to] = k * 8 + j;
+            dp.back[to] = k * S + j;
             dp.q[to] = q2;
           }
         }
@@ -299,7 +303,7 @@ std::vector<PostureTrack> evaluate_path_free_spin(const EvaluationContext& ctx, 
     int lb = request.whole_seam || request.collision.reference ? 0 : dp.n - 1;
     while (true) {
       pass(dp.n - 1 - lb);
-      const int found = best_i < 0 ? -1 : best_i - dp.start[dp.id(best_i, best_s / 8, best_s % 8)];
+      const int found = best_i < 0 ? -1 : best_i - dp.start[dp.id(best_i, best_s / S, best_s % S)];
       if (lb == 0 || found >= lb) break;
       lb = std::max(found, lb / 2);
     }
@@ -315,12 +319,12 @@ std::vector<PostureTrack> evaluate_path_free_spin(const EvaluationContext& ctx, 
     if (best_i >= 0) {
       int s = best_s, i = best_i;
       run_end = best_i;
-      k_end = best_s / 8;
+      k_end = best_s / S;
       while (true) {
-        tr.q[size_t(i)] = dp.q[dp.id(i, s / 8, s % 8)];
-        tr.spin[size_t(i)] = dp.spin(i, s / 8);
-        k_begin = s / 8;
-        const int prev = dp.back[dp.id(i, s / 8, s % 8)];
+        tr.q[size_t(i)] = dp.q[dp.id(i, s / S, s % S)];
+        tr.spin[size_t(i)] = dp.spin(i, s / S);
+        k_begin = s / S;
+        const int prev = dp.back[dp.id(i, s / S, s % S)];
         if (prev < 0) break;
         s = prev;
         --i;

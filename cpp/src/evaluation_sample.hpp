@@ -243,16 +243,17 @@ class SampleChecker {
   // EvaluationRequest::verdicts_only's static torques where rules 1-3 hold only.
   bool lazy_torques() const { return request_.verdicts_only && request_.all_rules && !request_.whole_seam; }
 
-  // Rule 3: the singularity family (0 shoulder, 1 elbow, 2 wrist) nearest to q among those
+  // Rule 3: the singularity family (0 shoulder, 1 elbow, 2 wrist, 3 the Jacobian of a
+  // general arm) nearest to q among those
   // closer than the margin, or -1; -1 without computing the distances where `memo` proves
   // q clear of every family, else the memo keeps q's distances.
   std::int8_t nearest_singularity(const Vector6d& q, SingularityMemo* memo) const {
     if (memo && memo->proves_clear(q, request_.singularity_margin_deg, ctx_.ik.wrist_point_levers())) return -1;
     const SingularityDistances s = ctx_.ik.singularity(q);
     if (memo) memo->remember(q, s);
-    const double d[3] = {s.shoulder_deg, s.elbow_deg, s.wrist_deg};
+    const double d[4] = {s.shoulder_deg, s.elbow_deg, s.wrist_deg, s.jacobian_deg};
     std::int8_t family = -1;
-    for (int f = 0; f < 3; ++f)
+    for (int f = 0; f < 4; ++f)
       if (d[f] < request_.singularity_margin_deg && (family < 0 || d[f] < d[family])) family = std::int8_t(f);
     return family;
   }

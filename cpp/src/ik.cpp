@@ -1,9 +1,11 @@
 // IkSolver: family detection from the DH parameters, and the shared parts of the solve.
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
 
 #include "ik_common.hpp"
+#include "ik_general.hpp"
 #include "weldcpp/ik.hpp"
 #include "weldcpp/validate.hpp"
 
@@ -18,6 +20,24 @@ bool parallel(double alpha) { return zero(std::sin(alpha)) && std::cos(alpha) > 
 
 
 }  // namespace
+
+std::string IkSolver::method() const {
+  switch (family_) {
+    case IkFamily::SphericalWrist:
+      return "closed_form_spherical_wrist";
+    case IkFamily::ParallelAxes:
+      return "closed_form_parallel_axes";
+    default:
+      return general_->method_name();
+  }
+}
+
+std::string IkSolver::method_reason() const { return closed_form_reason_; }
+
+std::string IkSolver::posture_name(PostureLabel label) const {
+  if (family_ != IkFamily::General) return weldcpp::posture_name(label);
+  return "P" + std::to_string(int(label));
+}
 
 std::string posture_name(PostureLabel label) {
   std::string s = "S+E+W+";
@@ -49,22 +69,26 @@ IkSolver::IkSolver(const Robot& robot) : dh_(extract_dh(robot)) {
   if (!parallel(r[1].alpha)) parallel_why << "alpha_2 = 0; ";
   if (!parallel(r[2].alpha)) parallel_why << "alpha_3 = 0; ";
   if (!(r[2].a > kTol)) parallel_why << "a_3 > 0; ";
+  length_ = robot.l_arm() > 0 ? robot.l_arm() : 1.0;
+  general_ = std::make_shared<const ik_general::GeneralIk>(dh_, length_);
   if (common && spherical) {
     family_ = IkFamily::SphericalWrist;
+    closed_form_reason_ = "axes 4, 5 and 6 meet at one point (a spherical wrist): Pieper's closed form";
   } else if (common && parallel_axes) {
     family_ = IkFamily::ParallelAxes;
+    closed_form_reason_ = "axes 2, 3 and 4 are parallel: the closed form of three parallel axes";
   } else {
+    // spec/robots.md "Every 6R arm": no closed form, the general solver. Why neither closed
+    // form applies is part of the reason given.
+    family_ = IkFamily::General;
     std::ostringstream msg;
-    msg << "robot '" << robot.name()
-        << "' has no closed-form IK here: it is neither a spherical-wrist 6R arm nor a 6R arm with three "
-           "parallel axes (DH read from the URDF: ";
-    for (int i = 0; i < kDof; ++i)
-      msg << (i ? "; " : "") << "d" << i + 1 << "=" << r[i].d << " a" << i + 1 << "=" << r[i].a << " alpha" << i + 1
-          << "=" << r[i].alpha;
-    msg << "). ";
-    if (!common) msg << "Both need " << why.str() << ". ";
-    msg << "Spherical wrist needs " << spherical_why.str() << "three parallel axes need " << parallel_why.str();
-    throw std::invalid_argument(msg.str());
+    msg << "no closed form (";
+    if (!common) msg << "both closed forms need " << why.str() << "; ";
+    std::string sw = spherical_why.str(), pa = parallel_why.str();
+    msg << "a spherical wrist needs " << (sw.empty() ? std::string("the shared conditions") : sw.substr(0, sw.size() - 2))
+        << "; three parallel axes need "
+        << (pa.empty() ? std::string("the shared conditions") : pa.substr(0, pa.size() - 2)) << "); " << general_->why();
+    closed_form_reason_ = msg.str();
   }
   frame0_from_base_ = dh_.base_to_frame0.inverse();
   tool_to_frame6_ = dh_.frame6_to_tool.inverse();
@@ -87,8 +111,37 @@ void IkSolver::solve(const Pose& tool_in_base, IkSolutions& out) const {
   const Pose T06 = frame0_from_base_ * tool_in_base * tool_to_frame6_;
   if (family_ == IkFamily::SphericalWrist)
     solve_spherical_wrist(T06, out);
-  else
+  else if (family_ == IkFamily::ParallelAxes)
     solve_parallel_axes(T06, out);
+  else
+    solve_general_t06(frame0_from_base_ * tool_in_base, out);
+}
+
+void IkSolver::solve_general(const Pose& tool_in_base, IkSolutions& out) const {
+  out.count = 0;
+  require_rigid(tool_in_base, "tool_in_base");
+  solve_general_t06(frame0_from_base_ * tool_in_base, out);
+}
+
+void IkSolver::solve_general_t06(const Pose& tool_in_frame0, IkSolutions& out) const {
+  ik_general::GeneralSolutions g;
+  general_->solve(tool_in_frame0, g);
+  // spec/robots.md: a general arm's postures are named by their index in a canonical order,
+  // the joint vectors (q, wrapped to (-pi, pi]) sorted lexicographically.
+  out.count = 0;
+  for (int k = 0; k < g.count; ++k) {
+    IkSolution& s = out.solutions[size_t(k)];
+    for (int i = 0; i < kDof; ++i) s.q[i] = ik_detail::wrap_angle(g.t[size_t(k)][size_t(i)] - dh_.rows[size_t(i)].offset);
+    s.singular = g.singular[size_t(k)];
+    ++out.count;
+  }
+  auto less = [](const IkSolution& a, const IkSolution& b) {
+    for (int i = 0; i < kDof; ++i)
+      if (a.q[i] != b.q[i]) return a.q[i] < b.q[i];
+    return false;
+  };
+  std::sort(out.solutions.begin(), out.solutions.begin() + out.count, less);
+  for (int k = 0; k < out.count; ++k) out.solutions[size_t(k)].label = PostureLabel(k);
 }
 
 void IkSolver::add(IkSolutions& out, const double (&theta)[6], PostureLabel label, bool singular) const {

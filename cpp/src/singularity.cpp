@@ -1,7 +1,9 @@
 // Distances to the three singular families (spec/robots.md "Singularities"); the
 // definitions are documented on SingularityDistances in ik.hpp.
+#include <algorithm>
 #include <cmath>
 
+#include "ik_general.hpp"
 #include "weldcpp/ik.hpp"
 #include "weldcpp/validate.hpp"
 
@@ -19,6 +21,17 @@ SingularityDistances IkSolver::singularity(const Vector6d& q) const {
   double theta[6];
   for (int i = 0; i < kDof; ++i) theta[i] = q[i] + r[i].offset;
   SingularityDistances s;
+  if (family_ == IkFamily::General) {
+    // spec/robots.md: the 6-degree margin as an equivalent in the smallest singular value
+    // of the geometric Jacobian (SingularityDistances::jacobian_deg). The other families
+    // stay at 90, and shoulder_reach_m at 0, so that SingularityMemo never proves a
+    // configuration clear from another's distances (the levers are the closed forms').
+    ik_general::Thetas t;
+    for (int i = 0; i < kDof; ++i) t[size_t(i)] = theta[i];
+    const double sigma = general_->smallest_singular_value_at(t);
+    s.jacobian_deg = std::min(90.0, std::acos(std::max(-1.0, 1.0 - sigma * sigma)) * kDeg);
+    return s;
+  }
   s.wrist_deg = to_multiple_of_pi_deg(theta[4]);
   // Elbow: the angle of the second link of the planar 2R arm, from stretched or folded.
   if (family_ == IkFamily::SphericalWrist) {

@@ -64,7 +64,7 @@ int main(int argc, char** argv) {
     }
     bool any = false;
     for (const weldcpp::PostureTrack& t : tracks) {
-      const std::string label = weldcpp::posture_name(t.start_label);
+      const std::string label = checker.ik().posture_name(t.start_label);
       if (t.feasible()) {
         any = true;
         std::printf("%s FEASIBLE\n", label.c_str());

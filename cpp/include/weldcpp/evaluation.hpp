@@ -22,7 +22,9 @@ enum Rule : std::uint8_t {
   kRuleTorque = 16,    // a torque at or above its limit (static by default, see TorqueModel)
 };
 
-enum SingularFamily : std::int8_t { kShoulder = 0, kElbow = 1, kWrist = 2 };
+// kJacobian: a general arm's one family, the smallest singular value of its Jacobian
+// (SingularityDistances::jacobian_deg).
+enum SingularFamily : std::int8_t { kShoulder = 0, kElbow = 1, kWrist = 2, kJacobian = 3 };
 
 // Why a sample failed: the rules, and for each the joint, family or pair concerned (the
 // worst joint for speed and torque).

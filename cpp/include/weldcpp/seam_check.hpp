@@ -66,6 +66,7 @@ class SeamChecker {
   SeamChecker(const std::string& urdf_file, const std::string& scene_file);
   std::vector<PostureTrack> check(const SeamPath& path) const;
   const Robot& robot() const { return *robot_; }
+  const IkSolver& ik() const { return *ik_; }  // its posture names: ik().posture_name(label)
   const Scene& scene() const { return *scene_; }
   const SceneSetup& setup() const { return setup_; }
 

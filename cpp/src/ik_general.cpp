@@ -1,0 +1,119 @@
+// The general 6R solver (ik_general.hpp): the method chosen from the axis pattern, and the
+// polish, check and merge that every candidate root goes through.
+#include <cmath>
+#include <sstream>
+
+#include <Eigen/SVD>
+
+#include "ik_common.hpp"
+#include "ik_general.hpp"
+
+namespace weldcpp::ik_general {
+namespace {
+constexpr double kAxisTol = 1e-9;  // a / L or sin(alpha) below this: the axes meet / are parallel
+// spec/robots.md: every solution within 1e-9 m and 1e-9 rad; duplicates within 1e-6 rad.
+constexpr double kPoseTol = 1e-9;
+constexpr double kDuplicate = 1e-6;
+// A solution whose scaled Jacobian's smallest singular value is below this is flagged
+// singular (about 1e-3 rad from a singularity of the wrist kind).
+constexpr double kSingularFlag = 1e-3;
+// Below this smallest singular value of J_s a solution's close partner is looked for.
+constexpr double kNearSingular = 0.05;
+}  // namespace
+
+GeneralIk::GeneralIk(const DhModel& dh, double length)
+    : rows_(rows_of(dh)),
+      frame6_to_tool_(dh.frame6_to_tool),
+      tool_to_frame6_(dh.frame6_to_tool.inverse()),
+      length_(length > 0 ? length : 1.0) {
+  const Rows& r = rows_;
+  auto problem = [&](int first) {
+    Position3RProblem pb;
+    pb.r1 = r[size_t(first)];
+    pb.r2 = r[size_t(first + 1)];
+    pb.r3 = r[size_t(first + 2)];
+    pb.scale = length_;
+    return pb;
+  };
+  std::ostringstream why;
+  const bool wrist_meets = std::abs(r[4].a) < kAxisTol * length_ && std::abs(r[4].sa) > kAxisTol;
+  const bool forearm_meets = std::abs(r[3].a) < kAxisTol * length_ && std::abs(r[3].sa) > kAxisTol;
+  position_ = problem(0);
+  const bool shoulder_simple = position_.linear();
+  position_.least_squares = shoulder_simple;  // the 1D searches (Position3R::clamped)
+  if (wrist_meets && shoulder_simple) {
+    method_ = Method::kSearchWrist;
+    why << "axes 5 and 6 intersect (a5 = 0) and axis 1 meets or is parallel to axis 2: 1D search over joint 4, "
+           "joints 1-3 by the position subproblem of the point where axes 5 and 6 meet";
+  } else if (forearm_meets && shoulder_simple) {
+    method_ = Method::kSearchJoint6;
+    why << "axes 4 and 5 intersect (a4 = 0) and axis 1 meets or is parallel to axis 2: 1D search over joint 6, "
+           "joints 1-3 by the position subproblem of the point where axes 4 and 5 meet";
+  } else {
+    method_ = Method::kSearch2d;
+    why << (shoulder_simple ? "neither axes 5, 6 nor axes 4, 5 intersect"
+                            : "axis 1 neither meets nor is parallel to axis 2")
+        << ": 2D search over joints 5 and 6, joints 1-3 by the position subproblem of axis 4's foot";
+  }
+  why_ = why.str();
+}
+
+const char* GeneralIk::method_name() const {
+  switch (method_) {
+    case Method::kSearchWrist:
+      return "search_1d_joint4";
+    case Method::kSearchJoint6:
+      return "search_1d_joint6";
+    default:
+      return "search_2d_joints56";
+  }
+}
+
+void GeneralIk::solve(const Pose& target, GeneralSolutions& out) const {
+  out.count = 0;
+  const Pose T06 = target * tool_to_frame6_;
+  if (method_ == Method::kSearch2d)
+    search_2d(target, T06, out);
+  else
+    search_1d(target, T06, out);
+  // Near a singularity two solutions come close together (a double root in the limit), and
+  // a search's bracket or grid cell may hold both, giving one seed. They lie apart along the
+  // Jacobian's null direction: from each near-singular solution, seeds a little way along
+  // it either side find its partner.
+  const int found = out.count;
+  for (int k = 0; k < found; ++k) {
+    const Matrix6d J = scaled_jacobian(rows_, out.t[size_t(k)], length_);
+    const Eigen::JacobiSVD<Matrix6d> svd(J, Eigen::ComputeFullV);
+    if (svd.singularValues()[kDof - 1] > kNearSingular) continue;
+    const Vector6d v = svd.matrixV().col(kDof - 1);
+    for (double step : {0.03, 0.1, 0.3})
+      for (int sign = -1; sign <= 1; sign += 2) {
+        Thetas t = out.t[size_t(k)];
+        for (int i = 0; i < kDof; ++i) t[size_t(i)] += sign * step * v[i];
+        accept(target, t, 30, out);
+      }
+  }
+}
+
+void GeneralIk::accept(const Pose& target, Thetas t, int iterations, GeneralSolutions& out) const {
+  for (double& x : t)
+    if (!std::isfinite(x)) return;
+  const PolishResult p = polish(rows_, frame6_to_tool_, target, t, iterations, kPoseTol);
+  if (!p.converged) return;
+  for (double& x : t) x = ik_detail::wrap_angle(x);
+  for (int k = 0; k < out.count; ++k) {
+    double d = 0;
+    for (int i = 0; i < kDof; ++i) d = std::max(d, std::abs(std::remainder(out.t[size_t(k)][size_t(i)] - t[size_t(i)], 2 * M_PI)));
+    if (d < kDuplicate) return;
+  }
+  if (out.count == kMaxSolutions) return;  // cannot happen for a 6R arm (at most 16)
+  out.t[size_t(out.count)] = t;
+  out.singular[size_t(out.count)] = smallest_singular_value_at(t) < kSingularFlag;
+  ++out.count;
+}
+
+double GeneralIk::smallest_singular_value_at(const Thetas& t) const {
+  return smallest_singular_value(scaled_jacobian(rows_, t, length_));
+}
+
+}  // namespace weldcpp::ik_general

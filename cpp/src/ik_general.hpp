@@ -1,0 +1,144 @@
+#pragma once
+// The general 6R IK (spec/robots.md "Every 6R arm: the general IK"): shared pieces of the
+// search methods (ik_search_1d.cpp, ik_search_2d.cpp), the position subproblem of three
+// revolute joints (ik_position_3r.cpp) and the Newton polish of every root (ik_newton.cpp).
+// Everything works on DH angles theta (theta_i = q_i + offset_i) in DH frame 0, with
+// fixed-size storage only (design.md: no heap allocation per call).
+#include <array>
+#include <cstdint>
+#include <string>
+
+#include "weldcpp/dh.hpp"
+
+namespace weldcpp::ik_general {
+
+// A DH row with its alpha's cosine and sine.
+struct Row {
+  double d = 0, a = 0, ca = 1, sa = 0;
+};
+using Rows = std::array<Row, kDof>;
+Rows rows_of(const DhModel& dh);
+
+// A_i(theta) = Rz(theta) Tz(d) Tx(a) Rx(alpha).
+Pose row_transform(const Row& r, double theta);
+
+// Joint angles as DH thetas, a candidate solution.
+using Thetas = std::array<double, kDof>;
+
+// ---- The position subproblem of three revolute joints -------------------------------
+// Find (t1, t2, t3) with A1(t1) A2(t2) A3(t3) w = P: a point w fixed after the third row
+// placed at P given before the first. The conditions |P|^2 and P_z (both free of t1) give
+// one trigonometric equation in t3 of degree 2 (Pieper's quartic), of degree 1 when the
+// first row has a = 0 (its axis meets the next) or sin(alpha) = 0 (parallel to it).
+struct Position3R {
+  double t[3];
+  // Degree-1 cases only: bit 0 the sign of the arc-cosine giving t3, bit 1 the sign of the
+  // square root giving t2 (or t1's partner): a label each solution keeps while the target
+  // moves continuously, which the 1D search needs to follow each branch.
+  int branch;
+  // The branch is at a fold (the two signs of a root coincide here, within rounding).
+  bool fold;
+  // Degree-1 cases: the point is out of the subproblem's reach here, and this is its
+  // least-squares solution (the arc-cosine's or the square root's argument clamped, as
+  // IK-Geo's subproblems do). The 1D search's residual is then continuous through the
+  // edges of the reachable windows, which on near-singular poses can be narrower than the
+  // samples; a root found there is only a seed for the polish.
+  bool clamped;
+};
+struct Position3RProblem {
+  Row r1, r2, r3;
+  double scale = 1.0;  // a length of the chain, for tolerances
+  // Degree-1 cases: return least-squares solutions where the point is out of reach
+  // (Position3R::clamped) instead of none.
+  bool least_squares = false;
+  // The first row's a or sin(alpha) is zero (a degree-1 equation, labelled branches).
+  bool linear() const;
+};
+// Up to 4 solutions in `out`; returns how many.
+int solve_position_3r(const Position3RProblem& pb, const Eigen::Vector3d& w, const Eigen::Vector3d& P,
+                      Position3R (&out)[4]);
+
+// ---- Newton polish -------------------------------------------------------------------
+// The tool pose of the DH chain (frame 0 -> tool) at thetas.
+Pose chain_pose(const Rows& rows, const Pose& frame6_to_tool, const Thetas& t);
+// Damped Gauss-Newton on the pose error of the tool frame: position error in metres and
+// the rotation error's angle in radians. Returns true when both are within `tol` after at
+// most `max_iterations` steps.
+struct PolishResult {
+  double position_error = 0, rotation_error = 0;
+  bool converged = false;
+};
+PolishResult polish(const Rows& rows, const Pose& frame6_to_tool, const Pose& target, Thetas& t,
+                    int max_iterations, double tol);
+// The geometric Jacobian at the flange (frame 6 origin), in frame 0, with its linear rows
+// divided by `length` (dimensionless): its smallest singular value measures nearness to a
+// singularity (IkSolver::singularity for general arms).
+Matrix6d scaled_jacobian(const Rows& rows, const Thetas& t, double length);
+double smallest_singular_value(const Matrix6d& J);
+
+}  // namespace weldcpp::ik_general
+
+namespace weldcpp::ik_general {
+
+// How the general solver searches (spec/robots.md, after IK-Geo's decomposition by axis
+// pattern): a 1D search over one joint where a pair of axes at one end of the chain meets,
+// else a 2D search.
+enum class Method : std::uint8_t {
+  // Axes 5 and 6 intersect (a_5 = 0): for each theta_4 the point where they meet is a
+  // position subproblem of joints 1-3; the residual is the angle between axes 5 and 6.
+  // CRX, HC10, the paper's wrist_offset arm (and both closed-form families).
+  kSearchWrist,
+  // Axes 4 and 5 intersect (a_4 = 0): the point where they meet is fixed in frame 5, so
+  // for each theta_6 it is known and is a position subproblem of joints 1-3; the residual
+  // is the angle between axes 4 and 5. GoFa (its a_5 offset keeps axes 5 and 6 apart).
+  // (Searching joint 3 from the shoulder's intersection instead was tried: on GoFa that
+  // subproblem is reachable in windows narrower than the samples.)
+  kSearchJoint6,
+  // Anything else: a grid over (theta_5, theta_6); for each, joints 1-3 place axis 4's
+  // foot by the position subproblem, the residual is axis 4's direction; every grid point
+  // near a root seeds the Newton polish.
+  kSearch2d,
+};
+
+constexpr int kMaxSolutions = 16;  // a 6R arm has at most 16 (Raghavan and Roth)
+
+struct GeneralSolutions {
+  std::array<Thetas, kMaxSolutions> t;
+  std::array<bool, kMaxSolutions> singular{};
+  int count = 0;
+};
+
+class GeneralIk {
+ public:
+  // `length` is the arm's length scale (L_arm) for tolerances and the scaled Jacobian.
+  GeneralIk(const DhModel& dh, double length);
+  Method method() const { return method_; }
+  const char* method_name() const;
+  // Why this method: the axis pattern found.
+  const std::string& why() const { return why_; }
+  // Every solution of the tool pose `target` (tool frame in DH frame 0), in DH thetas.
+  void solve(const Pose& target, GeneralSolutions& out) const;
+  const Rows& rows() const { return rows_; }
+  // Smallest singular value of the scaled Jacobian at thetas (singularity()).
+  double smallest_singular_value_at(const Thetas& t) const;
+
+  // Search resolution (samples of the searched joint over a turn; grid points per axis).
+  static constexpr int kSamples1d = 64;
+  static constexpr int kGrid2d = 48;
+
+ private:
+  struct Candidate;
+  void search_1d(const Pose& target, const Pose& T06, GeneralSolutions& out) const;
+  void search_2d(const Pose& target, const Pose& T06, GeneralSolutions& out) const;
+  // Polishes a candidate and keeps it when it reaches the pose and is new.
+  void accept(const Pose& target, Thetas t, int iterations, GeneralSolutions& out) const;
+
+  Rows rows_;
+  Pose frame6_to_tool_, tool_to_frame6_;
+  double length_;
+  Method method_;
+  std::string why_;
+  Position3RProblem position_;  // rows 1-3
+};
+
+}  // namespace weldcpp::ik_general

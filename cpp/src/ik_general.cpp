@@ -3,6 +3,7 @@
 #include <cmath>
 #include <sstream>
 
+#include <Eigen/LU>
 #include <Eigen/SVD>
 
 #include "ik_common.hpp"
@@ -17,8 +18,9 @@ constexpr double kDuplicate = 1e-6;
 // A solution whose scaled Jacobian's smallest singular value is below this is flagged
 // singular (about 1e-3 rad from a singularity of the wrist kind).
 constexpr double kSingularFlag = 1e-3;
-// Below this smallest singular value of J_s a solution's close partner is looked for.
-constexpr double kNearSingular = 0.05;
+// Below this smallest singular value of J_s (about 1.6 degrees of the equivalent angle,
+// SingularityDistances::jacobian_deg) a solution's close partner is looked for.
+constexpr double kNearSingular = 0.02;
 }  // namespace
 
 GeneralIk::GeneralIk(const DhModel& dh, double length)
@@ -56,6 +58,11 @@ GeneralIk::GeneralIk(const DhModel& dh, double length)
         << ": 2D search over joints 5 and 6, joints 1-3 by the position subproblem of axis 4's foot";
   }
   why_ = why.str();
+  for (int k = 0; k < kSamples1d; ++k) {
+    sample_x_[size_t(k)] = -M_PI + 2 * M_PI * k / kSamples1d;
+    sample_c_[size_t(k)] = std::cos(sample_x_[size_t(k)]);
+    sample_s_[size_t(k)] = std::sin(sample_x_[size_t(k)]);
+  }
 }
 
 const char* GeneralIk::method_name() const {
@@ -82,11 +89,12 @@ void GeneralIk::solve(const Pose& target, GeneralSolutions& out) const {
   // it either side find its partner.
   const int found = out.count;
   for (int k = 0; k < found; ++k) {
+    if (out.sigma_bound[size_t(k)] > kNearSingular) continue;
     const Matrix6d J = scaled_jacobian(rows_, out.t[size_t(k)], length_);
     const Eigen::JacobiSVD<Matrix6d> svd(J, Eigen::ComputeFullV);
     if (svd.singularValues()[kDof - 1] > kNearSingular) continue;
     const Vector6d v = svd.matrixV().col(kDof - 1);
-    for (double step : {0.03, 0.1, 0.3})
+    for (double step : {0.05, 0.2})
       for (int sign = -1; sign <= 1; sign += 2) {
         Thetas t = out.t[size_t(k)];
         for (int i = 0; i < kDof; ++i) t[size_t(i)] += sign * step * v[i];
@@ -98,18 +106,35 @@ void GeneralIk::solve(const Pose& target, GeneralSolutions& out) const {
 void GeneralIk::accept(const Pose& target, Thetas t, int iterations, GeneralSolutions& out) const {
   for (double& x : t)
     if (!std::isfinite(x)) return;
+  auto known = [&](const Thetas& x) {
+    for (int k = 0; k < out.count; ++k) {
+      double d = 0;
+      for (int i = 0; i < kDof && d < kDuplicate; ++i)
+        d = std::max(d, std::abs(ik_detail::wrap_angle(out.t[size_t(k)][size_t(i)] - x[size_t(i)])));
+      if (d < kDuplicate) return true;
+    }
+    return false;
+  };
+  if (known(t)) return;
   const PolishResult p = polish(rows_, frame6_to_tool_, target, t, iterations, kPoseTol);
   if (!p.converged) return;
   for (double& x : t) x = ik_detail::wrap_angle(x);
-  for (int k = 0; k < out.count; ++k) {
-    double d = 0;
-    for (int i = 0; i < kDof; ++i) d = std::max(d, std::abs(std::remainder(out.t[size_t(k)][size_t(i)] - t[size_t(i)], 2 * M_PI)));
-    if (d < kDuplicate) return;
-  }
+  if (known(t)) return;
   if (out.count == kMaxSolutions) return;  // cannot happen for a 6R arm (at most 16)
   out.t[size_t(out.count)] = t;
-  out.singular[size_t(out.count)] = smallest_singular_value_at(t) < kSingularFlag;
+  const double bound = singular_value_bound_at(t);
+  out.sigma_bound[size_t(out.count)] = bound;
+  out.singular[size_t(out.count)] = bound < kSingularFlag && smallest_singular_value_at(t) < kSingularFlag;
   ++out.count;
+}
+
+double GeneralIk::singular_value_bound_at(const Thetas& t) const {
+  const Matrix6d J = scaled_jacobian(rows_, t, length_);
+  const Eigen::PartialPivLU<Matrix6d> lu(J);
+  const double det = lu.determinant();
+  if (!(std::abs(det) > 1e-300)) return 0.0;
+  const double inverse_norm = lu.inverse().norm();  // |J^-1|_F >= |J^-1|_2 = 1 / sigma_min
+  return std::isfinite(inverse_norm) && inverse_norm > 0 ? 1.0 / inverse_norm : 0.0;
 }
 
 double GeneralIk::smallest_singular_value_at(const Thetas& t) const {

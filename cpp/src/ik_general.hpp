@@ -5,6 +5,7 @@
 // Everything works on DH angles theta (theta_i = q_i + offset_i) in DH frame 0, with
 // fixed-size storage only (design.md: no heap allocation per call).
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <string>
 
@@ -31,7 +32,9 @@ using Thetas = std::array<double, kDof>;
 // one trigonometric equation in t3 of degree 2 (Pieper's quartic), of degree 1 when the
 // first row has a = 0 (its axis meets the next) or sin(alpha) = 0 (parallel to it).
 struct Position3R {
-  double t[3];
+  // cos and sin of t1, t2, t3 (the searches need the rotations, the angles only at a root).
+  double c[3], s[3];
+  double angle(int i) const { return std::atan2(s[i], c[i]); }
   // Degree-1 cases only: bit 0 the sign of the arc-cosine giving t3, bit 1 the sign of the
   // square root giving t2 (or t1's partner): a label each solution keeps while the target
   // moves continuously, which the 1D search needs to follow each branch.
@@ -44,6 +47,9 @@ struct Position3R {
   // edges of the reachable windows, which on near-singular poses can be narrower than the
   // samples; a root found there is only a seed for the polish.
   bool clamped;
+  // How far out of reach when clamped: the arc-cosine's argument beyond 1, or the square
+  // root's argument below 0 over scale^2 (0 when not clamped).
+  double excess;
 };
 struct Position3RProblem {
   Row r1, r2, r3;
@@ -66,6 +72,7 @@ Pose chain_pose(const Rows& rows, const Pose& frame6_to_tool, const Thetas& t);
 // most `max_iterations` steps.
 struct PolishResult {
   double position_error = 0, rotation_error = 0;
+  int iterations = 0;
   bool converged = false;
 };
 PolishResult polish(const Rows& rows, const Pose& frame6_to_tool, const Pose& target, Thetas& t,
@@ -105,6 +112,7 @@ constexpr int kMaxSolutions = 16;  // a 6R arm has at most 16 (Raghavan and Roth
 struct GeneralSolutions {
   std::array<Thetas, kMaxSolutions> t;
   std::array<bool, kMaxSolutions> singular{};
+  std::array<double, kMaxSolutions> sigma_bound{};  // singular_value_bound_at of each
   int count = 0;
 };
 
@@ -124,13 +132,18 @@ class GeneralIk {
 
   // Search resolution (samples of the searched joint over a turn; grid points per axis).
   static constexpr int kSamples1d = 64;
+  // Lower bound of the smallest singular value of J_s at thetas (1 / |J_s^-1|_F, within a
+  // factor sqrt(6) of it), cheaper than the SVD: most solutions are far from singular.
+  double singular_value_bound_at(const Thetas& t) const;
   static constexpr int kGrid2d = 48;
 
  private:
   struct Candidate;
   void search_1d(const Pose& target, const Pose& T06, GeneralSolutions& out) const;
   void search_2d(const Pose& target, const Pose& T06, GeneralSolutions& out) const;
-  // Polishes a candidate and keeps it when it reaches the pose and is new.
+  // Polishes a candidate and keeps it when it reaches the pose and is new. A candidate that
+  // is already a solution (within 1e-6 rad) is dropped before its polish (two labels meet
+  // at a fold of the subproblem, and so does their root).
   void accept(const Pose& target, Thetas t, int iterations, GeneralSolutions& out) const;
 
   Rows rows_;
@@ -139,6 +152,8 @@ class GeneralIk {
   Method method_;
   std::string why_;
   Position3RProblem position_;  // rows 1-3
+  // The 1D search's samples of the searched joint, and their cos and sin.
+  std::array<double, kSamples1d> sample_x_, sample_c_, sample_s_;
 };
 
 }  // namespace weldcpp::ik_general

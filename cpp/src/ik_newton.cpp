@@ -79,6 +79,7 @@ PolishResult polish(const Rows& rows, const Pose& frame6_to_tool, const Pose& ta
     if (r.position_error < 1e-2 * tol && r.rotation_error < 1e-2 * tol) break;
     if (it >= max_iterations || !(size < previous)) break;
     previous = size;
+    ++r.iterations;
     const Matrix6d J = jacobian_at(T, tool.translation());
     // Levenberg-Marquardt: a damping of the error's size keeps a step near a singularity
     // bounded and vanishes quadratically as the root is approached.

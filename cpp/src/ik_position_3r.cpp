@@ -65,28 +65,39 @@ Trig1 fit(F f) {
   return t;
 }
 
-// Roots of f0 + fc cos t + fs sin t = 0: t = phi +- acos(-f0 / r). Returns how many (0 or
-// 2); `fold` when they coincide within rounding (|f0| = r). Beyond |f0| = r + tol there is
-// no root: with `clamp` the least-squares one (the argument clamped, `clamped` set) is
-// returned twice instead, else none.
-int roots_degree1(const Trig1& f, double tol, double (&t)[2], bool& fold, bool clamp, bool& clamped) {
+// Roots of f0 + fc cos t + fs sin t = 0: t = phi +- acos(-f0 / r), as cos and sin. Returns
+// how many (0 or 2); `fold` when they coincide within rounding (|f0| = r). Beyond
+// |f0| = r + tol there is no root: with `clamp` the least-squares one (the argument
+// clamped, `clamped` set) is returned twice instead, else none.
+int roots_degree1_cs(const Trig1& f, double tol, double (&c)[2], double (&s)[2], bool& fold, bool clamp,
+                     bool& clamped, double& excess) {
   const double r = std::hypot(f.fc, f.fs);
   fold = false;
   clamped = false;
+  excess = 0;
   if (!(r > 0)) return 0;
-  double c = -f.f0 / r;
-  if (std::abs(c) > 1.0) {
-    if (std::abs(c) > 1.0 + tol) {
+  double cd = -f.f0 / r;
+  if (std::abs(cd) > 1.0) {
+    if (std::abs(cd) > 1.0 + tol) {
       if (!clamp) return 0;
       clamped = true;
+      excess = std::abs(cd) - 1.0;
     }
-    c = c > 0 ? 1.0 : -1.0;
+    cd = cd > 0 ? 1.0 : -1.0;
   }
-  if (std::abs(c) > 1.0 - tol) fold = true;
-  const double phi = std::atan2(f.fs, f.fc), delta = std::acos(c);
-  t[0] = phi + delta;
-  t[1] = phi - delta;
+  if (std::abs(cd) > 1.0 - tol) fold = true;
+  const double sd = std::sqrt(std::max(0.0, 1.0 - cd * cd)), cp = f.fc / r, sp = f.fs / r;
+  c[0] = cp * cd - sp * sd, s[0] = sp * cd + cp * sd;  // phi + delta
+  c[1] = cp * cd + sp * sd, s[1] = sp * cd - cp * sd;  // phi - delta
   return 2;
+}
+
+// The same roots as angles.
+int roots_degree1(const Trig1& f, double tol, double (&t)[2], bool& fold, bool clamp, bool& clamped) {
+  double c[2], s[2], excess;
+  const int n = roots_degree1_cs(f, tol, c, s, fold, clamp, clamped, excess);
+  for (int i = 0; i < n; ++i) t[i] = std::atan2(s[i], c[i]);
+  return n;
 }
 
 // Product of two linear forms as a degree-2 trigonometric polynomial
@@ -161,20 +172,29 @@ int solve_position_3r(const Position3RProblem& pb, const Eigen::Vector3d& w, con
                      P.squaredNorm(), P.z()};
   const double scale2 = pb.scale * pb.scale;
   int n = 0;
+  // Sets cos and sin of an angle from an unnormalised (x, y); (1, 0) for the zero vector
+  // (an axis-1 singularity: joint 1 free, kept at 0).
+  auto set = [](Position3R& s, int i, double x, double y) {
+    const double r = std::sqrt(x * x + y * y);
+    if (r > 0) {
+      s.c[i] = x / r, s.s[i] = y / r;
+    } else {
+      s.c[i] = 1, s.s[i] = 0;
+    }
+  };
   // t2 and t1 once t3 and (A, B) are known.
-  auto finish = [&](double t3, double A, double B, const Terms& e, int branch, bool fold, bool clamped) {
+  auto finish = [&](double c3, double s3, double A, double B, const Terms& e, int branch, bool fold, double excess) {
     Position3R& s = out[n];
-    s.t[2] = t3;
+    s.c[2] = c3, s.s[2] = s3;
     // (A, B) = Rz(t2) (k1, k2).
-    s.t[1] = std::atan2(B * e.k1 - A * e.k2, A * e.k1 + B * e.k2);
-    // P = Rz(t1) m, m = (a1 + A, ca1 B - sa1 k3, d1 + sa1 B + ca1 k3); on axis 1 (m_xy = 0)
-    // joint 1 is free and keeps 0.
+    set(s, 1, A * e.k1 + B * e.k2, B * e.k1 - A * e.k2);
+    // P = Rz(t1) m, m = (a1 + A, ca1 B - sa1 k3, d1 + sa1 B + ca1 k3).
     const double mx = r1.a + A, my = r1.ca * B - r1.sa * e.k3;
-    const double y = P.y() * mx - P.x() * my, x = P.x() * mx + P.y() * my;
-    s.t[0] = (x == 0 && y == 0) ? 0.0 : std::atan2(y, x);
+    set(s, 0, P.x() * mx + P.y() * my, P.y() * mx - P.x() * my);
     s.branch = branch;
     s.fold = fold;
-    s.clamped = clamped;
+    s.clamped = excess > 0;
+    s.excess = excess;
     ++n;
   };
   if (pb.linear()) {
@@ -183,24 +203,24 @@ int solve_position_3r(const Position3RProblem& pb, const Eigen::Vector3d& w, con
     // A = u / (2 a1), B = +-sqrt(k1^2 + k2^2 - A^2).
     const Trig1 f = a_zero ? fit([&](double c, double s) { return eq.at(c, s).u; })
                            : fit([&](double c, double s) { return eq.at(c, s).V; });
-    double roots[2];
+    double rc[2], rs[2], excess3;
     bool fold3, clamped3;
-    const int m = roots_degree1(f, 1e-12, roots, fold3, pb.least_squares, clamped3);
+    const int m = roots_degree1_cs(f, 1e-12, rc, rs, fold3, pb.least_squares, clamped3, excess3);
     for (int i = 0; i < m; ++i) {
-      const double t3 = roots[i];
-      const Terms e = eq.at(std::cos(t3), std::sin(t3));
+      const Terms e = eq.at(rc[i], rs[i]);
       const double known = a_zero ? e.V / r1.sa : e.u / (2 * r1.a);
       const double rest = e.k1 * e.k1 + e.k2 * e.k2 - known * known;
       const bool short_of = rest < -1e-10 * scale2;
       if (short_of && !pb.least_squares) continue;
       const double root = std::sqrt(std::max(rest, 0.0));
       const bool fold = fold3 || root < 1e-7 * pb.scale;
+      const double excess = std::max(excess3, short_of ? -rest / scale2 : 0.0);
       for (int sign = 0; sign < 2; ++sign) {
         const double other = sign ? -root : root;
         if (a_zero)
-          finish(t3, other, known, e, i | (sign << 1), fold, clamped3 || short_of);
+          finish(rc[i], rs[i], other, known, e, i | (sign << 1), fold, excess);
         else
-          finish(t3, known, other, e, i | (sign << 1), fold, clamped3 || short_of);
+          finish(rc[i], rs[i], known, other, e, i | (sign << 1), fold, excess);
       }
     }
     return n;
@@ -217,8 +237,9 @@ int solve_position_3r(const Position3RProblem& pb, const Eigen::Vector3d& w, con
   double roots[4];
   const int m = roots_degree2(F, roots);
   for (int i = 0; i < m; ++i) {
-    const Terms e = eq.at(std::cos(roots[i]), std::sin(roots[i]));
-    finish(roots[i], e.u / (2 * r1.a), e.V / r1.sa, e, i, false, false);
+    const double c3 = std::cos(roots[i]), s3 = std::sin(roots[i]);
+    const Terms e = eq.at(c3, s3);
+    finish(c3, s3, e.u / (2 * r1.a), e.V / r1.sa, e, i, false, 0.0);
   }
   return n;
 }

@@ -13,11 +13,20 @@
 namespace weldcpp::ik_general {
 namespace {
 
+// Clamped roots farther out of reach than this (Position3R::excess) seed nothing.
+constexpr double kClampedSeed = 1e-2;
+
 struct Branch {
   bool valid = false;
   double e = 0;
   Position3R s{};
 };
+
+// R^T v for a row's rotation R = Rz(t) Rx(alpha), t given by cos and sin.
+inline Eigen::Vector3d rotate_back(const Row& r, double c, double s, const Eigen::Vector3d& v) {
+  const double x = c * v.x() + s * v.y(), y = -s * v.x() + c * v.y();
+  return {x, r.ca * y + r.sa * v.z(), -r.sa * y + r.ca * v.z()};
+}
 
 // The pieces of one search, for one target.
 struct Search {
@@ -25,15 +34,18 @@ struct Search {
   const Position3RProblem& pb;
   Method method;
   Pose T06;
-  Eigen::Vector3d z6, o5;  // joint 4 searched: axis 6 and the point where axes 5 and 6 meet
-  Eigen::Vector3d c5;      // joint 6 searched: where axes 4 and 5 meet, in frame 5 (fixed)
-  Eigen::Vector3d axis5_in_5;  // joint 6 searched: axis 5 (z of frame 4) in frame 5 (fixed)
+  Eigen::Vector3d z6, o5;       // joint 4 searched: axis 6 and the point where axes 5 and 6 meet
+  Eigen::Vector3d w4;           // joint 4 searched: where axes 5 and 6 meet, in frame 3, at theta_4 = 0
+  Eigen::Vector3d c5;           // joint 6 searched: where axes 4 and 5 meet, in frame 5 (fixed)
+  Eigen::Vector3d axis5_in_5;   // joint 6 searched: axis 5 (z of frame 4) in frame 5 (fixed)
   Eigen::Matrix3d undo_alpha5;
 
   Search(const Rows& rows, const Position3RProblem& problem, Method m, const Pose& t06)
       : r(rows), pb(problem), method(m), T06(t06) {
     z6 = T06.linear().col(2);
     o5 = T06.translation() - r[5].d * z6;
+    // A4(theta) (0, 0, d5) = Rz(theta) ((a4, 0, d4) + Rx(alpha4) (0, 0, d5)).
+    w4 = Eigen::Vector3d(r[3].a, -r[3].sa * r[4].d, r[3].d + r[3].ca * r[4].d);
     c5 = row_transform(r[4], 0.0).inverse().translation();
     axis5_in_5 = Eigen::Vector3d(0, r[4].sa, r[4].ca);
     undo_alpha5 = Eigen::AngleAxisd(-std::atan2(r[4].sa, r[4].ca), Eigen::Vector3d::UnitX()).toRotationMatrix();
@@ -41,46 +53,64 @@ struct Search {
 
   Eigen::Matrix3d rot(int row, double theta) const { return row_transform(r[size_t(row)], theta).linear(); }
 
-  // The subproblem at searched angle x, branch by branch (labels 0..3).
-  void branches(double x, Branch (&b)[4]) const {
+  // What the residual needs at one searched angle, shared by its branches.
+  struct At {
+    double c, s;
+    Eigen::Vector3d w;  // joint 6 searched: axis 5 in frame 0 (R06 R56^T axis5_in_5)
+  };
+
+  // The subproblem at searched angle x (cos c, sin s), branch by branch (labels 0..3); only
+  // branch `only` when it is 0..3.
+  void branches(double c, double s, Branch (&b)[4], int only = -1) const {
     for (Branch& one : b) one.valid = false;
     Position3R sols[4];
     int n;
+    At at{c, s, Eigen::Vector3d::Zero()};
     if (method == Method::kSearchWrist) {
-      // Where axes 5 and 6 meet, (0, 0, d5) in frame 4, seen from frame 3.
-      const Eigen::Vector3d w = row_transform(r[3], x) * Eigen::Vector3d(0, 0, r[4].d);
+      // Where axes 5 and 6 meet, seen from frame 3.
+      const Eigen::Vector3d w(c * w4.x() - s * w4.y(), s * w4.x() + c * w4.y(), w4.z());
       n = solve_position_3r(pb, w, o5, sols);
     } else {
       // Where axes 4 and 5 meet, (0, 0, d4) in frame 3: fixed in frame 5, so known in
-      // frame 0 given theta_6.
-      const Eigen::Vector3d o4 = T06 * (row_transform(r[5], x).inverse() * c5);
-      n = solve_position_3r(pb, Eigen::Vector3d(0, 0, r[3].d), o4, sols);
+      // frame 0 given theta_6 (A6^-1 = Tz(-d6) Rz(-theta_6): a6 = alpha6 = 0, dh.hpp).
+      const Eigen::Vector3d in6(c * c5.x() + s * c5.y(), -s * c5.x() + c * c5.y(), c5.z() - r[5].d);
+      const Eigen::Vector3d a(c * axis5_in_5.x() + s * axis5_in_5.y(), -s * axis5_in_5.x() + c * axis5_in_5.y(),
+                              axis5_in_5.z());
+      at.w = T06.linear() * a;
+      n = solve_position_3r(pb, Eigen::Vector3d(0, 0, r[3].d), T06 * in6, sols);
     }
     for (int k = 0; k < n; ++k) {
-      Branch& one = b[sols[k].branch & 3];
+      const int label = sols[k].branch & 3;
+      if (only >= 0 && label != only) continue;
+      Branch& one = b[label];
       one.valid = true;
       one.s = sols[k];
-      one.e = residual(x, one.s);
+      one.e = residual(at, one.s);
     }
   }
 
-  // Axis 5 in frame 3 (joint 6 searched).
-  Eigen::Vector3d axis5_in_3(double x, const Eigen::Matrix3d& R03) const {
-    return R03.transpose() * T06.linear() * rot(5, x).transpose() * axis5_in_5;
+  // R03^T v from the branch's cos and sin.
+  Eigen::Vector3d back_to_3(const Position3R& s, const Eigen::Vector3d& v) const {
+    return rotate_back(r[2], s.c[2], s.s[2], rotate_back(r[1], s.c[1], s.s[1], rotate_back(r[0], s.c[0], s.s[0], v)));
   }
 
-  double residual(double x, const Position3R& s) const {
-    const Eigen::Matrix3d R03 = rot(0, s.t[0]) * rot(1, s.t[1]) * rot(2, s.t[2]);
-    if (method == Method::kSearchWrist) return (R03 * rot(3, x)).col(2).dot(z6) - r[4].ca;
+  double residual(const At& at, const Position3R& s) const {
+    if (method == Method::kSearchWrist) {
+      // Axis 5 (z of frame 4, R03 (sa4 sin, -sa4 cos, ca4)) makes the angle alpha_5 with axis 6.
+      const Eigen::Vector3d v = back_to_3(s, z6);
+      return r[3].sa * (at.s * v.x() - at.c * v.y()) + r[3].ca * v.z() - r[4].ca;
+    }
     // Axis 5 makes the angle alpha_4 with axis 4 (z of frame 3).
-    return axis5_in_3(x, R03).z() - r[3].ca;
+    return back_to_3(s, at.w).z() - r[3].ca;
   }
 
   // All six angles from the searched one and a branch, the other two by the orientation.
   Thetas complete(double x, const Position3R& s) const {
-    const Eigen::Matrix3d R03 = rot(0, s.t[0]) * rot(1, s.t[1]) * rot(2, s.t[2]);
+    const Thetas t3 = {s.angle(0), s.angle(1), s.angle(2), 0, 0, 0};
+    const Eigen::Matrix3d R03 = rot(0, t3[0]) * rot(1, t3[1]) * rot(2, t3[2]);
+    Thetas t = t3;
     if (method == Method::kSearchWrist) {
-      Thetas t = {s.t[0], s.t[1], s.t[2], x, 0, 0};
+      t[3] = x;
       const Eigen::Matrix3d R04 = R03 * rot(3, x);
       // Axis 6 in frame 4 = Rz(theta_5) (0, -sa5, ca5).
       const Eigen::Vector3d v = R04.transpose() * z6;
@@ -89,9 +119,9 @@ struct Search {
       t[5] = std::atan2(M(1, 0), M(0, 0));
       return t;
     }
-    Thetas t = {s.t[0], s.t[1], s.t[2], 0, 0, x};
+    t[5] = x;
     // Axis 5 in frame 3 = Rz(theta_4) (0, -sa4, ca4).
-    const Eigen::Vector3d v = axis5_in_3(x, R03);
+    const Eigen::Vector3d v = R03.transpose() * T06.linear() * rot(5, x).transpose() * axis5_in_5;
     t[3] = std::atan2(v.x() * r[3].sa, -v.y() * r[3].sa);
     // Rz(theta_5) = R34^T R35 Rx(-alpha_5), R35 = R03^T R06 R56^T.
     const Eigen::Matrix3d N =
@@ -103,40 +133,32 @@ struct Search {
 
 }  // namespace
 
-struct GeneralIk::Candidate {
-  double x;
-  Position3R s;
-};
-
 void GeneralIk::search_1d(const Pose& target, const Pose& T06, GeneralSolutions& out) const {
   const Search search(rows_, position_, method_, T06);
   constexpr int N = kSamples1d;
   Branch b[N][4];
-  double x[N];
-  for (int k = 0; k < N; ++k) {
-    x[k] = -M_PI + 2 * M_PI * k / N;
-    search.branches(x[k], b[k]);
-  }
+  for (int k = 0; k < N; ++k) search.branches(sample_c_[size_t(k)], sample_s_[size_t(k)], b[k]);
   // Polish from a sample's configuration (a fold or a near-touch).
   auto seed = [&](double at, const Position3R& s) { accept(target, search.complete(at, s), 30, out); };
   for (int k = 0; k < N; ++k) {
     const int k1 = (k + 1) % N;
-    const double lo_x = x[k], hi_x = k1 ? x[k1] : M_PI;
+    const double lo_x = sample_x_[size_t(k)], hi_x = k1 ? sample_x_[size_t(k1)] : M_PI;
     for (int label = 0; label < 4; ++label) {
       const Branch &lo = b[k][label], &hi = b[k1][label];
       if (lo.valid && hi.valid) {
         if ((lo.e < 0) != (hi.e < 0)) {
-          // Illinois false position on the branch's residual.
+          // Illinois false position on the branch's residual, to 1e-13 rad (cheaper steps
+          // than the polish's, which then mostly has nothing left to do).
           double a = lo_x, fa = lo.e, c = hi_x, fc = hi.e;
           Position3R best = std::abs(fa) < std::abs(fc) ? lo.s : hi.s;
           double best_x = std::abs(fa) < std::abs(fc) ? a : c;
           int side = 0;
           bool lost = false;
-          for (int it = 0; it < 60 && c - a > 1e-14; ++it) {
+          for (int it = 0; it < 40 && c - a > 1e-13; ++it) {
             const double m = (a * fc - c * fa) / (fc - fa);
             const double mid = (m > a && m < c) ? m : 0.5 * (a + c);
             Branch here[4];
-            search.branches(mid, here);
+            search.branches(std::cos(mid), std::sin(mid), here, label);
             if (!here[label].valid) {
               lost = true;
               break;
@@ -144,7 +166,7 @@ void GeneralIk::search_1d(const Pose& target, const Pose& T06, GeneralSolutions&
             const double fm = here[label].e;
             best = here[label].s;
             best_x = mid;
-            if (fm == 0) break;
+            if (std::abs(fm) < 1e-15) break;
             if ((fm < 0) == (fa < 0)) {
               a = mid, fa = fm;
               if (side == -1) fc *= 0.5;
@@ -155,11 +177,13 @@ void GeneralIk::search_1d(const Pose& target, const Pose& T06, GeneralSolutions&
               side = 1;
             }
           }
-          accept(target, search.complete(best_x, best), lost || best.clamped ? 30 : 8, out);
+          // A root where the subproblem is clamped is a root of its least-squares extension:
+          // a seed only when the point is nearly in reach there (a window narrower than the
+          // samples), else nothing.
+          if (best.excess < kClampedSeed) accept(target, search.complete(best_x, best), lost || best.clamped ? 30 : 10, out);
         } else if (std::abs(lo.e) < 0.1) {
           // A local minimum of |e| without a sign change: two roots may lie close by.
-          const int km = (k + N - 1) % N;
-          const Branch& before = b[km][label];
+          const Branch& before = b[(k + N - 1) % N][label];
           if (before.valid && std::abs(lo.e) <= std::abs(before.e) && std::abs(lo.e) <= std::abs(hi.e) &&
               (before.e < 0) == (lo.e < 0))
             seed(lo_x, lo.s);

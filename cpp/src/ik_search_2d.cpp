@@ -37,8 +37,9 @@ void GeneralIk::search_2d(const Pose& target, const Pose& T06, GeneralSolutions&
       const Eigen::Vector3d z3_target = T04.linear() * Eigen::Vector3d(0, r[3].sa, r[3].ca);
       g.n = solve_position_3r(position_, Eigen::Vector3d(0, 0, r[3].d), foot, g.s);
       for (int k = 0; k < g.n; ++k) {
-        const Eigen::Matrix3d R03 = row_transform(r[0], g.s[k].t[0]).linear() * row_transform(r[1], g.s[k].t[1]).linear() *
-                                    row_transform(r[2], g.s[k].t[2]).linear();
+        const Eigen::Matrix3d R03 = row_transform(r[0], g.s[k].angle(0)).linear() *
+                                    row_transform(r[1], g.s[k].angle(1)).linear() *
+                                    row_transform(r[2], g.s[k].angle(2)).linear();
         g.e[k] = (R03.col(2) - z3_target).norm();
         const Eigen::Matrix3d N = R03.transpose() * T04.linear() * undo_alpha4;  // ~ Rz(theta_4)
         g.t4[k] = std::atan2(N(1, 0) - N(0, 1), N(0, 0) + N(1, 1));
@@ -51,7 +52,7 @@ void GeneralIk::search_2d(const Pose& target, const Pose& T06, GeneralSolutions&
     double best_d = 1e300, e = 1e300;
     for (int k = 0; k < g.n; ++k) {
       double d = 0;
-      for (int m = 0; m < 3; ++m) d = std::max(d, std::abs(std::remainder(g.s[k].t[m] - s.t[m], 2 * M_PI)));
+      for (int m = 0; m < 3; ++m) d = std::max(d, std::abs(std::remainder(g.s[k].angle(m) - s.angle(m), 2 * M_PI)));
       if (d < best_d) best_d = d, e = g.e[k];
     }
     return best_d < 0.5 ? e : 1e300;
@@ -66,7 +67,7 @@ void GeneralIk::search_2d(const Pose& target, const Pose& T06, GeneralSolutions&
           for (int dj = -1; dj <= 1 && minimum; ++dj)
             if (di || dj) minimum = near_residual(grid[(i + di + G) % G][(j + dj + G) % G], g.s[k]) >= g.e[k];
         if (!minimum) continue;
-        const Thetas t = {g.s[k].t[0], g.s[k].t[1], g.s[k].t[2], g.t4[k], grid_angle(i), grid_angle(j)};
+        const Thetas t = {g.s[k].angle(0), g.s[k].angle(1), g.s[k].angle(2), g.t4[k], grid_angle(i), grid_angle(j)};
         accept(target, t, 40, out);
       }
     }

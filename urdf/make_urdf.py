@@ -38,6 +38,17 @@ DH = {
         (0.0, 0.0, -PI / 2),
         (0.0, 0.0, 0.0),
     ],
+    # spec/robots.md "The third morphology": the PUMA-like table with the wrist offset of the
+    # FANUC CRX / Yaskawa HC10 family, d_5 = 0.10 m (axes 5 and 6 meet 0.10 m from where
+    # axes 4 and 5 meet, along axis 5). Everything else is the PUMA-like arm's.
+    "wrist_offset": [
+        (0.11, 0.0, PI / 2),
+        (0.0, 0.42, 0.0),
+        (0.0, 0.0, -PI / 2),
+        (0.38, 0.0, PI / 2),
+        (0.10, 0.0, -PI / 2),
+        (0.0, 0.0, 0.0),
+    ],
     "ur_like": [
         (0.117, 0.0, PI / 2),
         (0.0, 0.38, 0.0),
@@ -69,13 +80,15 @@ MASSES = {
 }
 HOSE_MASS = 2.0  # spec/robots.md: a 2 kg point mass at the origin of DH frame 2, on body 2
 
+MASSES["wrist_offset"] = MASSES["puma_like"]  # spec/robots.md: the PUMA-like's, in their DH frames
+
 # spec/robots.md "Limits": 5 rpm / 65 N·m for joints 1-3, 10 rpm / 20 N·m for joints 4-6.
 RPM = 2 * PI / 60
 SPEED = [5 * RPM] * 3 + [10 * RPM] * 3
 EFFORT = [65.0] * 3 + [20.0] * 3
 
 # spec/robots.md "Torch": contact tip in the flange frame; wire = Ry(+45 deg) of flange z.
-CONTACT_TIP = {"puma_like": (0.03, 0.0, 0.37), "ur_like": (0.04, 0.0, 0.0)}
+CONTACT_TIP = {"puma_like": (0.03, 0.0, 0.37), "wrist_offset": (0.03, 0.0, 0.37), "ur_like": (0.04, 0.0, 0.0)}
 TORCH_BEND = PI / 4
 STICK_OUT = 0.015  # spec/welding.md default; weld_tip is the wire tip
 
@@ -133,6 +146,16 @@ GEOMETRY = {
         "link6": [],
     },
 }
+# wrist_offset: the PUMA-like's shapes, with joint 6's actuator at the offset (spec/robots.md:
+# "joint 5's housing sits at the offset"): link 5 carries a 0.09 m housing along joint 5's
+# axis (its z) from the wrist to the offset, then joint 6's actuator along joint 6's axis
+# (link 5's y, DH row 5's Rx(-pi/2)), 0.10 m out.
+GEOMETRY["wrist_offset"] = dict(GEOMETRY["puma_like"])
+GEOMETRY["wrist_offset"]["link5"] = [
+    ("cyl", (0, 0, 0.045), (0, 0, 0.10), R46),  # joint 5 housing out to the offset
+    ("cyl", (0, 0, 0.10), (0, 0.04, 0.10), R46),  # joint 6 actuator
+]
+
 # Torch, in the flange frame: a straight 0.04 m tube along flange z up to the 45-degree
 # bend, then the 0.02 m nozzle along the wire to the contact tip. spec/robots.md excludes
 # "the last 0.03 m of the nozzle" against the workpiece, the nozzle's end being 15 mm from
@@ -140,11 +163,12 @@ GEOMETRY = {
 # nozzle length), its last 0.03 m its own link "nozzle" (so that the allowed-collision
 # list can name it), its first 0.03 m part of the torch link. Behind it the 0.04 m tube
 # keeps more than the 0.01 m margin from both plates of a 45-degree fillet.
-TORCH_START = {"puma_like": 0.06, "ur_like": -0.14}
+TORCH_START = {"puma_like": 0.06, "wrist_offset": 0.06, "ur_like": -0.14}
 NOZZLE_LENGTH = 0.06
 NOZZLE_EXCLUDED = 0.03
 CAMERA = {  # box centre in the flange frame, on the bend side (+x) of the torch tube
     "puma_like": ((0.04, 0.0, 0.22), (0.03, 0.03, 0.05)),
+    "wrist_offset": ((0.04, 0.0, 0.22), (0.03, 0.03, 0.05)),
     "ur_like": ((0.04, 0.0, -0.09), (0.03, 0.03, 0.05)),
 }
 

@@ -14,7 +14,7 @@ namespace weldcpp::ik_general {
 namespace {
 
 // Clamped roots farther out of reach than this (Position3R::excess) seed nothing.
-constexpr double kClampedSeed = 1e-2;
+constexpr double kClampedSeed = 0.1;
 
 struct Branch {
   bool valid = false;
@@ -140,54 +140,81 @@ void GeneralIk::search_1d(const Pose& target, const Pose& T06, GeneralSolutions&
   for (int k = 0; k < N; ++k) search.branches(sample_c_[size_t(k)], sample_s_[size_t(k)], b[k]);
   // Polish from a sample's configuration (a fold or a near-touch).
   auto seed = [&](double at, const Position3R& s) { accept(target, search.complete(at, s), 30, out); };
+  // The roots of one branch's residual between two samples (both valid).
+  auto roots_between = [&](auto&& self, int label, double lo_x, const Branch& lo, double hi_x, const Branch& hi,
+                           int depth) -> void {
+    if (lo.s.clamped != hi.s.clamped && depth < 2) {
+      // The subproblem's reach ends between them: the residual has a kink there, and the
+      // interval can hold a root on either side of it (a root of the least-squares
+      // extension beside the real one). Each side is searched on its own, finer.
+      constexpr int M = 8;
+      Branch prev = lo;
+      double prev_x = lo_x;
+      for (int m = 1; m <= M; ++m) {
+        const double x = m == M ? hi_x : lo_x + (hi_x - lo_x) * m / M;
+        Branch here[4];
+        if (m == M)
+          here[label] = hi;
+        else
+          search.branches(std::cos(x), std::sin(x), here, label);
+        if (!here[label].valid) return;
+        self(self, label, prev_x, prev, x, here[label], depth + 1);
+        prev = here[label];
+        prev_x = x;
+      }
+      return;
+    }
+    if ((lo.e < 0) == (hi.e < 0)) return;
+    // Illinois false position on the branch's residual, to 1e-13 rad (cheaper steps than
+    // the polish's, which then mostly has nothing left to do).
+    double a = lo_x, fa = lo.e, c = hi_x, fc = hi.e;
+    Position3R best = std::abs(fa) < std::abs(fc) ? lo.s : hi.s;
+    double best_x = std::abs(fa) < std::abs(fc) ? a : c;
+    int side = 0;
+    bool lost = false;
+    for (int it = 0; it < 40 && c - a > 1e-13; ++it) {
+      const double m = (a * fc - c * fa) / (fc - fa);
+      const double mid = (m > a && m < c) ? m : 0.5 * (a + c);
+      Branch here[4];
+      search.branches(std::cos(mid), std::sin(mid), here, label);
+      if (!here[label].valid) {
+        lost = true;
+        break;
+      }
+      const double fm = here[label].e;
+      best = here[label].s;
+      best_x = mid;
+      if (std::abs(fm) < 1e-15) break;
+      if ((fm < 0) == (fa < 0)) {
+        a = mid, fa = fm;
+        if (side == -1) fc *= 0.5;
+        side = -1;
+      } else {
+        c = mid, fc = fm;
+        if (side == 1) fa *= 0.5;
+        side = 1;
+      }
+    }
+    // A root where the subproblem is clamped is a root of its least-squares extension: a
+    // seed only when the point is nearly in reach there (a window narrower than the
+    // samples), else nothing.
+    if (best.excess < kClampedSeed) accept(target, search.complete(best_x, best), lost || best.clamped ? 30 : 10, out);
+  };
   for (int k = 0; k < N; ++k) {
     const int k1 = (k + 1) % N;
     const double lo_x = sample_x_[size_t(k)], hi_x = k1 ? sample_x_[size_t(k1)] : M_PI;
     for (int label = 0; label < 4; ++label) {
       const Branch &lo = b[k][label], &hi = b[k1][label];
       if (lo.valid && hi.valid) {
-        if ((lo.e < 0) != (hi.e < 0)) {
-          // Illinois false position on the branch's residual, to 1e-13 rad (cheaper steps
-          // than the polish's, which then mostly has nothing left to do).
-          double a = lo_x, fa = lo.e, c = hi_x, fc = hi.e;
-          Position3R best = std::abs(fa) < std::abs(fc) ? lo.s : hi.s;
-          double best_x = std::abs(fa) < std::abs(fc) ? a : c;
-          int side = 0;
-          bool lost = false;
-          for (int it = 0; it < 40 && c - a > 1e-13; ++it) {
-            const double m = (a * fc - c * fa) / (fc - fa);
-            const double mid = (m > a && m < c) ? m : 0.5 * (a + c);
-            Branch here[4];
-            search.branches(std::cos(mid), std::sin(mid), here, label);
-            if (!here[label].valid) {
-              lost = true;
-              break;
-            }
-            const double fm = here[label].e;
-            best = here[label].s;
-            best_x = mid;
-            if (std::abs(fm) < 1e-15) break;
-            if ((fm < 0) == (fa < 0)) {
-              a = mid, fa = fm;
-              if (side == -1) fc *= 0.5;
-              side = -1;
-            } else {
-              c = mid, fc = fm;
-              if (side == 1) fa *= 0.5;
-              side = 1;
-            }
-          }
-          // A root where the subproblem is clamped is a root of its least-squares extension:
-          // a seed only when the point is nearly in reach there (a window narrower than the
-          // samples), else nothing.
-          if (best.excess < kClampedSeed) accept(target, search.complete(best_x, best), lost || best.clamped ? 30 : 10, out);
-        } else if (std::abs(lo.e) < 0.1) {
-          // A local minimum of |e| without a sign change: two roots may lie close by.
-          const Branch& before = b[(k + N - 1) % N][label];
-          if (before.valid && std::abs(lo.e) <= std::abs(before.e) && std::abs(lo.e) <= std::abs(hi.e) &&
-              (before.e < 0) == (lo.e < 0))
-            seed(lo_x, lo.s);
-        }
+        if ((lo.e < 0) != (hi.e < 0) || lo.s.clamped != hi.s.clamped)
+          roots_between(roots_between, label, lo_x, lo, hi_x, hi, 0);
+        // A local minimum of |e| without a sign change on either side: two roots may lie
+        // close by (or touch, at a singular pose).
+        const Branch& before = b[(k + N - 1) % N][label];
+        if (std::abs(lo.e) < 0.1 && before.valid && std::abs(lo.e) <= std::abs(before.e) &&
+            std::abs(lo.e) <= std::abs(hi.e) && (before.e < 0) == (lo.e < 0) && (hi.e < 0) == (lo.e < 0) &&
+            !lo.s.clamped)
+          seed(lo_x, lo.s);
       } else if (lo.valid != hi.valid) {
         // The branch ends between the samples (the subproblem folds): a root may lie
         // between the last sample and the fold.

@@ -105,7 +105,8 @@ TEST(NoAlloc, InverseDynamics) {
 }
 
 TEST(NoAlloc, IkAndSingularity) {
-  for (const char* name : {"puma_like", "ur_like"}) {
+  // wrist_offset: the general solver's 1D search (spec/robots.md "Every 6R arm").
+  for (const char* name : {"puma_like", "ur_like", "wrist_offset"}) {
     const Robot robot = Robot::from_urdf_file(std::string(WELDCPP_URDF_DIR) + "/" + name + ".urdf");
     RobotData data(robot);
     const IkSolver solver(robot);

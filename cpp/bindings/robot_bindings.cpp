@@ -133,7 +133,8 @@ shape's pose in the link frame. Links without collision geometry map to [].
       .def_property(
           "l_arm", [](const RobotHandle& r) { return r.model->l_arm(); },
           [](RobotHandle& r, double v) { r.model->set_l_arm(v); },
-          "The arm length L_arm in metres that normalises the criteria (spec/robots.md).")
+          "The arm length L_arm in metres that normalises the criteria (spec/robots.md). A general arm's "
+          "singularity measure scales the Jacobian by the L_arm it had when the IK was first used.")
       .def(
           "fk",
           [](RobotHandle& r, const ArrayLike& q_in, const ArrayLike& base_pose) -> py::array_t<double> {

@@ -15,8 +15,8 @@ struct RobotHandle {
   std::shared_ptr<Robot> model;
   std::unique_ptr<RobotData> data;
 
-  // The IK solver, built on first use: building it reads the DH parameters and throws
-  // (ValueError in Python) for a robot of neither family.
+  // The IK solver, built on first use: it reads the DH parameters from the joint axes and
+  // picks a closed form or the general solver (ik.hpp), and keeps the robot's L_arm of then.
   const IkSolver& ik() {
     if (!ik_solver) ik_solver = std::make_unique<IkSolver>(*model);
     return *ik_solver;

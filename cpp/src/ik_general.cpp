@@ -122,14 +122,19 @@ void GeneralIk::accept(const Pose& target, Thetas t, int iterations, GeneralSolu
   if (known(t)) return;
   if (out.count == kMaxSolutions) return;  // cannot happen for a 6R arm (at most 16)
   out.t[size_t(out.count)] = t;
-  const double bound = singular_value_bound_at(t);
+  Matrix6d J_s = p.flange_jacobian;
+  J_s.topRows<3>() /= length_;
+  const double bound = singular_value_bound(J_s);
   out.sigma_bound[size_t(out.count)] = bound;
   out.singular[size_t(out.count)] = bound < kSingularFlag && smallest_singular_value_at(t) < kSingularFlag;
   ++out.count;
 }
 
 double GeneralIk::singular_value_bound_at(const Thetas& t) const {
-  const Matrix6d J = scaled_jacobian(rows_, t, length_);
+  return singular_value_bound(scaled_jacobian(rows_, t, length_));
+}
+
+double GeneralIk::singular_value_bound(const Matrix6d& J) {
   const Eigen::PartialPivLU<Matrix6d> lu(J);
   const double det = lu.determinant();
   if (!(std::abs(det) > 1e-300)) return 0.0;

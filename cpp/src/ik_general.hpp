@@ -72,6 +72,7 @@ Pose chain_pose(const Rows& rows, const Pose& frame6_to_tool, const Thetas& t);
 // most `max_iterations` steps.
 struct PolishResult {
   double position_error = 0, rotation_error = 0;
+  Matrix6d flange_jacobian;  // the geometric Jacobian at the flange at the final thetas (frame 0)
   int iterations = 0;
   bool converged = false;
 };
@@ -135,6 +136,7 @@ class GeneralIk {
   // Lower bound of the smallest singular value of J_s at thetas (1 / |J_s^-1|_F, within a
   // factor sqrt(6) of it), cheaper than the SVD: most solutions are far from singular.
   double singular_value_bound_at(const Thetas& t) const;
+  static double singular_value_bound(const Matrix6d& J_s);
   static constexpr int kGrid2d = 48;
 
  private:

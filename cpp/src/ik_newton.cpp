@@ -76,8 +76,11 @@ PolishResult polish(const Rows& rows, const Pose& frame6_to_tool, const Pose& ta
     const double size = r.position_error + r.rotation_error;
     // Stop once within a hundredth of the tolerance, or when a step no longer helps (the
     // last few ulps, or no convergence).
-    if (r.position_error < 1e-2 * tol && r.rotation_error < 1e-2 * tol) break;
-    if (it >= max_iterations || !(size < previous)) break;
+    if ((r.position_error < 1e-2 * tol && r.rotation_error < 1e-2 * tol) || it >= max_iterations ||
+        !(size < previous)) {
+      r.flange_jacobian = jacobian_at(T, T[kDof].translation());
+      break;
+    }
     previous = size;
     ++r.iterations;
     const Matrix6d J = jacobian_at(T, tool.translation());

@@ -71,7 +71,7 @@ Trig1 fit(F f) {
 // clamped, `clamped` set) is returned twice instead, else none.
 int roots_degree1_cs(const Trig1& f, double tol, double (&c)[2], double (&s)[2], bool& fold, bool clamp,
                      bool& clamped, double& excess) {
-  const double r = std::hypot(f.fc, f.fs);
+  const double r = std::sqrt(f.fc * f.fc + f.fs * f.fs);
   fold = false;
   clamped = false;
   excess = 0;

@@ -143,25 +143,26 @@ void GeneralIk::search_1d(const Pose& target, const Pose& T06, GeneralSolutions&
   // The roots of one branch's residual between two samples (both valid).
   auto roots_between = [&](auto&& self, int label, double lo_x, const Branch& lo, double hi_x, const Branch& hi,
                            int depth) -> void {
-    if (lo.s.clamped != hi.s.clamped && depth < 2) {
+    if (lo.s.clamped != hi.s.clamped && depth == 0) {
       // The subproblem's reach ends between them: the residual has a kink there, and the
       // interval can hold a root on either side of it (a root of the least-squares
-      // extension beside the real one). Each side is searched on its own, finer.
-      constexpr int M = 8;
-      Branch prev = lo;
-      double prev_x = lo_x;
-      for (int m = 1; m <= M; ++m) {
-        const double x = m == M ? hi_x : lo_x + (hi_x - lo_x) * m / M;
+      // extension beside the real one). The edge is bisected to 1/64 of the interval and
+      // each side searched on its own.
+      double p_x = lo_x, q_x = hi_x;
+      Branch p = lo, q = hi;
+      for (int it = 0; it < 6; ++it) {
+        const double mid = 0.5 * (p_x + q_x);
         Branch here[4];
-        if (m == M)
-          here[label] = hi;
-        else
-          search.branches(std::cos(x), std::sin(x), here, label);
+        search.branches(std::cos(mid), std::sin(mid), here, label);
         if (!here[label].valid) return;
-        self(self, label, prev_x, prev, x, here[label], depth + 1);
-        prev = here[label];
-        prev_x = x;
+        if (here[label].s.clamped == lo.s.clamped)
+          p = here[label], p_x = mid;
+        else
+          q = here[label], q_x = mid;
       }
+      self(self, label, lo_x, lo, p_x, p, 1);
+      self(self, label, p_x, p, q_x, q, 1);
+      self(self, label, q_x, q, hi_x, hi, 1);
       return;
     }
     if ((lo.e < 0) == (hi.e < 0)) return;

@@ -19,7 +19,8 @@ from .path import Path as TorchPath
 # spec/welding.md rules 1-5, in the order a first failure is reported.
 RULES = ("reach", "collision", "singularity", "speed", "torque")
 _BITS = {name: _core.RULES[name] for name in RULES}
-FAMILIES = ("shoulder", "elbow", "wrist")
+# "jacobian": a general arm's one family (the scaled Jacobian's smallest singular value, spec/robots.md).
+FAMILIES = ("shoulder", "elbow", "wrist", "jacobian")
 # Two postures reach "a similar result" when their criterion values are within 5 % of
 # each other (the paper counts postures with similar results without a number).
 SIMILAR_REL = 0.05

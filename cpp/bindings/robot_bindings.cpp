@@ -130,6 +130,18 @@ shape's pose in the link frame. Links without collision geometry map to [].
       .def_property_readonly(
           "torque_limits", [](const RobotHandle& r) { return vector_out(r.model->torque_limits()); },
           "Joint torque limits in N·m, (6,).")
+      .def_property_readonly(
+          "position_lower", [](const RobotHandle& r) { return vector_out(r.model->position_lower()); },
+          R"doc(
+Joint position lower limits in rad, (6,): a revolute joint's <limit lower=>, -inf for a
+continuous joint (spec/robots.md, Joint position limits; rule 0 of feasibility).
+)doc")
+      .def_property_readonly(
+          "position_upper", [](const RobotHandle& r) { return vector_out(r.model->position_upper()); },
+          R"doc(
+Joint position upper limits in rad, (6,): a revolute joint's <limit upper=>, +inf for a
+continuous joint.
+)doc")
       .def_property(
           "l_arm", [](const RobotHandle& r) { return r.model->l_arm(); },
           [](RobotHandle& r, double v) { r.model->set_l_arm(v); },

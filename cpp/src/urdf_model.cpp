@@ -3,6 +3,7 @@
 #include <console_bridge/console.h>
 #include <urdf_parser/urdf_parser.h>
 
+#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <functional>
@@ -59,6 +60,13 @@ KDL::RigidBodyInertia to_kdl(const urdf::Inertial& in) {
   // Rotate it into the link frame (KDL rotates rigid-body inertias, not rotational ones).
   const KDL::RigidBodyInertia rotated = origin.M * KDL::RigidBodyInertia(0.0, KDL::Vector::Zero(), at_com);
   return KDL::RigidBodyInertia(in.mass, origin.p, rotated.getRotationalInertia());
+}
+
+// A number as the URDF would write it (shortest round trip, not std::to_string's 6 decimals).
+std::string number(double x) {
+  char buf[32];
+  const auto end = std::to_chars(buf, buf + sizeof buf, x).ptr;
+  return std::string(buf, end);
 }
 
 bool is_movable(const urdf::Joint& j) {
@@ -253,6 +261,19 @@ Robot UrdfConverter::convert(const urdf::ModelInterface& model, const std::strin
       fail("joint '" + j->name + "' needs <limit velocity= effort=> with positive values (spec/robots.md, Limits)");
     r.speed_limits_[i] = j->limits->velocity;
     r.torque_limits_[i] = j->limits->effort;
+    // spec/robots.md "Joint position limits": a revolute joint's lower and upper bound its
+    // angle (urdfdom reads a missing one as 0, the URDF default); a continuous joint keeps
+    // the unlimited default. An empty range cannot be tracked (and lower = upper = 0 is
+    // what a revolute joint without lower and upper gets), so both are refused by name.
+    if (j->type != urdf::Joint::REVOLUTE) continue;
+    const double lower = j->limits->lower, upper = j->limits->upper;
+    if (!(lower < upper))
+      fail("joint '" + j->name + "': <limit lower=\"" + number(lower) + "\" upper=\"" + number(upper) +
+           "\"> expected lower < upper (radians; a revolute joint without lower and upper has both 0: give them, "
+           "or make the joint continuous)");
+    r.position_lower_[i] = lower;
+    r.position_upper_[i] = upper;
+    r.has_position_limits_ = true;
   }
   auto movable_index = [&](const std::string& joint) -> int {
     for (int i = 0; i < kDof; ++i)

@@ -190,6 +190,18 @@ class Robot:
     def name(self) -> str:
         ...
     @property
+    def position_lower(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        Joint position lower limits in rad, (6,): a revolute joint's <limit lower=>, -inf for a
+        continuous joint (spec/robots.md, Joint position limits; rule 0 of feasibility).
+        """
+    @property
+    def position_upper(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        Joint position upper limits in rad, (6,): a revolute joint's <limit upper=>, +inf for a
+        continuous joint.
+        """
+    @property
     def speed_limits(self) -> numpy.typing.NDArray[numpy.float64]:
         """
         Joint speed limits in rad/s, (6,).

@@ -1,6 +1,7 @@
 #pragma once
 // The robot model (Pinocchio's Model/Data split, design.md): built once from a URDF,
 // immutable afterwards, shared by every thread; per-thread workspaces live in RobotData.
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -60,6 +61,13 @@ class Robot {
   // spec/robots.md "Limits": <limit velocity= effort=> of each joint (rad/s, N·m).
   const Vector6d& speed_limits() const { return speed_limits_; }
   const Vector6d& torque_limits() const { return torque_limits_; }
+  // spec/robots.md "Joint position limits": a revolute joint's <limit lower= upper=> (rad);
+  // a continuous joint is unlimited (-inf, +inf). Rule 0 of feasibility checks the tracked,
+  // unwrapped angle against them (evaluation.hpp, kRuleLimit).
+  const Vector6d& position_lower() const { return position_lower_; }
+  const Vector6d& position_upper() const { return position_upper_; }
+  // Whether some joint has a finite position limit (false for the paper's arms).
+  bool has_position_limits() const { return has_position_limits_; }
   // The paper's normalisation length for the criteria (spec/robots.md: L_arm). Defaults to
   // upper arm plus forearm at the zero posture; the bundled robots set the paper's values.
   double l_arm() const { return l_arm_; }
@@ -76,6 +84,9 @@ class Robot {
   KDL::Chain chain_, arm_chain_;
   Vector6d speed_limits_ = Vector6d::Zero();
   Vector6d torque_limits_ = Vector6d::Zero();
+  Vector6d position_lower_ = Vector6d::Constant(-std::numeric_limits<double>::infinity());
+  Vector6d position_upper_ = Vector6d::Constant(std::numeric_limits<double>::infinity());
+  bool has_position_limits_ = false;
   double l_arm_ = 0.0;
 };
 

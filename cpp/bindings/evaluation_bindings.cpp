@@ -58,11 +58,12 @@ class PairNames {
 py::dict to_dict(const PostureTrack& t, PairNames& names) {
   const py::ssize_t n = py::ssize_t(t.verdicts.size());
   py::array_t<std::uint8_t> rules(n);
-  py::array_t<std::int8_t> speed_joint(n), torque_joint(n), family(n);
+  py::array_t<std::int8_t> speed_joint(n), torque_joint(n), family(n), limit_joint(n);
   py::array_t<double> pair_distance(n);
   py::list pair_a(n), pair_b(n);
   std::uint8_t* rule_bits = rules.mutable_data();
-  std::int8_t *speed = speed_joint.mutable_data(), *torque = torque_joint.mutable_data(), *fam = family.mutable_data();
+  std::int8_t *speed = speed_joint.mutable_data(), *torque = torque_joint.mutable_data(), *fam = family.mutable_data(),
+              *limit = limit_joint.mutable_data();
   double* distance = pair_distance.mutable_data();
   for (py::ssize_t i = 0; i < n; ++i) {
     const SampleVerdict& v = t.verdicts[size_t(i)];
@@ -70,6 +71,7 @@ py::dict to_dict(const PostureTrack& t, PairNames& names) {
     speed[i] = v.speed_joint;
     torque[i] = v.torque_joint;
     fam[i] = v.family;
+    limit[i] = v.limit_joint;
     distance[i] = v.pair.link >= 0 ? v.pair.distance : std::nan("");
     auto [a, b] = names.of(v.pair);
     pair_a[size_t(i)] = a;
@@ -87,6 +89,7 @@ py::dict to_dict(const PostureTrack& t, PairNames& names) {
   d["speed_joint"] = speed_joint;
   d["torque_joint"] = torque_joint;
   d["family"] = family;
+  d["limit_joint"] = limit_joint;
   d["pair_a"] = pair_a;
   d["pair_b"] = pair_b;
   d["pair_distance"] = pair_distance;
@@ -114,7 +117,8 @@ py::dict to_dict(const PostureTrack& t, PairNames& names) {
 constexpr size_t kShortPathSamples = 8;
 
 void bind_evaluation(py::module_& m) {
-  py::dict rules;
+  py::dict rules;  // in the order failures are named: rule 0 (joint limits), then rules 1-5
+  rules["joint limit"] = int(kRuleLimit);
   rules["reach"] = int(kRuleReach);
   rules["collision"] = int(kRuleCollision);
   rules["singularity"] = int(kRuleSingular);
@@ -197,7 +201,8 @@ void bind_evaluation(py::module_& m) {
       py::arg("jump_tol_deg") = 10.0, py::arg("threads") = 0, py::arg("torque_model") = "static",
       py::arg("reference_collisions") = false, py::arg("verdicts_only") = false, R"doc(
 Track every IK posture of the first pose along a sampled path and check each sample
-(spec/welding.md: reach, collision, singularity, joint speed, torque).
+(spec/robots.md rule 0: joint position limits; spec/welding.md: reach, collision,
+singularity, joint speed, torque).
 
 Parameters
 ----------
@@ -220,12 +225,12 @@ free_spin : bool
 spin_objective : {"longest_run", "lowest_speed_ratio"}
     What the free spin optimises after the longest run: the least joint motion with
     every rule kept (speed included), or, for criterion 3, the lowest peak joint speed
-    ratio with rules 1, 2, 3 and 5 kept (speed is not a failure there).
+    ratio with rules 0, 1, 2, 3 and 5 kept (speed is not a failure there).
 all_rules : bool
     Check every rule at every sample (else skip collision where a cheaper rule failed).
 whole_seam : bool
     Screening for a search: postures (and free-spin runs) start at the first sample and
-    each is checked up to its first failure of rules 1, 2, 3 or 5; later samples are left
+    each is checked up to its first failure of rules 0, 1, 2, 3 or 5; later samples are left
     unchecked (flagged reach, q NaN). Only "does a posture weld the whole seam" is exact.
 jump_tol_deg : float
     A tracked joint moving more than this between two samples is a branch change.
@@ -241,7 +246,7 @@ reference_collisions : bool
     search, every state's holding torques by KDL's RNE. Slow.
 verdicts_only : bool
     Verdicts and the ranking's figures only (placement sweeps): a collision's pair may be
-    reported with an upper bound of its distance, tau is computed only where rules 1-3
+    reported with an upper bound of its distance, tau is computed only where rules 0-3
     hold (NaN, rule 5 unflagged elsewhere, unless nothing is feasible), and tau_dyn is
     NaN (its figures 0) unless torque_model is "dynamic". Feasibility, intervals, qd,
     the figures and the first failing rule of each sample that is judged are unchanged.
@@ -251,7 +256,8 @@ Returns
 list of dict
     One per starting posture: label, q, qd, qdd (accelerations, central second
     differences), tau (static), tau_dyn (dynamic) (N, 6), spin (N,) or None, rules (N,)
-    bit flags (RULES), speed_joint, torque_joint, family (N,), pair_a, pair_b,
+    bit flags (RULES), speed_joint, torque_joint, family, limit_joint (N,; -1 where that
+    rule holds; limit_joint: the joint furthest outside its position limits), pair_a, pair_b,
     pair_distance, feasible_fraction, interval (first, last) or None, and the figures
     qd_mean_pct, tau_mean_pct, qd_max_pct, qd_max_joint, tau_max_pct, tau_max_joint,
     tau_dyn_mean_pct, tau_dyn_max_pct, tau_dyn_max_joint, and the largest

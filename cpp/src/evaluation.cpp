@@ -231,13 +231,13 @@ class SolvedPrefix {
 };
 
 // Screening (EvaluationRequest::whole_seam): posture p of the first sample, from there up
-// to its first failure of rules 1, 2, 3 or 5; every later sample is flagged rule 1.
-void screen_posture(SolvedPrefix& solutions, int p, const std::vector<double>& times, const EvaluationRequest& request,
-                    SampleChecker& checker, PostureTrack& tr) {
+// to its first failure of rules 0, 1, 2, 3 or 5; every later sample is flagged rule 1.
+void screen_posture(const Robot& robot, SolvedPrefix& solutions, int p, const std::vector<double>& times,
+                    const EvaluationRequest& request, SampleChecker& checker, PostureTrack& tr) {
   const size_t n = times.size();
   start_track(solutions.at(0)[p].label, n, tr);
-  const std::uint8_t stop = kRuleReach | kRuleCollision | kRuleSingular | kRuleTorque;
-  Vector6d q = solutions.at(0)[p].q;
+  const std::uint8_t stop = kRuleLimit | kRuleReach | kRuleCollision | kRuleSingular | kRuleTorque;
+  Vector6d q = start_within_limits(robot, solutions.at(0)[p].q);
   for (size_t i = 0; i < n; ++i) {
     double jump = 0;
     const Vector6d prev = q;
@@ -255,12 +255,15 @@ void screen_posture(SolvedPrefix& solutions, int p, const std::vector<double>& t
   checker.finish(times, tr);
 }
 
-// One posture (solution p at the seed sample) followed along the path and checked.
-void track_posture(const std::vector<IkSolutions>& solutions, size_t seed, int p, const std::vector<double>& times,
-                   const EvaluationRequest& request, SampleChecker& checker, PostureTrack& tr) {
+// One posture (solution p at the seed sample) followed along the path and checked. It
+// starts within the joint limits where a turn of the IK's angle is (start_within_limits);
+// from there the unwrapped angles are followed, and rule 0 judges them as they are.
+void track_posture(const Robot& robot, const std::vector<IkSolutions>& solutions, size_t seed, int p,
+                   const std::vector<double>& times, const EvaluationRequest& request, SampleChecker& checker,
+                   PostureTrack& tr) {
   const size_t n = solutions.size();
   start_track(solutions[seed][p].label, n, tr);
-  tr.q[seed] = solutions[seed][p].q;
+  tr.q[seed] = start_within_limits(robot, solutions[seed][p].q);
   // Followed from the seed to the end, then from the seed back to the start.
   for (const int dir : {+1, -1}) {
     Vector6d prev = tr.q[seed];
@@ -296,7 +299,7 @@ std::vector<PostureTrack> evaluate_path(const EvaluationContext& ctx, const std:
     SolvedPrefix solutions(ctx.ik, local, request.stop);
     return follow_postures(ctx, base, request, solutions.at(0).count, [&](int p, SampleChecker& checker,
                                                                           PostureTrack& tr) {
-      screen_posture(solutions, p, times, request, checker, tr);
+      screen_posture(ctx.robot, solutions, p, times, request, checker, tr);
     });
   }
   // IK once per sample, shared by every posture.
@@ -309,7 +312,7 @@ std::vector<PostureTrack> evaluate_path(const EvaluationContext& ctx, const std:
   const size_t seed = seed_sample(solutions, local);
   return follow_postures(ctx, base, request, solutions[seed].count, [&](int p, SampleChecker& checker,
                                                                         PostureTrack& tr) {
-    track_posture(solutions, seed, p, times, request, checker, tr);
+    track_posture(ctx.robot, solutions, seed, p, times, request, checker, tr);
   });
 }
 

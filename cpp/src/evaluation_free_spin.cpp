@@ -19,7 +19,7 @@
 //   and the run is the longest, then the least joint motion; a seam that is only partly
 //   weldable (cases 1 and 2) gets its longest weldable part.
 // - kLowestSpeedRatio (criterion 3, spec/welding.md): speed is not a failure there, since
-//   v_max rescales the travel speed. Transitions keep rules 1, 2, 3 and 5; the run is the
+//   v_max rescales the travel speed. Transitions keep rules 0, 1, 2, 3 and 5; the run is the
 //   longest, then the one whose largest step speed ratio max_j |dq_j / dt| / qd_j_max is
 //   the lowest (a bottleneck path: exact, as the peak only grows along a run), then the
 //   least joint motion. That last tie-break is not exact: a state keeps only its lowest
@@ -31,6 +31,18 @@
 // (finish_track) are central differences within the run, a weighted mean of the two
 // adjacent steps, and one-sided at its ends (the run is a piece of its own), so a run the
 // DP keeps under the limit is under it in the report too.
+//
+// Rule 0 (joint position limits, spec/robots.md) depends on the unwrapped angle, not on the
+// state: a state's angles are those of the run that reached it, which another run may reach
+// a whole turn apart. So the DP checks it on the angles it carries, not in the state memo:
+// a run starts at a state only where its angles (start_within_limits, as the fixed spin's
+// seed) are within the limits, and a step is taken only to angles within them (after
+// step_to's cache, which holds what depends on the angles modulo 2 pi). A state keeps one
+// run, so of two runs reaching it a turn apart only the better-ranked one goes on, and it
+// may meet a limit the other would not have: with limited joints the longest run is the
+// longest among those the DP keeps, not proven the longest. The returned track is judged on
+// rule 0 like every other (SampleChecker::check, below). With continuous joints (the
+// paper's arms) the check never fails and the DP is unchanged.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -229,11 +241,12 @@ std::vector<PostureTrack> evaluate_path_free_spin(const EvaluationContext& ctx, 
         for (const size_t id : order) {
           const int k = dp.spin_of(id), j = Dp::solution_of(id);
           if (dp.start[id] == never) {  // a start of this label (order holds no other unreached state)
-            if (!feasible(i, k, j)) continue;
+            const Vector6d q0 = start_within_limits(ctx.robot, dp.at(i, k)[j].q);
+            if (limit_violation(ctx.robot, q0) >= 0 || !feasible(i, k, j)) continue;
             dp.start[id] = i;
             dp.peak[id] = dp.cost[id] = 0.0;
             dp.back[id] = -1;
-            dp.q[id] = dp.at(i, k)[j].q;
+            dp.q[id] = q0;
             touched.push_back(id);
           }
           alive = true;
@@ -267,6 +280,7 @@ std::vector<PostureTrack> evaluate_path_free_spin(const EvaluationContext& ctx, 
               continue;
             }
             step_to = std::int8_t(j2);
+            if (limit_violation(ctx.robot, q2) >= 0) continue;  // rule 0 on this step (not cached: see the top)
             const double p = lowest_ratio ? std::max(dp.peak[id], ratio) : 0.0;
             const size_t to = dp.id(i + 1, k2, j2);
             const double cst = dp.cost[id] + dq.norm();
@@ -329,7 +343,7 @@ std::vector<PostureTrack> evaluate_path_free_spin(const EvaluationContext& ctx, 
     } else {
       run_begin = run_end = first;
       k_begin = k_end = first_k;
-      tr.q[size_t(first)] = dp.at(first, first_k)[first_j].q;
+      tr.q[size_t(first)] = start_within_limits(ctx.robot, dp.at(first, first_k)[first_j].q);
       tr.spin[size_t(first)] = dp.spin(first, first_k);
     }
     // Outside the run: keep its end candidates and follow by continuity both ways, as for

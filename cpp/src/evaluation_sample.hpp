@@ -1,6 +1,7 @@
 #pragma once
 // Per-sample checks of the feasibility engine shared by the fixed- and free-spin paths:
-// rules 3 (singularity), 5 (torque) and 2 (collision) at one configuration.
+// rules 0 (joint limits), 3 (singularity), 5 (torque) and 2 (collision) at one
+// configuration, and how a tracked posture starts and changes branch.
 #include <cmath>
 #include <memory>
 
@@ -14,6 +15,46 @@ namespace weldcpp::evaluation_detail {
 inline Vector6d unwrap_near(const Vector6d& x, const Vector6d& ref) {
   Vector6d out;
   for (int j = 0; j < kDof; ++j) out[j] = x[j] + 2 * M_PI * std::round((ref[j] - x[j]) / (2 * M_PI));
+  return out;
+}
+
+// Rule 0 (spec/robots.md "Joint position limits"): the joint furthest outside its position
+// limits at q, or -1 when every joint is within them. q is the tracked, unwrapped angle (a
+// joint may have turned past pi); no margin: an angle on its limit is within. Continuous
+// joints (infinite limits, the paper's arms) never fail.
+inline int limit_violation(const Robot& robot, const Vector6d& q) {
+  if (!robot.has_position_limits()) return -1;
+  int worst = -1;
+  double by = 0.0;
+  for (int j = 0; j < kDof; ++j) {
+    const double out = std::max(robot.position_lower()[j] - q[j], q[j] - robot.position_upper()[j]);
+    if (out > by) {
+      by = out;
+      worst = j;
+    }
+  }
+  return worst;
+}
+
+// The angles a posture starts from, at the sample its tracking starts (the seed sample; a
+// free-spin run's first sample): IK returns each joint wrapped to (-pi, pi], but a revolute
+// joint's range need not lie in that window (a UR's is [-2 pi, 2 pi], and a range like
+// [0, 5] holds -2 only as -2 + 2 pi). So a joint whose IK value is outside its limits starts
+// from the value + 2 pi or - 2 pi where that is within them (only one of the two can be: the
+// value is below the range or above it); else it keeps the IK value, and rule 0 fails there.
+// Assumption: a range wider than 2 pi holds an angle within (-pi, pi] at several turns;
+// the posture starts from the IK's own (wrapped) value whenever that is within the limits,
+// and the other turns are not separate postures (nor tried as starts); a range that misses
+// (-3 pi, 3 pi] entirely is not searched further either.
+inline Vector6d start_within_limits(const Robot& robot, const Vector6d& q) {
+  if (!robot.has_position_limits()) return q;
+  Vector6d out = q;
+  const Vector6d &lower = robot.position_lower(), &upper = robot.position_upper();
+  for (int j = 0; j < kDof; ++j) {
+    if (q[j] >= lower[j] && q[j] <= upper[j]) continue;
+    const double turned = q[j] + (q[j] < lower[j] ? 2 * M_PI : -2 * M_PI);
+    if (turned >= lower[j] && turned <= upper[j]) out[j] = turned;
+  }
   return out;
 }
 
@@ -128,12 +169,13 @@ class SampleChecker {
     torque_lipschitz_ = (base.linear().transpose() * world_gravity()).norm() * gravity_torque_lipschitz(ctx.robot);
   }
 
-  // Rules 3, 5 and 2 at q; the torque is written to tau.
+  // Rules 0, 3, 5 and 2 at q; the torque is written to tau.
   void check(const Vector6d& q, SampleVerdict& v, Vector6d& tau) {
     if (lazy_torques()) {
-      // EvaluationRequest::verdicts_only: rules 3 and 2, then the torque (KDL's RNE, the
+      // EvaluationRequest::verdicts_only: rules 0, 3 and 2, then the torque (KDL's RNE, the
       // costliest rule left) only where the sample is still feasible.
       poll_stop(request_.stop);
+      check_limits(q, v);
       check_singularity(q, v);
       check_collision(q, v);
       if (v.rules) {
@@ -148,13 +190,22 @@ class SampleChecker {
     check_collision(q, v);
   }
 
-  // Rules 3 and 5 (microseconds), then rule 2 (the collision query, the costly one). Rule 5
-  // is judged here on the static torques, unless the request's torque model is dynamic:
-  // then finish() judges it on the path's dynamic torques.
+  // Rules 0, 3 and 5 (microseconds; check() then asks rule 2, the collision query, the
+  // costly one). Rule 5 is judged here on the static torques, unless the request's torque
+  // model is dynamic: then finish() judges it on the path's dynamic torques.
   void check_cheap(const Vector6d& q, SampleVerdict& v, Vector6d& tau) {
     poll_stop(request_.stop);  // every checked sample of both evaluations passes here
+    check_limits(q, v);
     check_singularity(q, v);
     check_torque(q, v, tau);
+  }
+
+  // Rule 0 on the tracked, unwrapped angles (limit_violation).
+  void check_limits(const Vector6d& q, SampleVerdict& v) const {
+    const int j = limit_violation(ctx_.robot, q);
+    if (j < 0) return;
+    v.rules |= kRuleLimit;
+    v.limit_joint = std::int8_t(j);
   }
 
   // Rule 3: the nearest singular family closer than the margin, if any. Along a track the

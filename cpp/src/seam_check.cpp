@@ -7,6 +7,7 @@ namespace weldcpp {
 
 const char* rule_name(std::uint8_t rule) {
   switch (rule) {
+    case kRuleLimit: return "joint limit";
     case kRuleReach: return "reach";
     case kRuleCollision: return "collision";
     case kRuleSingular: return "singularity";
@@ -31,11 +32,12 @@ PostureFailure first_failure(const PostureTrack& t) {
   if (i < 0) return f;  // feasible everywhere
   const SampleVerdict& v = t.verdicts[size_t(i)];
   f.sample = i;
-  for (const std::uint8_t bit : {kRuleReach, kRuleCollision, kRuleSingular, kRuleSpeed, kRuleTorque})
+  for (const std::uint8_t bit : {kRuleLimit, kRuleReach, kRuleCollision, kRuleSingular, kRuleSpeed, kRuleTorque})
     if (v.rules & bit) {
       f.rule = bit;
       break;
     }
+  if (f.rule == kRuleLimit) f.joint = v.limit_joint;
   if (f.rule == kRuleSpeed) f.joint = v.speed_joint;
   if (f.rule == kRuleTorque) f.joint = v.torque_joint;
   if (f.rule == kRuleSingular) f.family = v.family;

@@ -390,7 +390,8 @@ class Scene:
 def evaluate_path(robot: Robot, poses: numpy.typing.ArrayLike, times: numpy.typing.ArrayLike, base_pose: numpy.typing.ArrayLike, scene: Scene = None, *, mount: str | None = None, margin: typing.SupportsFloat | typing.SupportsIndex = 0.01, singularity_margin_deg: typing.SupportsFloat | typing.SupportsIndex = 6.0, free_spin: bool = False, spin_step_deg: typing.SupportsFloat | typing.SupportsIndex = 10.0, spin_objective: str = 'longest_run', all_rules: bool = True, whole_seam: bool = False, jump_tol_deg: typing.SupportsFloat | typing.SupportsIndex = 10.0, threads: typing.SupportsInt | typing.SupportsIndex = 0, torque_model: str = 'static', reference_collisions: bool = False, verdicts_only: bool = False) -> list:
     """
     Track every IK posture of the first pose along a sampled path and check each sample
-    (spec/welding.md: reach, collision, singularity, joint speed, torque).
+    (spec/robots.md rule 0: joint position limits; spec/welding.md: reach, collision,
+    singularity, joint speed, torque).
     
     Parameters
     ----------
@@ -413,12 +414,12 @@ def evaluate_path(robot: Robot, poses: numpy.typing.ArrayLike, times: numpy.typi
     spin_objective : {"longest_run", "lowest_speed_ratio"}
         What the free spin optimises after the longest run: the least joint motion with
         every rule kept (speed included), or, for criterion 3, the lowest peak joint speed
-        ratio with rules 1, 2, 3 and 5 kept (speed is not a failure there).
+        ratio with rules 0, 1, 2, 3 and 5 kept (speed is not a failure there).
     all_rules : bool
         Check every rule at every sample (else skip collision where a cheaper rule failed).
     whole_seam : bool
         Screening for a search: postures (and free-spin runs) start at the first sample and
-        each is checked up to its first failure of rules 1, 2, 3 or 5; later samples are left
+        each is checked up to its first failure of rules 0, 1, 2, 3 or 5; later samples are left
         unchecked (flagged reach, q NaN). Only "does a posture weld the whole seam" is exact.
     jump_tol_deg : float
         A tracked joint moving more than this between two samples is a branch change.
@@ -434,7 +435,7 @@ def evaluate_path(robot: Robot, poses: numpy.typing.ArrayLike, times: numpy.typi
         search, every state's holding torques by KDL's RNE. Slow.
     verdicts_only : bool
         Verdicts and the ranking's figures only (placement sweeps): a collision's pair may be
-        reported with an upper bound of its distance, tau is computed only where rules 1-3
+        reported with an upper bound of its distance, tau is computed only where rules 0-3
         hold (NaN, rule 5 unflagged elsewhere, unless nothing is feasible), and tau_dyn is
         NaN (its figures 0) unless torque_model is "dynamic". Feasibility, intervals, qd,
         the figures and the first failing rule of each sample that is judged are unchanged.
@@ -444,7 +445,8 @@ def evaluate_path(robot: Robot, poses: numpy.typing.ArrayLike, times: numpy.typi
     list of dict
         One per starting posture: label, q, qd, qdd (accelerations, central second
         differences), tau (static), tau_dyn (dynamic) (N, 6), spin (N,) or None, rules (N,)
-        bit flags (RULES), speed_joint, torque_joint, family (N,), pair_a, pair_b,
+        bit flags (RULES), speed_joint, torque_joint, family, limit_joint (N,; -1 where that
+        rule holds; limit_joint: the joint furthest outside its position limits), pair_a, pair_b,
         pair_distance, feasible_fraction, interval (first, last) or None, and the figures
         qd_mean_pct, tau_mean_pct, qd_max_pct, qd_max_joint, tau_max_pct, tau_max_joint,
         tau_dyn_mean_pct, tau_dyn_max_pct, tau_dyn_max_joint, and the largest
@@ -471,4 +473,4 @@ def posture_name(label: typing.SupportsInt | typing.SupportsIndex) -> str:
     """
     Name of a posture label 0..7 (bit 0 shoulder, bit 1 elbow, bit 2 wrist): e.g. 'S+E-W+'.
     """
-RULES: dict = {'reach': 1, 'collision': 2, 'singularity': 4, 'speed': 8, 'torque': 16}
+RULES: dict = {'joint limit': 32, 'reach': 1, 'collision': 2, 'singularity': 4, 'speed': 8, 'torque': 16}

@@ -260,7 +260,8 @@ def cmd_study(args: argparse.Namespace) -> int:
     return 0
 
 
-_REASONS = {"reach": "the pose is out of reach or the tracked solution jumped",
+_REASONS = {"joint limit": "a tracked joint angle outside the joint's position limits (the URDF's revolute <limit>)",
+            "reach": "the pose is out of reach or the tracked solution jumped",
             "collision": "bodies closer than the 0.01 m margin",
             "singularity": "within 6 deg of a singularity",
             "speed": "a joint speed over its limit",

@@ -16,8 +16,9 @@ from . import _core, robots
 from .cases import Case, bundled, load_case
 from .path import Path as TorchPath
 
-# spec/welding.md rules 1-5, in the order a first failure is reported.
-RULES = ("reach", "collision", "singularity", "speed", "torque")
+# spec/robots.md's rule 0 (joint position limits) and spec/welding.md's rules 1-5, in the
+# order a first failure is reported.
+RULES = ("joint limit", "reach", "collision", "singularity", "speed", "torque")
 _BITS = {name: _core.RULES[name] for name in RULES}
 FAMILIES = ("shoulder", "elbow", "wrist")
 # Two postures reach "a similar result" when their criterion values are within 5 % of
@@ -75,8 +76,8 @@ class PostureResult:
     tau_diff_max_pct: float = 0.0
     tau_diff_max_joint: int = -1
     # The engine's per-sample details (weldcpp._core.evaluate_path): speed_joint,
-    # torque_joint, family (N,) and pair_a, pair_b (lists, None where no collision); the
-    # viewer reads them to name a sample's failure without recomputing it.
+    # torque_joint, family, limit_joint (N,) and pair_a, pair_b (lists, None where no
+    # collision); the viewer reads them to name a sample's failure without recomputing it.
     per_sample: dict = field(default_factory=dict)
 
     @property
@@ -146,19 +147,31 @@ def _first_failure(d: dict, s: np.ndarray, ignore: int = 0) -> Failure | None:
     else:
         i0, i1 = interval
         i = i1 + 1 if i1 + 1 < len(s) else i0 - 1
-    bits = int(rules[i])
-    rule = next(r for r in RULES if bits & _BITS[r])
+    rule = first_rule(int(rules[i]))
+    return Failure(rule, failure_what(rule, d, d["q"], i), i, float(s[i]))
+
+
+def first_rule(bits: int) -> str | None:
+    """The first rule of RULES whose bit is set in ``bits`` (None: feasible)."""
+    return next((r for r in RULES if bits & _BITS[r]), None)
+
+
+def failure_what(rule: str, d: dict, q: np.ndarray, i: int) -> str:
+    """What a failure of ``rule`` at sample ``i`` concerns, from the engine's per-sample
+    details ``d`` (PostureResult.per_sample or a track dict) and the tracked angles ``q``:
+    the joint ("joint 2", 1-based) for the joint limit, speed and torque rules, the pair of
+    bodies for a collision, the singular family, and for reach "unreachable" (no IK solution
+    there) or "branch change" (the tracked solution jumped)."""
     if rule == "collision":
-        what = f"{d['pair_a'][i]} - {d['pair_b'][i]}"
-    elif rule == "singularity":
-        what = FAMILIES[int(d["family"][i])]
-    elif rule == "speed":
-        what = f"joint {int(d['speed_joint'][i]) + 1}"
-    elif rule == "torque":
-        what = f"joint {int(d['torque_joint'][i]) + 1}"
-    else:
-        what = "unreachable" if not np.isfinite(d["q"][i]).all() else "branch change"
-    return Failure(rule, what, i, float(s[i]))
+        return f"{d['pair_a'][i]} - {d['pair_b'][i]}"
+    if rule == "singularity":
+        return FAMILIES[int(d["family"][i])]
+    if rule in _JOINT_OF:
+        return f"joint {int(d[_JOINT_OF[rule]][i]) + 1}"
+    return "unreachable" if not np.isfinite(q[i]).all() else "branch change"
+
+
+_JOINT_OF = {"joint limit": "limit_joint", "speed": "speed_joint", "torque": "torque_joint"}
 
 
 def _posture(d: dict, s: np.ndarray, ignore: int = 0) -> PostureResult:
@@ -174,7 +187,7 @@ def _posture(d: dict, s: np.ndarray, ignore: int = 0) -> PostureResult:
 _DYNAMIC_FIGURES = ("tau_dyn_mean_pct", "tau_dyn_max_pct", "tau_dyn_max_joint", "tau_diff_max_nm", "tau_diff_max_pct",
                     "tau_diff_max_joint")
 TORQUE_MODELS = ("static", "dynamic")
-_PER_SAMPLE = ("speed_joint", "torque_joint", "family", "pair_a", "pair_b")
+_PER_SAMPLE = ("speed_joint", "torque_joint", "family", "limit_joint", "pair_a", "pair_b")
 
 
 # --- criteria (spec/welding.md "Criteria of the application cases") -------------------
@@ -409,7 +422,7 @@ class _Engine:
 def starts_feasible(case, robot: str = "ur_like", base: str = "A", seam: str = "1", camera: str = "front",
                     *, collisions: bool = True, spin_step_deg: float = 10.0, threads: int = 0,
                     base_pose: np.ndarray | None = None, spin_objective: str | None = None, **overrides) -> bool:
-    """Whether some posture keeps rules 1, 2, 3 and 5 (all but speed) at the seam's first
+    """Whether some posture keeps rules 0, 1, 2, 3 and 5 (all but speed) at the seam's first
     sample: for ``camera`` "free", at some spin of the free spin or at the kept front or
     behind spin of its superset. A necessary condition for a posture of
     ``evaluate(..., whole_seam=True)`` (the same arguments) to keep them on the whole seam:
@@ -485,5 +498,7 @@ __all__ = [
     "Failure",
     "PostureResult",
     "evaluate",
+    "failure_what",
+    "first_rule",
     "starts_feasible",
 ]

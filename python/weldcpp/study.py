@@ -154,10 +154,10 @@ def plan(cases=None, robots=None, bases=None, seams=None, cameras=None, spin_ste
 def _failure(f) -> dict | None:
     """The first failure: its rule, what it concerns (``what`` as weldcpp.evaluation words
     it: "joint 2", "link2 - pedestal", "elbow"; also split into ``joint``, 1-based, for the
-    speed and torque rules and ``pair`` for a collision) and its arc length."""
+    joint limit, speed and torque rules and ``pair`` for a collision) and its arc length."""
     if f is None:
         return None
-    joint = int(f.what.split()[-1]) if f.rule in ("speed", "torque") else None
+    joint = int(f.what.split()[-1]) if f.rule in ("joint limit", "speed", "torque") else None
     pair = f.what.split(" - ") if f.rule == "collision" else None
     return {"rule": f.rule, "what": f.what, "joint": joint, "pair": pair, "s_m": _round(f.s)}
 

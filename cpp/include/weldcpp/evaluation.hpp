@@ -1,8 +1,9 @@
 #pragma once
 // The feasibility engine (spec/welding.md "Feasibility of one posture along one seam"):
 // every IK posture at the first sample, tracked by continuity along a sampled torch path,
-// with a verdict at every sample: reach (no jump), collision (margin), singularity
-// (margin), joint speed and torque limits (static torques, or dynamic ones on request). One
+// with a verdict at every sample: joint position limits (rule 0, spec/robots.md), reach (no
+// jump), collision (margin), singularity (margin), joint speed and torque limits (static
+// torques, or dynamic ones on request). One
 // call per (robot, scene, base, path); no per-sample call crosses into Python.
 #include <cstdint>
 #include <vector>
@@ -13,30 +14,34 @@
 
 namespace weldcpp {
 
-// spec/welding.md rules 1-5, as bits of SampleVerdict::rules.
+// spec/welding.md rules 1-5 and spec/robots.md's rule 0, as bits of SampleVerdict::rules.
+// Rule 0 came last, so it has the next bit (the others keep theirs); failures are named in
+// rule order: limit, reach, collision, singular, speed, torque (first_failure).
 enum Rule : std::uint8_t {
   kRuleReach = 1,      // no IK solution, or the tracked solution jumped (branch change)
   kRuleCollision = 2,  // a pair of bodies within the margin
   kRuleSingular = 4,   // within the singularity margin
   kRuleSpeed = 8,      // a joint speed at or above its limit
   kRuleTorque = 16,    // a torque at or above its limit (static by default, see TorqueModel)
+  kRuleLimit = 32,     // rule 0: a tracked, unwrapped joint angle outside its position limits
+                       // (Robot::position_lower/upper; no margin, spec/robots.md)
 };
 
 enum SingularFamily : std::int8_t { kShoulder = 0, kElbow = 1, kWrist = 2 };
 
 // Why a sample failed: the rules, and for each the joint, family or pair concerned (the
-// worst joint for speed and torque).
+// worst joint for speed and torque; for rule 0 the joint furthest outside its limits).
 struct SampleVerdict {
   std::uint8_t rules = 0;
-  std::int8_t speed_joint = -1, torque_joint = -1, family = -1;
+  std::int8_t speed_joint = -1, torque_joint = -1, family = -1, limit_joint = -1;
   CollisionPair pair;  // link -1 when no collision
   bool feasible() const { return rules == 0; }
 };
 
 // What the free-spin DP optimises (see evaluate_path_free_spin).
 enum class SpinObjective : std::uint8_t {
-  kLongestRun,        // the longest run keeping rules 1-5, then the least joint motion
-  kLowestSpeedRatio,  // criterion 3: keeping rules 1, 2, 3, 5, the lowest peak speed ratio
+  kLongestRun,        // the longest run keeping rules 0-5, then the least joint motion
+  kLowestSpeedRatio,  // criterion 3: keeping rules 0, 1, 2, 3, 5, the lowest peak speed ratio
 };
 
 // Which torques rule 5 checks against the limits (issue 15). Both are always computed and
@@ -59,8 +64,8 @@ struct EvaluationRequest {
   // When false, a sample that already fails a cheaper rule skips the collision query (its
   // verdict then lists the rules found so far). True gives every rule that fails.
   bool all_rules = true;
-  // Screening for a search (weldcpp.closest): only whether a posture keeps rules 1, 2, 3
-  // and 5 on the whole path matters. Postures start at the first sample (none when it is
+  // Screening for a search (weldcpp.closest): only whether a posture keeps rules 0, 1, 2,
+  // 3 and 5 on the whole path matters. Postures start at the first sample (none when it is
   // out of reach), the free spin's runs too, and a posture is checked up to its first
   // failure only: later samples are left unchecked (q NaN, rule reach). Speed is judged
   // as usual (a search rescales it: joint speeds scale with the travel speed).
@@ -70,7 +75,7 @@ struct EvaluationRequest {
   // reports may carry an upper bound of its distance, not FCL's exact one), and the
   // dynamic torques are not computed (tau_dyn empty, NaN rows in Python; their figures 0)
   // unless rule 5 judges them (TorqueModel::kDynamic). With all_rules, the static torques are computed only
-  // where rules 1-3 hold (elsewhere tau is NaN and rule 5 unflagged): rule 5 comes last in
+  // where rules 0-3 hold (elsewhere tau is NaN and rule 5 unflagged): rule 5 comes last in
   // the order failures are named, and the figures are taken over feasible samples, unless
   // no sample is feasible, when every torque is computed after all. So feasibility,
   // intervals, speeds, the figures and each posture's first failure are as usual.
@@ -126,7 +131,9 @@ struct EvaluationContext {
 // Evaluates every posture along the path: `poses` are world poses of the robot's tool
 // frame, `times` their times (s, increasing), the base placed at `base`. The postures are
 // the IK solutions at the first sample; when it is out of reach, at the reachable sample
-// nearest the base, followed from there both ways. Throws std::invalid_argument for
+// nearest the base, followed from there both ways. A solution's joint outside its position
+// limits at that sample starts from its value +- 2 pi where that is within them
+// (start_within_limits). Throws std::invalid_argument for
 // mismatched sizes, non-increasing or non-finite times, a pose that is not a rigid motion
 // or a request value out of range (weldcpp/validate.hpp), before any work starts.
 std::vector<PostureTrack> evaluate_path(const EvaluationContext& ctx, const std::vector<Pose>& poses,
@@ -138,8 +145,8 @@ std::vector<PostureTrack> evaluate_path(const EvaluationContext& ctx, const std:
 // between samples) by dynamic programming over (sample, spin, tracked solution): per
 // starting posture (the IK label where its run starts), the longest run of samples that
 // are all feasible, then, by request.spin_objective, the least total joint motion (rules
-// 1-5, speed included) or the lowest peak joint speed ratio (rules 1, 2, 3, 5; criterion
-// 3); outside that run the posture is followed with the run's end spins.
+// 0-5, speed included) or the lowest peak joint speed ratio (rules 0, 1, 2, 3, 5;
+// criterion 3); outside that run the posture is followed with the run's end spins.
 std::vector<PostureTrack> evaluate_path_free_spin(const EvaluationContext& ctx, const std::vector<Pose>& poses,
                                                   const std::vector<double>& times, const Pose& base,
                                                   const EvaluationRequest& request);

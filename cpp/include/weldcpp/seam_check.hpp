@@ -40,17 +40,18 @@ SeamPath read_path_file(const std::string& file);
 
 // Why a posture fails: the rule that ends its longest feasible interval (or, when that
 // interval reaches the end of the path, the one just before it starts; without a feasible
-// sample, the first sample's), with its joint (speed, torque), singular family or pair.
-// rule 0: the posture is feasible.
+// sample, the first sample's), with its joint (joint limit, speed, torque), singular family
+// or pair. rule = 0 (no bit; not to be confused with the rule numbered 0, joint limits,
+// whose bit is kRuleLimit): the posture is feasible.
 struct PostureFailure {
-  std::uint8_t rule = 0;  // one Rule bit, in the order reach, collision, singular, speed, torque
+  std::uint8_t rule = 0;  // one Rule bit, in the order joint limit, reach, collision, singular, speed, torque
   int sample = -1;
-  int joint = -1;  // 0-based, speed and torque
+  int joint = -1;  // 0-based, joint limit, speed and torque
   int family = -1;  // SingularFamily
   CollisionPair pair;
 };
 PostureFailure first_failure(const PostureTrack& track);
-const char* rule_name(std::uint8_t rule);  // "reach", "collision", ...
+const char* rule_name(std::uint8_t rule);  // "joint limit", "reach", "collision", ...
 
 // The posture to run: a feasible one with the lowest mean torque (then speed), else the one
 // with the highest feasible fraction (then the longest feasible interval); -1 if none.

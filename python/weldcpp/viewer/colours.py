@@ -1,16 +1,17 @@
-"""The viewer's colours: one per verdict of a seam sample (green feasible, a red per failing
-rule, spec/welding.md rules 1-5) and one per robot link, so that a user (and the browser
-tests) can tell the bodies apart."""
+"""The viewer's colours: one per verdict of a seam sample (green feasible, a colour per failing
+rule: spec/robots.md's rule 0, joint limits, and spec/welding.md's rules 1-5) and one per
+robot link, so that a user (and the browser tests) can tell the bodies apart."""
 
 from __future__ import annotations
 
 from ..evaluation import RULES
 
 # A sample's verdict: "feasible" or the first failing rule in the order weldcpp.evaluation
-# reports a first failure (reach, collision, singularity, speed, torque).
+# reports a first failure (joint limit, reach, collision, singularity, speed, torque).
 VERDICTS = ("feasible", *RULES)
 VERDICT_COLOURS = {
     "feasible": (30, 170, 60),
+    "joint limit": (40, 60, 200),  # blue (hue 234 deg): far from the reds and from the highlight
     "reach": (120, 0, 0),
     "collision": (235, 20, 20),
     "singularity": (200, 0, 150),
@@ -19,6 +20,7 @@ VERDICT_COLOURS = {
 }
 VERDICT_TEXT = {
     "feasible": "feasible",
+    "joint limit": "joint outside its position limits",
     "reach": "out of reach or branch change",
     "collision": "collision (closer than 0.01 m)",
     "singularity": "within 6 deg of a singularity",

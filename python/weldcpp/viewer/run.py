@@ -12,7 +12,7 @@ from functools import cached_property
 import numpy as np
 
 from .. import robots, study
-from ..evaluation import _BITS, FAMILIES, RULES, EvaluationResult, PostureResult, evaluate
+from ..evaluation import EvaluationResult, PostureResult, evaluate, failure_what, first_rule
 from ..messages import one_line
 
 
@@ -41,10 +41,7 @@ def check_names(case, robot: str, base: str, seam: str, camera: str) -> None:
 def sample_verdicts(p: PostureResult) -> list[str]:
     """Per sample: "feasible" where the engine flags no rule, else the first failing rule in
     the order of weldcpp.evaluation.RULES (the order a first failure is reported in)."""
-    out = []
-    for bits in np.asarray(p.rules, dtype=np.uint8):
-        out.append(next((r for r in RULES if int(bits) & _BITS[r]), "feasible"))
-    return out
+    return [first_rule(int(bits)) or "feasible" for bits in np.asarray(p.rules, dtype=np.uint8)]
 
 
 def _filled(q: np.ndarray) -> np.ndarray:
@@ -105,16 +102,7 @@ class ViewRun:
         v = self.verdicts[i]
         if v == "feasible":
             return None
-        d = self.posture.per_sample
-        if v == "collision":
-            what = f"{d['pair_a'][i]} - {d['pair_b'][i]}"
-        elif v == "singularity":
-            what = FAMILIES[int(d["family"][i])]
-        elif v in ("speed", "torque"):
-            what = f"joint {int(d[v + '_joint'][i]) + 1}"
-        else:
-            what = "unreachable" if not np.isfinite(self.posture.q[i]).all() else "branch change"
-        return f"{v} ({what})"
+        return f"{v} ({failure_what(v, self.posture.per_sample, self.posture.q, i)})"
 
     def colliding(self, i: int) -> tuple[str, ...]:
         """The two bodies of a collision at sample ``i`` (robot links or scene objects)."""

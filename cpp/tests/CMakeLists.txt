@@ -24,5 +24,6 @@ target_link_libraries(test_collision_coherence PRIVATE fcl)  # shape types of th
 weldcpp_test(test_collision_bounds)
 target_link_libraries(test_collision_bounds PRIVATE fcl)  # the oracle: FCL's distance
 weldcpp_test(test_evaluation)
+weldcpp_test(test_joint_limits)
 weldcpp_test(test_dynamics)
 weldcpp_test(test_hostile_input)

@@ -60,6 +60,8 @@ py::dict to_dict(const PostureTrack& t, PairNames& names) {
   py::array_t<std::uint8_t> rules(n);
   py::array_t<std::int8_t> speed_joint(n), torque_joint(n), family(n), limit_joint(n);
   py::array_t<double> pair_distance(n);
+  py::array_t<bool> cuspidal(n);
+  bool* cusp = cuspidal.mutable_data();
   py::list pair_a(n), pair_b(n);
   std::uint8_t* rule_bits = rules.mutable_data();
   std::int8_t *speed = speed_joint.mutable_data(), *torque = torque_joint.mutable_data(), *fam = family.mutable_data(),
@@ -72,6 +74,7 @@ py::dict to_dict(const PostureTrack& t, PairNames& names) {
     torque[i] = v.torque_joint;
     fam[i] = v.family;
     limit[i] = v.limit_joint;
+    cusp[i] = v.cuspidal;
     distance[i] = v.pair.link >= 0 ? v.pair.distance : std::nan("");
     auto [a, b] = names.of(v.pair);
     pair_a[size_t(i)] = a;
@@ -90,6 +93,7 @@ py::dict to_dict(const PostureTrack& t, PairNames& names) {
   d["torque_joint"] = torque_joint;
   d["family"] = family;
   d["limit_joint"] = limit_joint;
+  d["cuspidal"] = cuspidal;
   d["pair_a"] = pair_a;
   d["pair_b"] = pair_b;
   d["pair_distance"] = pair_distance;
@@ -257,7 +261,9 @@ list of dict
     One per starting posture: label, q, qd, qdd (accelerations, central second
     differences), tau (static), tau_dyn (dynamic) (N, 6), spin (N,) or None, rules (N,)
     bit flags (RULES), speed_joint, torque_joint, family, limit_joint (N,; -1 where that
-    rule holds; limit_joint: the joint furthest outside its position limits), pair_a, pair_b,
+    rule holds; limit_joint: the joint furthest outside its position limits), cuspidal (N,)
+    bool (a branch change, rule reach, of a general-solver arm away from every singular
+    family; never for the closed-form families), pair_a, pair_b,
     pair_distance, feasible_fraction, interval (first, last) or None, and the figures
     qd_mean_pct, tau_mean_pct, qd_max_pct, qd_max_joint, tau_max_pct, tau_max_joint,
     tau_dyn_mean_pct, tau_dyn_max_pct, tau_dyn_max_joint, and the largest

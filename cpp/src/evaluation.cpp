@@ -242,6 +242,7 @@ void screen_posture(const Robot& robot, SolvedPrefix& solutions, int p, const st
     double jump = 0;
     const Vector6d prev = q;
     if (i > 0 && (nearest_solution(solutions.at(i), prev, q, jump) < 0 || jump > request.jump_tol_rad)) {
+      if (jump > request.jump_tol_rad) checker.flag_jump(prev, tr.verdicts[i]);  // (not when unreachable)
       for (size_t k = i; k < n; ++k) tr.verdicts[k].rules |= kRuleReach;
       break;
     }
@@ -274,7 +275,7 @@ void track_posture(const Robot& robot, const std::vector<IkSolutions>& solutions
         tr.verdicts[size_t(i)].rules |= kRuleReach;  // unreachable: tracking resumes from `prev`
         continue;
       }
-      if (jump > request.jump_tol_rad) tr.verdicts[size_t(i)].rules |= kRuleReach;  // branch change
+      if (jump > request.jump_tol_rad) checker.flag_jump(prev, tr.verdicts[size_t(i)]);  // branch change
       tr.q[size_t(i)] = prev = q;
     }
   }

@@ -368,7 +368,7 @@ std::vector<PostureTrack> evaluate_path_free_spin(const EvaluationContext& ctx, 
           continue;
         }
         if (jump > request.jump_tol_rad) {
-          tr.verdicts[size_t(i)].rules |= kRuleReach;
+          checker.flag_jump(prev, tr.verdicts[size_t(i)]);
           lost = true;
           continue;
         }

@@ -58,6 +58,31 @@ inline Vector6d start_within_limits(const Robot& robot, const Vector6d& q) {
   return out;
 }
 
+// Whether a solution of an arm with this IK can change without meeting a singularity (be
+// cuspidal). Not for the two closed-form families: each of their posture branches is a sign
+// of a square root whose argument vanishes only on a singular family (ik.hpp), so a tracked
+// solution leaves its branch only through a singularity. A jump of theirs away from every
+// family is one the samples stepped over: in the default study 30 UR-like postures jump
+// from a sample 6.1-13 deg from the elbow family (the arm near its full stretch, where that
+// distance changes fast), some also 7-8 deg from the wrist's, to past the stretch; calling
+// those cuspidal would be wrong (and would change study.json: they stay "branch change").
+// Any other arm (the general solver's) may be cuspidal (spec/robots.md).
+inline bool may_be_cuspidal(IkFamily family) {
+  return family != IkFamily::SphericalWrist && family != IkFamily::ParallelAxes;
+}
+
+// Rule 1 where the tracked solution jumped: no IK solution at this sample lies within the
+// jump tolerance of `prev`, the posture's previous tracked sample. For an arm that may be
+// cuspidal, with `prev` clear of every singular family (IkSolver::is_singular at the
+// request's margin), the solution did not meet a singularity on the way, so the change is
+// cuspidal (spec/robots.md, the general IK's last paragraph): the verdict says so
+// (SampleVerdict::cuspidal, Python's what = "cuspidal").
+inline void flag_branch_change(bool cuspidal_arm, const IkSolver& ik, const Vector6d& prev,
+                               double singularity_margin_deg, SampleVerdict& v) {
+  v.rules |= kRuleReach;
+  v.cuspidal = cuspidal_arm && !ik.is_singular(prev, singularity_margin_deg);
+}
+
 // The IK solution nearest to `ref` (max-norm over joints, unwrapped); -1 if none; the first
 // of equally near ones. A solution is left as soon as one joint is as far as the nearest so
 // far (the free spin's DP asks this at every transition): the same numbers as unwrapping
@@ -206,6 +231,11 @@ class SampleChecker {
     if (j < 0) return;
     v.rules |= kRuleLimit;
     v.limit_joint = std::int8_t(j);
+  }
+
+  // Rule 1's branch change from `prev` (flag_branch_change, at the request's margin).
+  void flag_jump(const Vector6d& prev, SampleVerdict& v) const {
+    flag_branch_change(may_be_cuspidal(ctx_.ik.family()), ctx_.ik, prev, request_.singularity_margin_deg, v);
   }
 
   // Rule 3: the nearest singular family closer than the margin, if any. Along a track the

@@ -38,6 +38,7 @@ PostureFailure first_failure(const PostureTrack& t) {
       break;
     }
   if (f.rule == kRuleLimit) f.joint = v.limit_joint;
+  if (f.rule == kRuleReach) f.cuspidal = v.cuspidal;
   if (f.rule == kRuleSpeed) f.joint = v.speed_joint;
   if (f.rule == kRuleTorque) f.joint = v.torque_joint;
   if (f.rule == kRuleSingular) f.family = v.family;

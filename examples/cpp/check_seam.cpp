@@ -30,6 +30,7 @@ std::string what_of(const weldcpp::SeamChecker& c, const weldcpp::PostureFailure
   }
   if (f.rule == weldcpp::kRuleSingular && f.family >= 0) return kFamilies[f.family];
   if (f.joint >= 0) return "joint " + std::to_string(f.joint + 1);
+  if (f.rule == weldcpp::kRuleReach && f.cuspidal) return "cuspidal";
   return f.rule == weldcpp::kRuleReach ? "unreachable or branch change" : "";
 }
 

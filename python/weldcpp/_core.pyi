@@ -446,7 +446,9 @@ def evaluate_path(robot: Robot, poses: numpy.typing.ArrayLike, times: numpy.typi
         One per starting posture: label, q, qd, qdd (accelerations, central second
         differences), tau (static), tau_dyn (dynamic) (N, 6), spin (N,) or None, rules (N,)
         bit flags (RULES), speed_joint, torque_joint, family, limit_joint (N,; -1 where that
-        rule holds; limit_joint: the joint furthest outside its position limits), pair_a, pair_b,
+        rule holds; limit_joint: the joint furthest outside its position limits), cuspidal (N,)
+        bool (a branch change, rule reach, of a general-solver arm away from every singular
+        family; never for the closed-form families), pair_a, pair_b,
         pair_distance, feasible_fraction, interval (first, last) or None, and the figures
         qd_mean_pct, tau_mean_pct, qd_max_pct, qd_max_joint, tau_max_pct, tau_max_joint,
         tau_dyn_mean_pct, tau_dyn_max_pct, tau_dyn_max_joint, and the largest

@@ -76,8 +76,8 @@ class PostureResult:
     tau_diff_max_pct: float = 0.0
     tau_diff_max_joint: int = -1
     # The engine's per-sample details (weldcpp._core.evaluate_path): speed_joint,
-    # torque_joint, family, limit_joint (N,) and pair_a, pair_b (lists, None where no
-    # collision); the viewer reads them to name a sample's failure without recomputing it.
+    # torque_joint, family, limit_joint, cuspidal (N,) and pair_a, pair_b (lists, None where
+    # no collision); the viewer reads them to name a sample's failure without recomputing it.
     per_sample: dict = field(default_factory=dict)
 
     @property
@@ -160,14 +160,19 @@ def failure_what(rule: str, d: dict, q: np.ndarray, i: int) -> str:
     """What a failure of ``rule`` at sample ``i`` concerns, from the engine's per-sample
     details ``d`` (PostureResult.per_sample or a track dict) and the tracked angles ``q``:
     the joint ("joint 2", 1-based) for the joint limit, speed and torque rules, the pair of
-    bodies for a collision, the singular family, and for reach "unreachable" (no IK solution
-    there) or "branch change" (the tracked solution jumped)."""
+    bodies for a collision, the singular family, and for reach "cuspidal" (the tracked
+    solution of an arm of the general solver jumped with the previous sample clear of every
+    singular family: a cuspidal change, spec/robots.md), "unreachable" (no IK solution
+    there) or "branch change" (any other jump; every jump of the two closed-form families,
+    which are not cuspidal)."""
     if rule == "collision":
         return f"{d['pair_a'][i]} - {d['pair_b'][i]}"
     if rule == "singularity":
         return FAMILIES[int(d["family"][i])]
     if rule in _JOINT_OF:
         return f"joint {int(d[_JOINT_OF[rule]][i]) + 1}"
+    if d["cuspidal"][i]:
+        return "cuspidal"
     return "unreachable" if not np.isfinite(q[i]).all() else "branch change"
 
 
@@ -187,7 +192,7 @@ def _posture(d: dict, s: np.ndarray, ignore: int = 0) -> PostureResult:
 _DYNAMIC_FIGURES = ("tau_dyn_mean_pct", "tau_dyn_max_pct", "tau_dyn_max_joint", "tau_diff_max_nm", "tau_diff_max_pct",
                     "tau_diff_max_joint")
 TORQUE_MODELS = ("static", "dynamic")
-_PER_SAMPLE = ("speed_joint", "torque_joint", "family", "limit_joint", "pair_a", "pair_b")
+_PER_SAMPLE = ("speed_joint", "torque_joint", "family", "limit_joint", "cuspidal", "pair_a", "pair_b")
 
 
 # --- criteria (spec/welding.md "Criteria of the application cases") -------------------

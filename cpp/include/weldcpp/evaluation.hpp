@@ -34,6 +34,12 @@ enum SingularFamily : std::int8_t { kShoulder = 0, kElbow = 1, kWrist = 2 };
 struct SampleVerdict {
   std::uint8_t rules = 0;
   std::int8_t speed_joint = -1, torque_joint = -1, family = -1, limit_joint = -1;
+  // Rule 1 at a sample where the tracked solution jumped although the previous sample was
+  // clear of every singular family (IkSolver::is_singular at the request's margin): a
+  // cuspidal change of solution (spec/robots.md, the general IK's last paragraph). Never for
+  // the two closed-form families, which are not cuspidal (evaluation_sample.hpp,
+  // may_be_cuspidal): only arms of the general solver.
+  bool cuspidal = false;
   CollisionPair pair;  // link -1 when no collision
   bool feasible() const { return rules == 0; }
 };

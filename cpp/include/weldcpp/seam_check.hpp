@@ -48,6 +48,7 @@ struct PostureFailure {
   int sample = -1;
   int joint = -1;  // 0-based, joint limit, speed and torque
   int family = -1;  // SingularFamily
+  bool cuspidal = false;  // reach: a cuspidal change of solution (SampleVerdict::cuspidal)
   CollisionPair pair;
 };
 PostureFailure first_failure(const PostureTrack& track);

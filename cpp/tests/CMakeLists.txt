@@ -25,5 +25,6 @@ weldcpp_test(test_collision_bounds)
 target_link_libraries(test_collision_bounds PRIVATE fcl)  # the oracle: FCL's distance
 weldcpp_test(test_evaluation)
 weldcpp_test(test_joint_limits)
+weldcpp_test(test_cuspidal)
 weldcpp_test(test_dynamics)
 weldcpp_test(test_hostile_input)

@@ -26,5 +26,6 @@ target_link_libraries(test_collision_bounds PRIVATE fcl)  # the oracle: FCL's di
 weldcpp_test(test_evaluation)
 weldcpp_test(test_joint_limits)
 weldcpp_test(test_cuspidal)
+weldcpp_test(test_general_arm)
 weldcpp_test(test_dynamics)
 weldcpp_test(test_hostile_input)

@@ -102,6 +102,33 @@ class Robot:
             Slot k holds the solution with posture label k (see posture_name), NaN where absent.
         valid : ndarray of bool, shape (N, 8)
         """
+    def ik_numeric(self, pose: numpy.typing.ArrayLike, seeds: numpy.typing.ArrayLike, max_iterations: typing.SupportsInt | typing.SupportsIndex = 500) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        Numeric multi-start IK on KDL: a benchmark peer and test oracle, not the product's IK.
+        
+        KDL's ``ChainIkSolverPos_LMA`` (Levenberg-Marquardt, task-space weights all 1, so metres
+        and radians weigh alike) on the robot's KDL chain, from each seed in turn, as a MoveIt
+        user would run a numeric solver from random seeds. KDL zeroes rotation errors below
+        ``KDL::epsilon`` (1e-6), so each result within 1e-3 of the pose gets up to 4 Gauss-Newton
+        steps (KDL's Jacobian, an exact rotation error). Only results that KDL's forward kinematics
+        then puts within 1e-9 m and 1e-9 rad of the pose are kept; they are wrapped to (-pi, pi]
+        and merged when every joint is within 1e-6 rad. Use ``ik`` for the closed-form
+        or general solver, which returns every solution.
+        
+        Parameters
+        ----------
+        pose : array_like, shape (4, 4)
+            The pose of the tool frame in the base frame (as for ``ik``).
+        seeds : array_like, shape (S, 6)
+            Start configurations, one LMA run each.
+        max_iterations : int, default 500
+            LMA's iteration limit per seed (KDL's default).
+        
+        Returns
+        -------
+        ndarray, shape (k, 6)
+            The distinct solutions, in the order first found; k = 0 when no seed converged.
+        """
     def inverse_dynamics(self, q: numpy.typing.ArrayLike, qd: numpy.typing.ArrayLike, qdd: numpy.typing.ArrayLike, base_pose: numpy.typing.ArrayLike = None) -> numpy.typing.NDArray[numpy.float64]:
         """
         Dynamic joint torques in N·m (inverse dynamics, KDL's recursive Newton-Euler solver): the

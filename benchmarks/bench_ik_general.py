@@ -171,23 +171,15 @@ def full(n: int) -> list[str]:
             lines.append(f"| {name} | {n} | n/a: {missing} | {bf} | | | | {near} | {geo_stats} | | {load()} |")
         print(f"# {name}: {time.perf_counter() - t0:.0f} s", file=sys.stderr)
     lines += ["", "## The general solver against the closed forms (as sets)",
-              "| arm | poses | equal | differ | singular (not compared) | load |", "|---|---|---|---|---|---|"]
+              "| arm | poses | equal | differ | near a singularity (not compared) | load |", "|---|---|---|---|---|---|"]
     for name in CLOSED_FORM:
         robot = weldcpp.robots.load(name)
         if not hasattr(robot, "ik_general"):
             lines.append(f"| {name} | {n} | n/a: no Robot.ik_general yet | | | {load()} |")
             continue
-        _, X = tig.poses(name, n)
-        equal = differ = singular = 0
-        for x in X:
-            a, b = robot.ik(x), robot.ik_general(x)
-            if a.singular.any():
-                singular += 1
-            elif len(a) == len(b) and covers(a.q, b.q).all() and covers(b.q, a.q).all():
-                equal += 1
-            else:
-                differ += 1
-        lines.append(f"| {name} | {n} | {equal} | {differ} | {singular} | {load()} |")
+        res = tig.compare_with_closed_form(name, n)
+        lines.append(f"| {name} | {n} | {len(res['equal'])} | {len(res['differ'])} (poses {res['differ'][:8]}) | "
+                     f"{len(res['near'])} | {load()} |")
     return lines
 
 

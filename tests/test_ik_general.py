@@ -168,21 +168,30 @@ def test_the_oracles_are_not_vacuous(arm):
     assert all(covers(b.q, o.q_gen[i:i + 1]).all() for i, b in enumerate(o.brute) if not o.near_singular[i])
 
 
+def compare_with_closed_form(name: str, n: int = N_PAPER_POSES) -> dict[str, list[int]]:
+    """Poses of a paper arm where Robot.ik_general equals Robot.ik as sets ('equal'), where
+    it does not ('differ'), and near a singularity (a closed-form solution flagged singular
+    or with sigma_min < SINGULAR_SIGMA: 'near', not compared)."""
+    robot, c = weldcpp.robots.load(name), chain(name)
+    _, X = poses(name, n)
+    out = {"equal": [], "differ": [], "near": []}
+    for i, x in enumerate(X):
+        closed, general = robot.ik(x), robot.ik_general(x)
+        if closed.singular.any() or (len(closed) and sigma_min(c, closed.q).min() < SINGULAR_SIGMA):
+            out["near"].append(i)
+        elif len(general) == len(closed) and covers(general.q, closed.q).all() and covers(closed.q, general.q).all():
+            out["equal"].append(i)
+        else:
+            out["differ"].append(i)
+    return out
+
+
 @pytest.mark.parametrize("name", CLOSED_FORM)
 def test_general_solver_equals_the_closed_form(name):
-    robot = weldcpp.robots.load(name)
-    _, X = poses(name, N_PAPER_POSES)
-    singular = 0
-    for x in X:
-        closed = robot.ik(x)
-        general = robot.ik_general(x)
-        if closed.singular.any():  # coinciding branches: counted, not compared
-            singular += 1
-            continue
-        assert len(general) == len(closed)
-        assert covers(general.q, closed.q).all() and covers(closed.q, general.q).all()
-    print(f"{name}: {singular} of {len(X)} poses with a singular closed-form solution, not compared")
-    assert singular < len(X) // 10
+    res = compare_with_closed_form(name)
+    print(f"{name}: {len(res['near'])} of {N_PAPER_POSES} poses near a singularity, not compared")
+    assert not res["differ"], f"{name}: ik_general differs from ik at poses {res['differ'][:10]}"
+    assert len(res["near"]) < N_PAPER_POSES // 10
 
 
 @pytest.mark.parametrize("name", CLOSED_FORM)

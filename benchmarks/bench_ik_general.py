@@ -104,7 +104,7 @@ def speed(name: str, n: int, repeat: int, rng: np.random.Generator) -> list[str]
                 peer.raw(x)
 
         us = once_us(loop, max(1, len(answered)), repeat) if answered else float("nan")
-        ratio = f"{us / ours_us:.1f}" if ours_us else ""
+        ratio = f"{us / ours_us:.3g}" if ours_us else ""
         lines.append(f"| {name} | ik-geo {solver} | {us:.2f} | {(exact + ls) / n:.2f} raw ({ls} least squares) | "
                      f"{found / max(total, 1):.3f} ({empty} poses empty, {panics} panics) | {ratio} | {before} |")
     seeds = rng.uniform(-np.pi, np.pi, (n, LADDER[-1], 6))
@@ -116,7 +116,7 @@ def speed(name: str, n: int, repeat: int, rng: np.random.Generator) -> list[str]
         extra = sum(int((~covers(r, g)).sum()) for g, r in zip(got, ref))  # found, not in the reference
         before = load()
         us = once_us(lambda S=S: [robot.ik_numeric(x, seeds[i, :S]) for i, x in enumerate(X)], n, 1)
-        ratio = f"{us / ours_us:.0f}" if ours_us else ""
+        ratio = f"{us / ours_us:.3g}" if ours_us else ""
         lines.append(f"| {name} | KDL LMA x {S} seeds | {us:.0f} | {np.mean([len(g) for g in got]):.2f} | "
                      f"{found / max(total, 1):.3f} ({complete}/{n} poses complete, {extra} not in it) | {ratio} | {before} |")
         if complete == n and matched is None:
@@ -124,7 +124,7 @@ def speed(name: str, n: int, repeat: int, rng: np.random.Generator) -> list[str]
         if matched and S >= 4 * matched[0]:  # two more rungs show the plateau
             break
     if matched:
-        ratio = f"{matched[1] / ours_us:.0f}" if ours_us else ""
+        ratio = f"{matched[1] / ours_us:.3g}" if ours_us else ""
         lines.append(f"| {name} | KDL LMA: seeds to match {ref_name} | {matched[0]} seeds, {matched[1]:.0f} µs | "
                      f"| 1.000 | {ratio} | |")
     else:

@@ -19,8 +19,9 @@ constexpr double kDuplicate = 1e-6;
 // singular (about 1e-3 rad from a singularity of the wrist kind).
 constexpr double kSingularFlag = 1e-3;
 // Below this smallest singular value of J_s (about 1.6 degrees of the equivalent angle,
-// SingularityDistances::jacobian_deg) a solution's close partner is looked for.
-constexpr double kNearSingular = 0.02;
+// SingularityDistances::jacobian_deg) a solution's close partner is looked for; the 2D
+// search's grid is coarser than the 1D search's samples, and it looks further (4 degrees).
+constexpr double kNearSingular = 0.02, kNearSingular2d = 0.05;
 }  // namespace
 
 GeneralIk::GeneralIk(const DhModel& dh, double length)
@@ -88,11 +89,12 @@ void GeneralIk::solve(const Pose& target, GeneralSolutions& out) const {
   // Jacobian's null direction: from each near-singular solution, seeds a little way along
   // it either side find its partner.
   const int found = out.count;
+  const double near_singular = method_ == Method::kSearch2d ? kNearSingular2d : kNearSingular;
   for (int k = 0; k < found; ++k) {
-    if (out.sigma_bound[size_t(k)] > kNearSingular) continue;
+    if (out.sigma_bound[size_t(k)] > near_singular) continue;
     const Matrix6d J = scaled_jacobian(rows_, out.t[size_t(k)], length_);
     const Eigen::JacobiSVD<Matrix6d> svd(J, Eigen::ComputeFullV);
-    if (svd.singularValues()[kDof - 1] > kNearSingular) continue;
+    if (svd.singularValues()[kDof - 1] > near_singular) continue;
     const Vector6d v = svd.matrixV().col(kDof - 1);
     for (double step : {0.05, 0.2})
       for (int sign = -1; sign <= 1; sign += 2) {

@@ -144,7 +144,7 @@ int roots_degree2(const Trig2& f, double (&t)[4]) {
   if (es.info() != Eigen::Success) return 0;
   for (int i = 0; i < 4; ++i) {
     const C z = es.eigenvalues()[i];
-    if (std::abs(std::abs(z) - 1.0) > 2e-3) continue;
+    if (std::abs(std::abs(z) - 1.0) > 0.3) continue;
     double x = std::arg(z);
     for (int it = 0; it < 4; ++it) {
       const double d = derivative2(f, x);

@@ -12,6 +12,20 @@
 namespace weldcpp::ik_general {
 namespace {
 
+// Grid points with a residual below this seed the polish even when not a local minimum.
+constexpr double kSmallResidual = 0.15;
+// A seed within this (rad, every joint) of a solution found already is skipped.
+constexpr double kNearFound = 0.02;
+
+bool near_a_solution(const Thetas& t, const GeneralSolutions& out) {
+  for (int k = 0; k < out.count; ++k) {
+    bool near = true;
+    for (int i = 0; i < kDof && near; ++i) near = std::abs(std::remainder(out.t[size_t(k)][size_t(i)] - t[size_t(i)], 2 * M_PI)) < kNearFound;
+    if (near) return true;
+  }
+  return false;
+}
+
 struct GridPoint {
   int n = 0;
   Position3R s[4];
@@ -62,12 +76,16 @@ void GeneralIk::search_2d(const Pose& target, const Pose& T06, GeneralSolutions&
       const GridPoint& g = grid[i][j];
       for (int k = 0; k < g.n; ++k) {
         if (g.e[k] > 0.5) continue;
+        // Seeds: the local minima, and every point whose residual is small (two roots in
+        // one cell share a minimum).
         bool minimum = true;
         for (int di = -1; di <= 1 && minimum; ++di)
           for (int dj = -1; dj <= 1 && minimum; ++dj)
             if (di || dj) minimum = near_residual(grid[(i + di + G) % G][(j + dj + G) % G], g.s[k]) >= g.e[k];
-        if (!minimum) continue;
+        if (!minimum && g.e[k] >= kSmallResidual) continue;
         const Thetas t = {g.s[k].angle(0), g.s[k].angle(1), g.s[k].angle(2), g.t4[k], grid_angle(i), grid_angle(j)};
+        // A seed next to a solution found already would only find it again.
+        if (near_a_solution(t, out)) continue;
         accept(target, t, 40, out);
       }
     }

@@ -76,7 +76,7 @@ class Robot:
         """
     def ik(self, pose: numpy.typing.ArrayLike) -> IkResult:
         """
-        Every closed-form IK solution of a tool pose.
+        Every IK solution of a tool pose (closed form, or the general solver for other arms).
         
         Parameters
         ----------
@@ -98,9 +98,25 @@ class Robot:
         
         Returns
         -------
-        q : ndarray, shape (N, 8, 6)
-            Slot k holds the solution with posture label k (see posture_name), NaN where absent.
-        valid : ndarray of bool, shape (N, 8)
+        q : ndarray, shape (N, S, 6)
+            S = ik_max_solutions (8 for the closed forms, 16 for general arms). Slot k holds the
+            solution with posture label k (closed forms: see posture_name; general arms: the k-th in
+            the pose's canonical order), NaN where absent.
+        valid : ndarray of bool, shape (N, S)
+        """
+    def ik_general(self, pose: numpy.typing.ArrayLike) -> IkResult:
+        """
+        Every IK solution of a tool pose by the general solver, whatever the arm (for a closed-form
+        arm, a second answer to compare with ``ik``). Labels are canonical indices ('P0', ...).
+        
+        Parameters
+        ----------
+        pose : array_like, shape (4, 4)
+            The pose of the tool frame in the base frame.
+        
+        Returns
+        -------
+        IkResult
         """
     def ik_numeric(self, pose: numpy.typing.ArrayLike, seeds: numpy.typing.ArrayLike, max_iterations: typing.SupportsInt | typing.SupportsIndex = 500) -> numpy.typing.NDArray[numpy.float64]:
         """
@@ -175,10 +191,12 @@ class Robot:
         """
     def singularity(self, q: numpy.typing.ArrayLike) -> typing.Any:
         """
-        Distance to each singular family in degrees: {'shoulder', 'elbow', 'wrist'} (floats for
-        q of shape (6,), arrays for (N, 6)). The shoulder family's equivalent angle is the angle
-        between axis 1 and the wrist point seen from the shoulder, in the arm's plane
-        (cpp/include/weldcpp/ik.hpp documents each family).
+        Distance to each singular family in degrees: {'shoulder', 'elbow', 'wrist', 'jacobian'}
+        (floats for q of shape (6,), arrays for (N, 6)). The shoulder family's equivalent angle is
+        the angle between axis 1 and the wrist point seen from the shoulder, in the arm's plane.
+        'jacobian' is a general arm's one family: acos(1 - sigma^2) for the smallest singular value
+        sigma of the Jacobian with its linear rows divided by L_arm (90 for the closed forms, whose
+        three families are 90 for a general arm). cpp/include/weldcpp/ik.hpp documents each family.
         """
     @property
     def base_link(self) -> str:
@@ -195,7 +213,22 @@ class Robot:
     @property
     def ik_family(self) -> str:
         """
-        The closed-form IK family detected from the URDF's joint axes.
+        The IK family detected from the URDF's joint axes: 'spherical_wrist', 'parallel_axes' (closed forms) or 'general'.
+        """
+    @property
+    def ik_max_solutions(self) -> int:
+        """
+        How many IK solutions a pose can have here: 8 (closed forms) or 16 (general arms); ik_batch's slots.
+        """
+    @property
+    def ik_method(self) -> str:
+        """
+        The method the IK uses: 'closed_form_spherical_wrist', 'closed_form_parallel_axes', 'search_1d_joint4', 'search_1d_joint6' or 'search_2d_joints56'.
+        """
+    @property
+    def ik_method_reason(self) -> str:
+        """
+        Why that method: the axis pattern found in the URDF.
         """
     @property
     def joint_names(self) -> list[str]:
@@ -203,7 +236,7 @@ class Robot:
     @property
     def l_arm(self) -> float:
         """
-        The arm length L_arm in metres that normalises the criteria (spec/robots.md).
+        The arm length L_arm in metres that normalises the criteria (spec/robots.md). A general arm's singularity measure scales the Jacobian by the L_arm it had when the IK was first used.
         """
     @l_arm.setter
     def l_arm(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -250,7 +283,7 @@ class IkResult:
     @property
     def labels(self) -> list[str]:
         """
-        (k,) posture names such as 'S+E-W+'
+        (k,) posture names: 'S+E-W+' (closed forms) or 'P3' (general arms: index in the canonical order)
         """
     @property
     def q(self) -> numpy.typing.NDArray[numpy.float64]:
@@ -260,7 +293,7 @@ class IkResult:
     @property
     def singular(self) -> numpy.typing.NDArray[numpy.bool]:
         """
-        (k,) True where branches coincide (degenerate pose)
+        (k,) True where branches coincide (closed forms) or within about 1e-3 rad of a singularity (general)
         """
 class CollisionPair:
     """

@@ -9,7 +9,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
 import weldcpp
 from weldcpp import _core
 
@@ -30,7 +29,7 @@ def angle_diff(a, b):
 def line_path(r, q0, direction, length=0.12, step=0.002, speed=0.015):
     """Tool poses along a straight line from FK(q0), the orientation kept."""
     X0 = r.fk(q0)
-    n = int(round(length / step)) + 1
+    n = round(length / step) + 1
     poses = np.repeat(X0[None], n, axis=0)
     d = np.asarray(direction, float) / np.linalg.norm(direction)
     poses[:, :3, 3] += np.outer(np.arange(n) * step, d)

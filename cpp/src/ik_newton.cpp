@@ -46,8 +46,12 @@ Matrix6d jacobian_at(const std::array<Pose, kDof + 1>& T, const Eigen::Vector3d&
   return J;
 }
 
-// The rotation vector of R (axis times angle), accurate near 0 and pi.
+// The rotation vector of R (axis times angle), accurate near 0 and pi. Near 0 (the polish's
+// usual case) it is the skew part of R, (R - R^T)^v / 2 = sin(angle) axis, whose relative
+// error angle^2 / 6 is below 2e-7 there; elsewhere Eigen's angle-axis.
 Eigen::Vector3d rotation_vector(const Eigen::Matrix3d& R) {
+  const Eigen::Vector3d w(0.5 * (R(2, 1) - R(1, 2)), 0.5 * (R(0, 2) - R(2, 0)), 0.5 * (R(1, 0) - R(0, 1)));
+  if (w.squaredNorm() < 1e-6 && R.trace() > 0) return w;
   const Eigen::AngleAxisd aa(R);
   return aa.angle() * aa.axis();
 }

@@ -146,11 +146,11 @@ void GeneralIk::search_1d(const Pose& target, const Pose& T06, GeneralSolutions&
     if (lo.s.clamped != hi.s.clamped && depth == 0) {
       // The subproblem's reach ends between them: the residual has a kink there, and the
       // interval can hold a root on either side of it (a root of the least-squares
-      // extension beside the real one). The edge is bisected to 1/64 of the interval and
+      // extension beside the real one). The edge is bisected to 1/32 of the interval and
       // each side searched on its own.
       double p_x = lo_x, q_x = hi_x;
       Branch p = lo, q = hi;
-      for (int it = 0; it < 6; ++it) {
+      for (int it = 0; it < 5; ++it) {
         const double mid = 0.5 * (p_x + q_x);
         Branch here[4];
         search.branches(std::cos(mid), std::sin(mid), here, label);

@@ -118,7 +118,7 @@ def test_jacobian_family_against_pinocchio():
         assert deg == pytest.approx(expected, abs=1e-7)
     for family in ("shoulder", "elbow", "wrist"):
         assert (d[family] == 90).all()
-    # The 6-degree margin is sigma < sqrt(1 - cos 6 deg) = 0.0732.
+    # The 6-degree margin is sigma < sqrt(1 - cos 6 deg) = 0.0740.
     assert (r.is_singular(qs) == (d["jacobian"] < 6)).all()
     # At theta_5 = 0 axes 4 and 6 are parallel, 0.10 m apart (the offset): not exactly
     # singular as on the PUMA-like arm, but well within the margin.

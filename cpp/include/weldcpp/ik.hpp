@@ -62,7 +62,7 @@ struct IkSolutions {
 //            J_s = [J_v / L_arm; J_w], has smallest singular value sigma; its distance is
 //            acos(1 - sigma^2), the angle between axes 4 and 6 of a pure spherical-wrist
 //            singularity of the same sigma (the matrix [z4 z5 z6] with z4.z6 = cos(theta) has
-//            sigma = sqrt(1 - cos(theta))). So the 6-degree margin is sigma < 0.0732.
+//            sigma = sqrt(1 - cos(theta))). So the 6-degree margin is sigma < 0.0740.
 //            The closed forms leave it at 90 and keep their three families.
 struct SingularityDistances {
   double shoulder_deg = 90, elbow_deg = 90, wrist_deg = 90, jacobian_deg = 90;

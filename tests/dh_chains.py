@@ -17,6 +17,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+from dh_urdf import rpy
 
 PI = math.pi
 DEG = PI / 180
@@ -159,16 +160,8 @@ def _vec(v) -> str:
     return " ".join(_fmt(x) for x in v)
 
 
-def _rpy(R: np.ndarray) -> tuple[float, float, float]:
-    """URDF rpy with R = Rz(yaw) Ry(pitch) Rx(roll) (as urdf/make_urdf.py)."""
-    pitch = math.atan2(-R[2, 0], math.hypot(R[0, 0], R[1, 0]))
-    if math.hypot(R[0, 0], R[1, 0]) < 1e-12:
-        return math.atan2(-R[1, 2], R[1, 1]), pitch, 0.0
-    return math.atan2(R[2, 1], R[2, 2]), pitch, math.atan2(R[1, 0], R[0, 0])
-
-
 def _origin(T: np.ndarray) -> str:
-    return f'<origin xyz="{_vec(T[:3, 3])}" rpy="{_vec(_rpy(T[:3, :3]))}"/>'
+    return f'<origin xyz="{_vec(T[:3, 3])}" rpy="{_vec(rpy(T[:3, :3]))}"/>'
 
 
 def _fixed(d: float, a: float, alpha: float) -> np.ndarray:

@@ -17,7 +17,8 @@ TEST_DH = {
 }
 
 
-def _rpy(R: np.ndarray) -> tuple[float, float, float]:
+def rpy(R: np.ndarray) -> tuple[float, float, float]:
+    """URDF rpy with R = Rz(yaw) Ry(pitch) Rx(roll) (as urdf/make_urdf.py)."""
     pitch = math.atan2(-R[2, 0], math.hypot(R[0, 0], R[1, 0]))
     if math.hypot(R[0, 0], R[1, 0]) < 1e-12:
         return math.atan2(-R[1, 2], R[1, 1]), pitch, 0.0
@@ -25,7 +26,7 @@ def _rpy(R: np.ndarray) -> tuple[float, float, float]:
 
 
 def _origin(T: np.ndarray) -> str:
-    return '<origin xyz="{} {} {}" rpy="{} {} {}"/>'.format(*map(repr, map(float, T[:3, 3])), *map(repr, _rpy(T[:3, :3])))
+    return '<origin xyz="{} {} {}" rpy="{} {} {}"/>'.format(*map(repr, map(float, T[:3, 3])), *map(repr, rpy(T[:3, :3])))
 
 
 def dh_fixed(d, a, alpha) -> np.ndarray:

@@ -300,7 +300,7 @@ def test_a_fifo_or_device_as_mesh_or_urdf_is_refused_not_a_hang(tmp_path):
 def test_posture_label_out_of_range():
     # Was: 1000 wrapped to a uint8 and named a posture.
     assert _core.posture_name(5) == "S-E+W-"
-    with pytest.raises(ValueError, match=r"^label: expected a posture label in 0..7, got 1000"):
+    with pytest.raises(ValueError, match=r"^label: expected a closed-form posture label in 0..7, got 1000"):
         _core.posture_name(1000)
 
 

@@ -104,28 +104,40 @@ struct Search {
     return back_to_3(s, at.w).z() - r[3].ca;
   }
 
+  // A row's rotation Rz(t) Rx(alpha), t given by cos and sin.
+  Eigen::Matrix3d rot_cs(int row, double c, double s) const {
+    const Row& w = r[size_t(row)];
+    Eigen::Matrix3d R;
+    R << c, -s * w.ca, s * w.sa, s, c * w.ca, -c * w.sa, 0, w.sa, w.ca;
+    return R;
+  }
+
   // All six angles from the searched one and a branch, the other two by the orientation.
   Thetas complete(double x, const Position3R& s) const {
-    const Thetas t3 = {s.angle(0), s.angle(1), s.angle(2), 0, 0, 0};
-    const Eigen::Matrix3d R03 = rot(0, t3[0]) * rot(1, t3[1]) * rot(2, t3[2]);
-    Thetas t = t3;
+    const Eigen::Matrix3d R03 = rot_cs(0, s.c[0], s.s[0]) * rot_cs(1, s.c[1], s.s[1]) * rot_cs(2, s.c[2], s.s[2]);
+    Thetas t = {s.angle(0), s.angle(1), s.angle(2), 0, 0, 0};
+    const double cx = std::cos(x), sx = std::sin(x);
     if (method == Method::kSearchWrist) {
       t[3] = x;
-      const Eigen::Matrix3d R04 = R03 * rot(3, x);
+      const Eigen::Matrix3d R04 = R03 * rot_cs(3, cx, sx);
       // Axis 6 in frame 4 = Rz(theta_5) (0, -sa5, ca5).
       const Eigen::Vector3d v = R04.transpose() * z6;
-      t[4] = std::atan2(v.x() * r[4].sa, -v.y() * r[4].sa);
-      const Eigen::Matrix3d M = (R04 * rot(4, t[4])).transpose() * T06.linear();  // Rz(theta_6)
+      const double c5 = -v.y() * r[4].sa, s5 = v.x() * r[4].sa, n5 = std::sqrt(c5 * c5 + s5 * s5);
+      t[4] = std::atan2(s5, c5);
+      const Eigen::Matrix3d M = (R04 * (n5 > 0 ? rot_cs(4, c5 / n5, s5 / n5) : rot(4, t[4]))).transpose() *
+                                T06.linear();  // Rz(theta_6)
       t[5] = std::atan2(M(1, 0), M(0, 0));
       return t;
     }
     t[5] = x;
+    const Eigen::Matrix3d R36t = T06.linear() * rot_cs(5, cx, sx).transpose();  // R03 R35
     // Axis 5 in frame 3 = Rz(theta_4) (0, -sa4, ca4).
-    const Eigen::Vector3d v = R03.transpose() * T06.linear() * rot(5, x).transpose() * axis5_in_5;
-    t[3] = std::atan2(v.x() * r[3].sa, -v.y() * r[3].sa);
+    const Eigen::Vector3d v = R03.transpose() * R36t * axis5_in_5;
+    const double c4 = -v.y() * r[3].sa, s4 = v.x() * r[3].sa, n4 = std::sqrt(c4 * c4 + s4 * s4);
+    t[3] = std::atan2(s4, c4);
     // Rz(theta_5) = R34^T R35 Rx(-alpha_5), R35 = R03^T R06 R56^T.
     const Eigen::Matrix3d N =
-        rot(3, t[3]).transpose() * R03.transpose() * T06.linear() * rot(5, x).transpose() * undo_alpha5;
+        (n4 > 0 ? rot_cs(3, c4 / n4, s4 / n4) : rot(3, t[3])).transpose() * R03.transpose() * R36t * undo_alpha5;
     t[4] = std::atan2(N(1, 0), N(0, 0));
     return t;
   }

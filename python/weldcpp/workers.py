@@ -54,6 +54,13 @@ def stop(pool: ProcessPoolExecutor) -> None:
     # The executor keeps its processes in a private mapping; Python < 3.14 has no public
     # terminate_workers(), and shutdown() would wait for the running tasks.
     procs = list((getattr(pool, "_processes", None) or {}).values())
+    # The call queue's feeder thread may be blocked writing a task into the pipe of a worker
+    # about to be terminated; the executor's manager thread then waits for it forever at
+    # exit (Python 3.11's join_executor_internals joins the queue's thread), and so does the
+    # interpreter: seen once in a CI run, "stopped by SIGTERM" printed and the process alive
+    # 120 s later. The tasks are cancelled anyway: do not wait for that thread.
+    with contextlib.suppress(Exception):
+        pool._call_queue.cancel_join_thread()
     pool.shutdown(wait=False, cancel_futures=True)
     for p in procs:
         with contextlib.suppress(Exception):

@@ -140,7 +140,6 @@ class GeneralIk {
   static constexpr int kGrid2d = 48;
 
  private:
-  struct Candidate;
   void search_1d(const Pose& target, const Pose& T06, GeneralSolutions& out) const;
   void search_2d(const Pose& target, const Pose& T06, GeneralSolutions& out) const;
   // Polishes a candidate and keeps it when it reaches the pose and is new. A candidate that

@@ -39,7 +39,8 @@ void GeneralIk::search_2d(const Pose& target, const Pose& T06, GeneralSolutions&
   constexpr int G = kGrid2d;
   const Rows& r = rows_;
   auto grid_angle = [](int i) { return -M_PI + 2 * M_PI * i / G; };
-  // Heap storage would be simpler; the grid is small enough for the stack (40 x 40 points).
+  // One grid per thread, kept between calls (48 x 48 points: too large for the stack, and
+  // no allocation per call).
   static thread_local GridPoint grid[G][G];
   const Eigen::Matrix3d undo_alpha4 =
       Eigen::AngleAxisd(-std::atan2(r[3].sa, r[3].ca), Eigen::Vector3d::UnitX()).toRotationMatrix();

@@ -330,6 +330,9 @@ class SampleChecker {
   // q clear of every family, else the memo keeps q's distances.
   std::int8_t nearest_singularity(const Vector6d& q, SingularityMemo* memo) const {
     if (memo && memo->proves_clear(q, request_.singularity_margin_deg, ctx_.ik.wrist_point_levers())) return -1;
+    // A general arm's one family, proven clear by a Cholesky factorisation instead of the
+    // SVD (IkSolver::proves_jacobian_clear); like the memo, only where shortcuts are on.
+    if (memo && ctx_.ik.proves_jacobian_clear(q, request_.singularity_margin_deg)) return -1;
     const SingularityDistances s = ctx_.ik.singularity(q);
     if (memo) memo->remember(q, s);
     const double d[4] = {s.shoulder_deg, s.elbow_deg, s.wrist_deg, s.jacobian_deg};

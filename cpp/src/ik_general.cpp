@@ -148,4 +148,8 @@ double GeneralIk::smallest_singular_value_at(const Thetas& t) const {
   return smallest_singular_value(scaled_jacobian(rows_, t, length_));
 }
 
+bool GeneralIk::smallest_singular_value_above(const Thetas& t, double sigma) const {
+  return ik_general::smallest_singular_value_above(scaled_jacobian(rows_, t, length_), sigma);
+}
+
 }  // namespace weldcpp::ik_general

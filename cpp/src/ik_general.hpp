@@ -83,6 +83,7 @@ PolishResult polish(const Rows& rows, const Pose& frame6_to_tool, const Pose& ta
 // singularity (IkSolver::singularity for general arms).
 Matrix6d scaled_jacobian(const Rows& rows, const Thetas& t, double length);
 double smallest_singular_value(const Matrix6d& J);
+bool smallest_singular_value_above(const Matrix6d& J, double sigma);
 
 }  // namespace weldcpp::ik_general
 
@@ -130,6 +131,10 @@ class GeneralIk {
   const Rows& rows() const { return rows_; }
   // Smallest singular value of the scaled Jacobian at thetas (singularity()).
   double smallest_singular_value_at(const Thetas& t) const;
+  // Whether that smallest singular value is above `sigma`: J_s^T J_s - sigma^2 I is positive
+  // definite (its Cholesky factorisation succeeds). A fraction of the SVD's cost; the
+  // evaluation asks it of every state it checks, and most are far from singular.
+  bool smallest_singular_value_above(const Thetas& t, double sigma) const;
 
   // Search resolution (samples of the searched joint over a turn; grid points per axis).
   static constexpr int kSamples1d = 64;

@@ -107,6 +107,13 @@ Matrix6d scaled_jacobian(const Rows& rows, const Thetas& t, double length) {
   return J;
 }
 
+bool smallest_singular_value_above(const Matrix6d& J, double sigma) {
+  Matrix6d G = J.transpose() * J;  // its eigenvalues are the squared singular values of J
+  G.diagonal().array() -= sigma * sigma;
+  const Eigen::LLT<Matrix6d> llt(G);
+  return llt.info() == Eigen::Success;
+}
+
 double smallest_singular_value(const Matrix6d& J) {
   const Eigen::JacobiSVD<Matrix6d> svd(J);
   return svd.singularValues()[kDof - 1];

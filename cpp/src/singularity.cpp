@@ -60,6 +60,16 @@ SingularityDistances IkSolver::singularity(const Vector6d& q) const {
   return s;
 }
 
+bool IkSolver::proves_jacobian_clear(const Vector6d& q, double margin_deg) const {
+  if (family_ != IkFamily::General || !q.allFinite() || !(margin_deg >= 0.0 && margin_deg <= 90.0)) return false;
+  // The relative slack (1e-6) covers the factorisation's rounding against the SVD's: a
+  // state within it of the margin is left to singularity(), whose verdict is the rule's.
+  const double sigma = std::sqrt(1.0 - std::cos(margin_deg / kDeg)) * (1.0 + 1e-6);
+  ik_general::Thetas t;
+  for (int i = 0; i < kDof; ++i) t[size_t(i)] = q[i] + dh_.rows[size_t(i)].offset;
+  return general_->smallest_singular_value_above(t, sigma);
+}
+
 bool IkSolver::is_singular(const Vector6d& q, double margin_deg) const {
   // A NaN margin compares false: the rule would be off (issue 16).
   if (!(margin_deg >= 0.0 && margin_deg <= 90.0))

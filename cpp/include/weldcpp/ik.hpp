@@ -107,6 +107,13 @@ class IkSolver {
   // gave min() = nan, so is_singular was false); margin_deg in [0, 90].
   SingularityDistances singularity(const Vector6d& q) const;
   bool is_singular(const Vector6d& q, double margin_deg = 6.0) const;
+  // A general arm only: true when q is proven at least margin_deg from its Jacobian family
+  // (singularity(q).jacobian_deg >= margin_deg) without the SVD that computes the distance:
+  // jacobian_deg >= margin <=> sigma_min >= sqrt(1 - cos(margin)), and sigma_min above a
+  // value is a Cholesky factorisation of J_s^T J_s - value^2 I (issue 26: the SVD was a
+  // third of a general arm's free-spin evaluation). False means "not proven" (always for
+  // the closed-form families, whose distances are cheap, and for a non-finite q).
+  bool proves_jacobian_clear(const Vector6d& q, double margin_deg) const;
 
   // How fast the singularity distances can change (issue 11: a configuration near one whose
   // distances are known is proven clear of every family without computing its own). In

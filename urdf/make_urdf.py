@@ -1,11 +1,18 @@
-"""Write urdf/puma_like.urdf and urdf/ur_like.urdf from the tables of spec/robots.md.
+"""Write the paper's arms (urdf/puma_like, ur_like, wrist_offset.urdf) and four real cobots.
 
+The paper's arms (spec/robots.md):
 The DH tables, masses, torch offsets and limits are the spec's; the collision shapes
 are our reconstruction (the paper's 3D models are not public), and so are the inertia
 tensors, which the spec does not give: each body a solid cylinder of its largest collision
 cylinder's radius and length, of the spec's mass, at the spec's centre of mass (see
 inertia_cylinder). Run it after changing a
 number here: `python urdf/make_urdf.py` (add `--check` to verify the files are current).
+
+The real cobots (urdf/ur5e, ur10e, crx10ia_l, doosan_m1013.urdf) are the manufacturers'
+joint chains, limits and inertials, transcribed with their sources in urdf/real_robots.py
+and written by make_real; their collision capsules, torch and hose are ours (make_real's
+comment). Every file gets one <weldcpp> element (METADATA, real_robots.REAL) that the
+registry reads and URDF parsers ignore.
 
 URDF frames vs standard DH (spec/robots.md "Conventions"): DH row i maps frame i-1 to
 frame i as Rz(q_i) Tz(d_i) Tx(a_i) Rx(alpha_i). URDF turns a joint *after* its origin,
@@ -22,8 +29,10 @@ import argparse
 import math
 import sys
 from pathlib import Path
+from xml.sax.saxutils import quoteattr
 
 import numpy as np
+from real_robots import COLLISION, REAL
 
 HERE = Path(__file__).resolve().parent
 PI = math.pi
@@ -172,6 +181,37 @@ CAMERA = {  # box centre in the flange frame, on the bend side (+x) of the torch
     "ur_like": ((0.04, 0.0, -0.09), (0.03, 0.03, 0.05)),
 }
 
+# spec/robots.md "Real robots": the same cobot torch on every real robot, contact tip at
+# (0.04, 0, 0.20) in the flange frame. Its straight tube starts at the flange face; the
+# camera sits on the bend side, 0.05 m below the bend (as on the UR-like arm).
+REAL_TORCH_MASS, REAL_TORCH_COM = 1.5, (0.03, 0.0, 0.08)  # torch and bracket, flange frame
+for _name in REAL:
+    CONTACT_TIP[_name] = (0.04, 0.0, 0.20)
+    TORCH_START[_name] = 0.0
+    CAMERA[_name] = ((0.04, 0.0, 0.11), (0.03, 0.03, 0.05))
+
+# The <weldcpp> element of each file (read by the registry; urdfdom, KDL, Pinocchio and
+# yourdfpy ignore unknown elements). l_arm: spec/robots.md.
+PAPER = "welding-morphologies methodology paper: tables DH Parameters, Masses and center of mass positions"
+METADATA = {
+    "puma_like": {"title": "PUMA-like arm (paper)", "morphology": "puma_like", "l_arm": 0.793,
+                  "group": "paper", "source": PAPER},
+    "ur_like": {"title": "UR-like arm (paper)", "morphology": "ur_like", "l_arm": 0.735,
+                "group": "paper", "source": PAPER},
+    "wrist_offset": {"title": "Anthropomorphic arm with a wrist offset (paper's PUMA-like, d5 = 0.10 m)",
+                     "morphology": "wrist_offset", "l_arm": 0.793, "group": "paper",
+                     "source": PAPER + "; wrist offset of the FANUC CRX / Yaskawa HC10 family"},
+}
+for _name, _robot in REAL.items():
+    METADATA[_name] = {key: _robot[key] for key in ("title", "morphology", "l_arm", "source")} | {"group": "real"}
+
+
+def metadata_xml(robot: str) -> str:
+    """The <weldcpp> element, its attributes in a fixed order."""
+    m = METADATA[robot] | {"l_arm": fmt(round(METADATA[robot]["l_arm"], 9))}
+    keys = ("title", "morphology", "l_arm", "group", "source")
+    return "  <weldcpp " + " ".join(f"{k}={quoteattr(str(m[k]))}" for k in keys) + "/>\n"
+
 
 def fmt(x: float) -> str:
     """Shortest repr that round-trips, with -0 written as 0."""
@@ -220,6 +260,10 @@ def shape_xml(shape) -> str:
         rpy = rpy_from_matrix(rot_z_to(axis))
         geom = f'<cylinder radius="{fmt(r)}" length="{fmt(np.linalg.norm(axis))}"/>'
         origin = f'<origin xyz="{vec(mid)}" rpy="{vec(rpy)}"/>'
+    elif shape[0] == "sphere":
+        _, centre, r = shape
+        geom = f'<sphere radius="{fmt(r)}"/>'
+        origin = f'<origin xyz="{vec(centre)}" rpy="0 0 0"/>'
     else:
         _, centre, size = shape
         geom = f'<box size="{vec(size)}"/>'
@@ -303,6 +347,7 @@ def make(robot: str) -> str:
         "     mass (the inertial frame's z is the cylinder axis). Collision shapes are a\n"
         "     reconstruction (the paper's models are not public). -->\n"),
         f'<robot name="{robot}">\n',
+        metadata_xml(robot),
     ]
     geometry = GEOMETRY[robot]
     out.append(link_xml("base_link", geometry["base_link"]))
@@ -328,9 +373,18 @@ def make(robot: str) -> str:
     out.append(fixed_joint_xml("hose_mount", "link2", "hose_package", (a, 0, d)))
     out.append(link_xml("flange"))
     out.append(fixed_joint_xml("flange_mount", "link6", "flange", origin[:3, 3], rpy_from_matrix(origin[:3, :3])))
-    tube, nozzle = torch_shapes(robot)
+    tube, _ = torch_shapes(robot)
     out.append(link_xml("torch", tube))
-    out.append(fixed_joint_xml("torch_mount", "flange", "torch", (0, 0, 0)))
+    out.append(torch_end_xml(robot))
+    out.append("</robot>\n")
+    return "".join(out)
+
+
+def torch_end_xml(robot: str) -> str:
+    """The torch's fixed links after the `torch` link (spec/robots.md "Torch"): the nozzle,
+    contact_tip, weld_tip (the wire tip, STICK_OUT further along the wire) and the camera."""
+    out = [fixed_joint_xml("torch_mount", "flange", "torch", (0, 0, 0))]
+    _, nozzle = torch_shapes(robot)
     out.append(link_xml("nozzle", nozzle))
     out.append(fixed_joint_xml("nozzle_mount", "torch", "nozzle", (0, 0, 0)))
     out.append(link_xml("contact_tip"))
@@ -340,6 +394,86 @@ def make(robot: str) -> str:
     centre, size = CAMERA[robot]
     out.append(link_xml("camera", [("box", centre, size)]))
     out.append(fixed_joint_xml("camera_mount", "torch", "camera", (0, 0, 0)))
+    return "".join(out)
+
+
+def capsule_xml(row) -> str:
+    """A measured collision row (real_robots.COLLISION) as URDF collisions, after a comment
+    giving its size and source: a flat-ended cylinder as one <cylinder>; a capsule, which URDF
+    lacks, as a <cylinder> p0 -> p1 of radius r and a <sphere> at each end (one sphere where
+    p0 = p1)."""
+    kind, p0, p1, r, source = row
+    note = f"    <!-- {kind} {vec(p0)} -> {vec(p1)}, r {fmt(r)}: fitted round {source} -->\n"
+    if kind == "cylinder":
+        return note + shape_xml(("cyl", p0, p1, r))
+    shapes = [("sphere", p0, r)] if tuple(p0) == tuple(p1) else [("cyl", p0, p1, r), ("sphere", p0, r), ("sphere", p1, r)]
+    return note + "".join(shape_xml(x) for x in shapes)
+
+
+def full_inertial_xml(mass: float, com, rpy, tensor) -> str:
+    """The manufacturer's <inertial>, as written in its file."""
+    moments = " ".join(f'{k}="{fmt(v)}"' for k, v in zip(("ixx", "ixy", "ixz", "iyy", "iyz", "izz"), tensor))
+    return (
+        f'    <inertial>\n      <origin xyz="{vec(com)}" rpy="{vec(rpy)}"/>\n      <mass value="{fmt(mass)}"/>\n'
+        f'      <inertia {moments}/>\n    </inertial>\n'
+    )
+
+
+def real_link_xml(robot: str, name: str) -> str:
+    data = REAL[robot]["inertials"].get(name)
+    body = (full_inertial_xml(*data) if data else "") + "".join(capsule_xml(r) for r in COLLISION[robot].get(name, ()))
+    return f'  <link name="{name}">\n{body}  </link>\n' if body else f'  <link name="{name}"/>\n'
+
+
+REAL_ASSUMPTIONS = (
+    "Ours, not the manufacturer's (assumptions): the collision shapes are capsules (a cylinder\n"
+    "     and a sphere at each end) and, on base_link, a flat-ended cylinder, each fitted by us\n"
+    "     round the manufacturer's collision mesh of the link (every vertex inside; the comment\n"
+    "     before each names the mesh; no mesh is copied); the welding torch on the flange (the\n"
+    "     same on every real robot: tube from the flange face to a 45-degree swan neck, nozzle,\n"
+    "     contact tip at (0.04, 0, 0.20) in the flange frame, wire along Ry(45 deg) of flange z;\n"
+    "     torch and bracket 1.5 kg with its centre of mass at (0.03, 0, 0.08), inertia a solid\n"
+    "     cylinder of the tube's size; a camera box); the hose package, a 2 kg point mass on the\n"
+    "     upper arm at the elbow joint's axis. The torch and hose are as for the paper's arms."
+)
+
+
+def make_real(robot: str) -> str:
+    """A real cobot: the manufacturer's chain (real_robots.REAL) with our collision capsules
+    (real_robots.COLLISION), torch and hose."""
+    data = REAL[robot]
+    header = data["header"].replace("\n", "\n     ")
+    out = [
+        '<?xml version="1.0"?>\n',
+        (f"<!-- {data['title']} ({robot}): generated by urdf/make_urdf.py from urdf/real_robots.py; do not\n"
+         f"     edit by hand. Source: {data['source']}.\n     {header}\n     {REAL_ASSUMPTIONS} -->\n"),
+        f'<robot name="{robot}">\n',
+        metadata_xml(robot),
+        real_link_xml(robot, "base_link"),
+    ]
+    if "fixed_base" in data:
+        child, xyz, rpy = data["fixed_base"]
+        out.append(real_link_xml(robot, child))
+        out.append(fixed_joint_xml(f"base_link-{child}", "base_link", child, xyz, rpy))
+    for name, parent, child, xyz, rpy, axis, lower, upper, velocity, effort in data["joints"]:
+        out.append(real_link_xml(robot, child))
+        out.append(
+            f'  <joint name="{name}" type="revolute">\n    <parent link="{parent}"/>\n    <child link="{child}"/>\n'
+            f'    <origin xyz="{vec(xyz)}" rpy="{vec(rpy)}"/>\n    <axis xyz="{vec(axis)}"/>\n'
+            f'    <limit lower="{fmt(lower)}" upper="{fmt(upper)}" velocity="{fmt(velocity)}" effort="{fmt(effort)}"/>\n'
+            "  </joint>\n"
+        )
+    arm, elbow = data["hose"]
+    out.append(link_xml("hose_package", (), inertial_xml(HOSE_MASS, (0, 0, 0))))
+    out.append(fixed_joint_xml("hose_mount", arm, "hose_package", elbow))
+    last, xyz, rpy = data["flange"]
+    out.append(link_xml("flange"))
+    out.append(fixed_joint_xml("flange_mount", last, "flange", xyz, rpy))
+    tube, _ = torch_shapes(robot)
+    _, t0, t1, tr = tube[0]
+    cylinder = (tr, float(np.linalg.norm(np.subtract(t1, t0))), np.subtract(t1, t0))
+    out.append(link_xml("torch", tube, inertial_xml(REAL_TORCH_MASS, REAL_TORCH_COM, cylinder)))
+    out.append(torch_end_xml(robot))
     out.append("</robot>\n")
     return "".join(out)
 
@@ -349,9 +483,9 @@ def main(argv=None) -> int:
     parser.add_argument("--check", action="store_true", help="fail if a file differs from what would be written")
     args = parser.parse_args(argv)
     stale = []
-    for robot in DH:
+    for robot in [*DH, *REAL]:
         path = HERE / f"{robot}.urdf"
-        text = make(robot)
+        text = make(robot) if robot in DH else make_real(robot)
         if args.check:
             if not path.exists() or path.read_text() != text:
                 stale.append(path.name)

@@ -9,6 +9,7 @@
      mass (the inertial frame's z is the cylinder axis). Collision shapes are a
      reconstruction (the paper's models are not public). -->
 <robot name="puma_like">
+  <weldcpp title="PUMA-like arm (paper)" morphology="puma_like" l_arm="0.793" group="paper" source="welding-morphologies methodology paper: tables DH Parameters, Masses and center of mass positions"/>
   <link name="base_link">
     <collision>
       <origin xyz="0.0 0.0 0.025" rpy="0.0 0.0 0.0"/>

@@ -9,6 +9,7 @@
      mass (the inertial frame's z is the cylinder axis). Collision shapes are a
      reconstruction (the paper's models are not public). -->
 <robot name="ur_like">
+  <weldcpp title="UR-like arm (paper)" morphology="ur_like" l_arm="0.735" group="paper" source="welding-morphologies methodology paper: tables DH Parameters, Masses and center of mass positions"/>
   <link name="base_link">
     <collision>
       <origin xyz="0.0 0.0 0.025" rpy="0.0 0.0 0.0"/>

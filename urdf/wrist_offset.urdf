@@ -9,6 +9,7 @@
      mass (the inertial frame's z is the cylinder axis). Collision shapes are a
      reconstruction (the paper's models are not public). -->
 <robot name="wrist_offset">
+  <weldcpp title="Anthropomorphic arm with a wrist offset (paper's PUMA-like, d5 = 0.10 m)" morphology="wrist_offset" l_arm="0.793" group="paper" source="welding-morphologies methodology paper: tables DH Parameters, Masses and center of mass positions; wrist offset of the FANUC CRX / Yaskawa HC10 family"/>
   <link name="base_link">
     <collision>
       <origin xyz="0.0 0.0 0.025" rpy="0.0 0.0 0.0"/>

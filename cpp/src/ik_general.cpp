@@ -3,7 +3,6 @@
 #include <cmath>
 #include <sstream>
 
-#include <Eigen/LU>
 #include <Eigen/SVD>
 
 #include "ik_common.hpp"
@@ -89,12 +88,10 @@ void GeneralIk::solve(const Pose& target, GeneralSolutions& out) const {
   // Jacobian's null direction: from each near-singular solution, seeds a little way along
   // it either side find its partner.
   const int found = out.count;
-  const double near_singular = method_ == Method::kSearch2d ? kNearSingular2d : kNearSingular;
   for (int k = 0; k < found; ++k) {
-    if (out.sigma_bound[size_t(k)] > near_singular) continue;
+    if (!out.near_singular[size_t(k)]) continue;
     const Matrix6d J = scaled_jacobian(rows_, out.t[size_t(k)], length_);
     const Eigen::JacobiSVD<Matrix6d> svd(J, Eigen::ComputeFullV);
-    if (svd.singularValues()[kDof - 1] > near_singular) continue;
     const Vector6d v = svd.matrixV().col(kDof - 1);
     for (double step : {0.05, 0.2})
       for (int sign = -1; sign <= 1; sign += 2) {
@@ -126,22 +123,13 @@ void GeneralIk::accept(const Pose& target, Thetas t, int iterations, GeneralSolu
   out.t[size_t(out.count)] = t;
   Matrix6d J_s = p.flange_jacobian;
   J_s.topRows<3>() /= length_;
-  const double bound = singular_value_bound(J_s);
-  out.sigma_bound[size_t(out.count)] = bound;
-  out.singular[size_t(out.count)] = bound < kSingularFlag && smallest_singular_value_at(t) < kSingularFlag;
+  // Most solutions are far from singular: a Cholesky factorisation proves it at a fraction
+  // of the SVD's cost (ik_newton.cpp); the SVD runs only for the near-singular ones.
+  const double near_threshold = method_ == Method::kSearch2d ? kNearSingular2d : kNearSingular;
+  const bool near = !ik_general::smallest_singular_value_above(J_s, near_threshold);
+  out.near_singular[size_t(out.count)] = near;
+  out.singular[size_t(out.count)] = near && smallest_singular_value(J_s) < kSingularFlag;
   ++out.count;
-}
-
-double GeneralIk::singular_value_bound_at(const Thetas& t) const {
-  return singular_value_bound(scaled_jacobian(rows_, t, length_));
-}
-
-double GeneralIk::singular_value_bound(const Matrix6d& J) {
-  const Eigen::PartialPivLU<Matrix6d> lu(J);
-  const double det = lu.determinant();
-  if (!(std::abs(det) > 1e-300)) return 0.0;
-  const double inverse_norm = lu.inverse().norm();  // |J^-1|_F >= |J^-1|_2 = 1 / sigma_min
-  return std::isfinite(inverse_norm) && inverse_norm > 0 ? 1.0 / inverse_norm : 0.0;
 }
 
 double GeneralIk::smallest_singular_value_at(const Thetas& t) const {

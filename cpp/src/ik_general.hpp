@@ -114,7 +114,9 @@ constexpr int kMaxSolutions = 16;  // a 6R arm has at most 16 (Raghavan and Roth
 struct GeneralSolutions {
   std::array<Thetas, kMaxSolutions> t;
   std::array<bool, kMaxSolutions> singular{};
-  std::array<double, kMaxSolutions> sigma_bound{};  // singular_value_bound_at of each
+  // Whether each may have a close partner: its scaled Jacobian's smallest singular value is
+  // below the method's threshold (GeneralIk::solve looks for the partner).
+  std::array<bool, kMaxSolutions> near_singular{};
   int count = 0;
 };
 
@@ -138,10 +140,6 @@ class GeneralIk {
 
   // Search resolution (samples of the searched joint over a turn; grid points per axis).
   static constexpr int kSamples1d = 64;
-  // Lower bound of the smallest singular value of J_s at thetas (1 / |J_s^-1|_F, within a
-  // factor sqrt(6) of it), cheaper than the SVD: most solutions are far from singular.
-  double singular_value_bound_at(const Thetas& t) const;
-  static double singular_value_bound(const Matrix6d& J_s);
   static constexpr int kGrid2d = 48;
 
  private:

@@ -84,7 +84,7 @@ def test_limits_are_read_from_revolute_joints_and_continuous_ones_are_unlimited(
     r = robot_of(tmp_path, limited("joint3", -2.5, 1.25))
     np.testing.assert_array_equal(r.position_lower, [-np.inf, -np.inf, -2.5, -np.inf, -np.inf, -np.inf])
     np.testing.assert_array_equal(r.position_upper, [np.inf, np.inf, 1.25, np.inf, np.inf, np.inf])
-    for name in weldcpp.robots.names():  # the paper's arms: continuous joints
+    for name in weldcpp.robots.paper():  # the paper's arms: continuous joints
         b = weldcpp.robots.load(name)
         assert np.isneginf(b.position_lower).all() and np.isposinf(b.position_upper).all()
 

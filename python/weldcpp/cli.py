@@ -48,14 +48,34 @@ def _positive_int(text: str) -> int:
     return n
 
 
-def _summary(name: str) -> str:
-    robot = robots.load(name)
-    lines = [f"{name}  (URDF {robots.urdf_path(name)}; IK family: {robot.ik_family})"]
-    lines.append("  standard DH, read from the URDF:")
-    lines.append("   i     d [m]     a [m]  alpha [rad]  offset [rad]")
+def _limits_line(robot) -> str:
+    lo, hi = robot.position_lower, robot.position_upper
+    if np.all(np.isinf(lo)) and np.all(np.isinf(hi)):
+        return "none (continuous joints)"
+    return "  ".join("free" if np.isinf(a) and np.isinf(b) else f"{np.degrees(a):+.0f}..{np.degrees(b):+.0f}"
+                     for a, b in zip(lo, hi)) + " deg"
+
+
+def _listing(r: robots.RobotInfo) -> str:
+    """One robot of `weldcpp robots`: what it is, its IK and limits, where its numbers come from."""
+    robot = robots.load(r)
+    speeds = " ".join(f"{v:.3g}" for v in robot.speed_limits)
+    torques = " ".join(f"{t:.3g}" for t in robot.torque_limits)
+    return "\n".join([
+        f"{r.name}  {r.title}  [{r.group}]",
+        f"  morphology {r.morphology or 'unknown (no <weldcpp> element)'}; IK {robot.ik_method} "
+        f"(up to {robot.ik_max_solutions} solutions); L_arm {robot.l_arm:.4g} m",
+        f"  position limits {_limits_line(robot)}",
+        f"  speed limits {speeds} rad/s; torque limits {torques} N·m",
+        f"  source: {r.source or 'not stated'}  (URDF {r.path})"])
+
+
+def _summary(r: robots.RobotInfo) -> str:
+    robot = robots.load(r)
+    lines = [_listing(r), f"  IK method: {robot.ik_method_reason}", "  standard DH, read from the URDF:",
+             "   i     d [m]     a [m]  alpha [rad]  offset [rad]"]
     for i, (d, a, alpha, offset) in enumerate(robot.dh(), start=1):
         lines.append(f"  {i:>2} {d + 0:9.4f} {a + 0:9.4f} {alpha + 0:12.4f} {offset + 0:13.4f}")
-    lines.append(f"  L_arm = {robot.l_arm:.3f} m")
     lines.append("  joint   speed limit         torque limit")
     for j, (v, t) in enumerate(zip(robot.speed_limits, robot.torque_limits), start=1):
         lines.append(f"  {j}       {v:.4f} rad/s ({v * 60 / (2 * np.pi):.0f} rpm)  {t:.0f} N·m")
@@ -69,12 +89,15 @@ def _summary(name: str) -> str:
 
 
 def cmd_robots(args: argparse.Namespace) -> int:
-    args.robots = args.robots or robots.names()
-    unknown = [n for n in args.robots if n not in robots.names()]
-    if unknown:
-        print(f"weldcpp robots: unknown robot {unknown[0]!r}; choose from {', '.join(robots.names())}", file=sys.stderr)
+    """Without names: one entry per bundled robot; with names, 'all', 'paper' or URDF paths:
+    each one's entry with its DH table and a sample posture."""
+    try:
+        chosen = robots.select(args.robots or [robots.ALL])
+        text = "\n\n".join((_summary if args.robots else _listing)(r) for r in chosen)
+    except ValueError as e:  # RobotError, or a URDF the core refuses
+        print(f"weldcpp robots: {one_line(e)}", file=sys.stderr)
         return 2
-    print("\n\n".join(_summary(n) for n in args.robots))
+    print(text)
     return 0
 
 
@@ -273,8 +296,7 @@ def _check_run_arguments(args: argparse.Namespace, case) -> None:
     """--robot, --base, --seam (optional) and --camera of a case: StudyError naming the bad one."""
     from . import study
 
-    if args.robot not in robots.names():
-        raise study.StudyError(f"unknown robot {args.robot!r}; bundled robots: {', '.join(robots.names())}")
+    robots.info(args.robot)  # a bundled name or a URDF path; RobotError names the choices
     if args.base not in case.bases:
         raise study.StudyError(f"case {case.id}: unknown base {args.base!r}; bases: {', '.join(case.bases)}")
     if args.seam is not None and args.seam not in case.seams:
@@ -298,15 +320,16 @@ def cmd_check(args: argparse.Namespace) -> int:
         return 2
     out = []
     for seam in [args.seam] if args.seam else case.seams:
-        spec = study.RunSpec(str(path), case.id, args.robot, args.base, seam, args.camera,
+        robot = robots.info(args.robot)  # results name it; the engine loads it by its ref
+        spec = study.RunSpec(str(path), case.id, robot.name, args.base, seam, args.camera,
                              torque_model=args.torque_model)
-        res = evaluate(case, args.robot, args.base, seam, args.camera, torque_model=args.torque_model)
+        res = evaluate(case, robot.ref, args.base, seam, args.camera, torque_model=args.torque_model)
         out.append((res, study.run_record(spec, res), [study.posture_record(spec, res, p) for p in res.postures]))
     if args.json:
         print(json.dumps([{"run": run, "postures": recs} for _, run, recs in out], indent=1, sort_keys=True))
         return 0
     for res, run, recs in out:
-        print(f"{case.id} {args.robot} base {args.base} seam {run['seam']} camera {args.camera}: "
+        print(f"{case.id} {run['robot']} base {args.base} seam {run['seam']} camera {args.camera}: "
               f"{run['criterion']} = {run['value']:.4g} {run['unit']} (best posture {run['best_posture']}, "
               f"{run['similar']} similar; {run['feasible_postures']} of {run['postures']} postures feasible)")
         if not recs:
@@ -330,8 +353,7 @@ def cmd_export(args: argparse.Namespace) -> int:
 
     try:
         case = study._load(str(study.resolve_case(args.case)))
-        if args.robot not in robots.names():
-            raise study.StudyError(f"unknown robot {args.robot!r}; bundled robots: {', '.join(robots.names())}")
+        robots.info(args.robot)  # a bundled name or a URDF path; RobotError names the choices
         for what, name, known in (("base", args.base, case.bases), ("seam", args.seam, case.seams)):
             if name not in known:
                 raise study.StudyError(f"case {case.id}: unknown {what} {name!r}; {what}s: {', '.join(known)}")
@@ -438,7 +460,8 @@ def _placement_client(stack, jobs: int, scheduler: str | None):
 def _one_run_arguments(p: argparse.ArgumentParser, seam_required: bool) -> None:
     """CASE, --robot, --base, --seam, --camera: one (case, robot, base, seam, camera)."""
     p.add_argument("case", metavar="CASE", help="a bundled case id (case1 ... case5) or a case file")
-    p.add_argument("--robot", required=True, metavar="ROBOT", help=", ".join(robots.names()))
+    p.add_argument("--robot", required=True, metavar="ROBOT",
+                   help=f"a bundled robot ({', '.join(robots.names())}) or a URDF file")
     p.add_argument("--base", required=True, metavar="BASE")
     p.add_argument("--seam", required=seam_required, metavar="SEAM",
                    help=None if seam_required else "default: every seam of the case")
@@ -454,8 +477,10 @@ def _torque_model_argument(p: argparse.ArgumentParser) -> None:
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="weldcpp", description="Welding-robot morphology and base placement.")
     sub = parser.add_subparsers(dest="command", required=True)
-    p = sub.add_parser("robots", help="summary of the bundled robots")
-    p.add_argument("robots", nargs="*", metavar="ROBOT", help=f"default: all ({', '.join(robots.names())})")
+    p = sub.add_parser("robots", help="the robots: morphology, IK method, limits and source")
+    p.add_argument("robots", nargs="*", metavar="ROBOT",
+                   help=f"names ({', '.join(robots.names())}), 'all', 'paper' or URDF paths; with names, each one's "
+                        "DH table and a sample posture (default: a list of every bundled robot)")
     p.set_defaults(func=cmd_robots)
     p = sub.add_parser("show", help="draw a case: workpiece, seams, bases (PNG)")
     p.add_argument("case", metavar="CASE", help="a bundled case id (case1 ... case5) or a case file")

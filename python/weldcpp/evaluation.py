@@ -284,6 +284,7 @@ def _criterion(name: str, postures: list[PostureResult]) -> tuple[Criterion, Pos
 
 @cache
 def _bundled_robot(name: str, tool: str):
+    # One model per (robot, tool) and process: a bundled name or a URDF path (weldcpp.robots).
     return robots.load(name, tool=tool)
 
 
@@ -310,7 +311,7 @@ def evaluate(case, robot: str = "ur_like", base: str = "A", seam: str = "1", cam
     Parameters
     ----------
     case : Case, or a case id ("case1") or case file path
-    robot : {"ur_like", "puma_like"}
+    robot : a bundled robot's name (weldcpp.robots.names()) or a URDF file's path
     base, seam : names from the case file
     camera : {"front", "behind", "free"}
         Camera kept in front of or behind the weld pool, or free torch spin (chosen per
@@ -381,12 +382,10 @@ def _base_of(c: Case, base: str):
 
 
 def _tracked_robot(robot: str):
-    """A bundled robot with the contact tip as its tool frame: the stick-out is a welding
-    parameter, so the path's contact-tip poses are tracked (spec/robots.md "Torch")."""
-    r = _bundled_robot(robot, "contact_tip") if robot in robots.names() else None
-    if r is None:
-        raise ValueError(f"unknown robot {robot!r}; bundled robots: {', '.join(robots.names())}")
-    return r
+    """A robot (a bundled name or a URDF path, weldcpp.robots) with the contact tip as its
+    tool frame: the stick-out is a welding parameter, so the path's contact-tip poses are
+    tracked (spec/robots.md "Torch"). An unknown robot raises robots.RobotError."""
+    return _bundled_robot(robot, "contact_tip")
 
 
 @dataclass(frozen=True)

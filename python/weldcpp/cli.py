@@ -63,8 +63,8 @@ def _listing(r: robots.RobotInfo) -> str:
     torques = " ".join(f"{t:.3g}" for t in robot.torque_limits)
     return "\n".join([
         f"{r.name}  {r.title}  [{r.group}]",
-        f"  morphology {r.morphology or 'unknown (no <weldcpp> element)'}; IK {robot.ik_method} "
-        f"(up to {robot.ik_max_solutions} solutions); L_arm {robot.l_arm:.4g} m",
+        (f"  morphology {r.morphology or 'unknown (no <weldcpp> element)'}; IK {robot.ik_method} "
+         f"(up to {robot.ik_max_solutions} solutions); L_arm {robot.l_arm:.4g} m"),
         f"  position limits {_limits_line(robot)}",
         f"  speed limits {speeds} rad/s; torque limits {torques} N·m",
         f"  source: {r.source or 'not stated'}  (URDF {r.path})"])

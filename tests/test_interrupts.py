@@ -6,6 +6,7 @@ the handler's raise is taken as lost (only its record remains), and the loops mu
 the next task boundary without running the remaining tasks."""
 
 import signal
+import sys
 
 import pytest
 from weldcpp import execution, interrupts, study
@@ -106,3 +107,32 @@ def test_a_second_cluster_prints_nothing_about_a_busy_port(recwarn):
         client = execution.client_for(1)
         execution.close_client(client)
     assert [str(w.message) for w in recwarn if "already in use" in str(w.message)] == []
+
+
+class _RaisesOnCollection:
+    """Stands for dask.distributed's gc callback: where a KeyboardInterrupt raised inside it
+    goes, Python prints "Exception ignored in ..." (sys.unraisablehook) and carries on."""
+
+    def __del__(self):
+        raise KeyboardInterrupt(signal.SIGTERM)
+
+
+def test_a_recorded_stop_lost_in_a_del_is_not_reported_but_other_lost_raises_are(monkeypatch):
+    reported = []
+
+    def before(unraisable):
+        reported.append(unraisable.exc_value)
+
+    monkeypatch.setattr(sys, "unraisablehook", before)
+    with interrupts.quiet_lost_raises():
+        interrupts.request(signal.SIGTERM)
+        obj = _RaisesOnCollection()
+        del obj  # the handler's raise, landed in a __del__: not reported, still recorded
+        assert reported == []
+        with pytest.raises(KeyboardInterrupt):
+            interrupts.check()
+        interrupts.clear()
+        obj = _RaisesOnCollection()
+        del obj  # no stop was requested: reported to the hook that was there before
+        assert len(reported) == 1 and isinstance(reported[0], KeyboardInterrupt)
+    assert sys.unraisablehook is before  # the previous hook is back

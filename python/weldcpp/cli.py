@@ -565,7 +565,8 @@ def main(argv: list[str] | None = None) -> int:
     previous = {sig: signal.signal(sig, _terminate) for sig in (signal.SIGTERM, signal.SIGINT)}
     interrupts.clear()
     try:
-        return args.func(args)
+        with interrupts.quiet_lost_raises():
+            return args.func(args)
     except KeyboardInterrupt as e:
         signum = e.args[0] if e.args and isinstance(e.args[0], int) else signal.SIGINT
         print(f"weldcpp {args.command}: stopped by {signal.Signals(signum).name}; nothing was left half-written",

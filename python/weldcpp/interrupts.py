@@ -11,6 +11,7 @@ The handler therefore also records the signal here, and the long loops call :fun
 from __future__ import annotations
 
 import contextlib
+import sys
 
 _requested: int | None = None
 _deferring = 0  # nesting depth of deferred() blocks
@@ -61,10 +62,31 @@ def deferred():
         check()
 
 
+@contextlib.contextmanager
+def quiet_lost_raises():
+    """A block where the KeyboardInterrupt of a recorded stop request, raised where Python
+    ignores it (a gc callback, a ``__del__``), is not printed as "Exception ignored in ...":
+    it is not lost (:func:`check` raises it again), so the traceback would only bury the
+    command's one-line "stopped by SIGTERM" (CI once showed it above that line). Every other
+    unraisable exception goes to the hook that was there before."""
+    previous = sys.unraisablehook
+
+    def hook(unraisable):
+        if isinstance(unraisable.exc_value, KeyboardInterrupt) and _requested is not None:
+            return
+        previous(unraisable)
+
+    sys.unraisablehook = hook
+    try:
+        yield
+    finally:
+        sys.unraisablehook = previous
+
+
 def clear() -> None:
     """Forget the request (once the command has stopped, e.g. between tests in one process)."""
     global _requested
     _requested = None
 
 
-__all__ = ["check", "checked", "clear", "deferred", "deferring", "request", "requested"]
+__all__ = ["check", "checked", "clear", "deferred", "deferring", "quiet_lost_raises", "request", "requested"]

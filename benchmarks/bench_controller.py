@@ -24,7 +24,7 @@ from pathlib import Path
 import numpy as np
 import weldcpp
 from weldcpp import _core, export
-from weldcpp.evaluation import _bundled_robot, _scene_of
+from weldcpp.evaluation import bundled_robot, scene_of
 from weldcpp.path import WeldParams, sample_path
 from weldcpp.seams import Line, Seam
 
@@ -60,8 +60,8 @@ def main() -> None:
         m = re.search(r"median ([0-9.]+) ms over \d+ runs \((\d+) samples, (\d+) postures\)", r.stderr)
         assert m, r.stderr
         cpp_ms, samples, postures = float(m.group(1)), int(m.group(2)), int(m.group(3))
-    robot = _bundled_robot(args.robot, "contact_tip")
-    scene, base = _scene_of(case), case.bases["A"]
+    robot = bundled_robot(args.robot, "contact_tip")
+    scene, base = scene_of(case), case.bases["A"]
 
     def engine():
         _core.evaluate_path(robot, path.contact_tips, path.times, base.pose, scene, mount=base.mounted_on, threads=1)

@@ -17,7 +17,7 @@ from functools import partial
 import weldcpp
 from common import best_s
 from weldcpp import cases
-from weldcpp.evaluation import _SPIN_OBJECTIVE
+from weldcpp.evaluation import SPIN_OBJECTIVE
 
 
 def main() -> None:
@@ -35,7 +35,7 @@ def main() -> None:
         if case.id not in args.cases:
             continue
         scene = case.scene()
-        objective = _SPIN_OBJECTIVE.get(case.criterion.name, "longest_run")
+        objective = SPIN_OBJECTIVE.get(case.criterion.name, "longest_run")
         for robot_name in ("puma_like", "ur_like"):
             robot = weldcpp.robots.load(robot_name)
             for base in case.bases.values():

@@ -122,7 +122,7 @@ def test_torque_model():
         np.testing.assert_array_equal(a.failing("torque"), over_static)
         np.testing.assert_array_equal(c.failing("torque"), over_dynamic)
         # The other rules do not depend on the torque model.
-        other = ~np.uint8(weldcpp.evaluation._BITS["torque"])
+        other = ~np.uint8(weldcpp.evaluation.RULE_BITS["torque"])
         np.testing.assert_array_equal(a.rules & other, c.rules & other)
     with pytest.raises(ValueError, match="torque_model"):
         weldcpp.evaluate("case2", "puma_like", "A", "1", "front", torque_model="quasi")

@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 import weldcpp
 from weldcpp import closest, evaluation, study
-from weldcpp.evaluation import _bundled_robot, _scene_of
+from weldcpp.evaluation import bundled_robot, scene_of
 
 CORE = weldcpp._core
 STOP = np.uint8(CORE.RULES["reach"] | CORE.RULES["collision"] | CORE.RULES["singularity"] | CORE.RULES["torque"])
@@ -36,11 +36,11 @@ def test_a_screen_sees_what_the_full_evaluation_sees_up_to_each_first_failure(th
         w = case.welding
         seam = study.criterion_seams(case)[k % len(study.criterion_seams(case))]
         base = list(case.bases.values())[k % len(case.bases)]
-        robot = _bundled_robot(("puma_like", "ur_like")[k % 2], "contact_tip")
+        robot = bundled_robot(("puma_like", "ur_like")[k % 2], "contact_tip")
         path = case.path(seam, camera=("front", "behind")[k // 2 % 2],
                          tilt_deg=float(rng.uniform(w.tilt_deg.min, w.tilt_deg.max)),
                          drag_deg=float(rng.uniform(w.drag_deg.min, w.drag_deg.max)))
-        args = (robot, path.contact_tips, path.times, base.pose, _scene_of(case))
+        args = (robot, path.contact_tips, path.times, base.pose, scene_of(case))
         kw = {"mount": base.mounted_on, "threads": threads, "spin_objective": "lowest_speed_ratio"}
         screen = CORE.evaluate_path(*args, whole_seam=True, verdicts_only=True, **kw)
         full = CORE.evaluate_path(*args, **kw)

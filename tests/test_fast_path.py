@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 import weldcpp
 from weldcpp import cases
-from weldcpp.evaluation import _SPIN_OBJECTIVE
+from weldcpp.evaluation import SPIN_OBJECTIVE
 
 CORE = weldcpp._core
 # Rule 5, and the rules named before it at a sample (weldcpp.evaluation._first_failure).
@@ -99,7 +99,7 @@ def _free_spin_on_the_cases_seams(robots: list[tuple[int, str, weldcpp.Robot]], 
     for f in cases.bundled():
         case = cases.load_case(f)
         scene = case.scene()
-        objective = _SPIN_OBJECTIVE.get(case.criterion.name, "longest_run")
+        objective = SPIN_OBJECTIVE.get(case.criterion.name, "longest_run")
         for k, robot_name, robot in robots:
             for b, base in enumerate(case.bases.values()):
                 seam = case.seams[(k + b) % len(case.seams)]

@@ -9,7 +9,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .evaluation import _BITS, EvaluationResult, _bundled_robot, _case_of, _rank_key, evaluate, starts_feasible
+from .evaluation import RULE_BITS, EvaluationResult, bundled_robot, case_of, evaluate, rank_key, starts_feasible
 
 KEPT = ("front", "behind")
 # The free spin costs 5-18 fixed spins per evaluation (benchmarks/bench_free_spin.txt): by
@@ -55,7 +55,7 @@ def candidates(case, seam: str, camera: str = "front", *, step_deg: float = 2.5,
     distance is |d drag| / range + |d tilt| / range + |d transition| / range; the
     transition length is searched only where the seam has a corner (elsewhere it changes
     nothing)."""
-    c = _case_of(case)
+    c = case_of(case)
     w = c.welding
     options = tuple(dict.fromkeys(cameras or (camera, *KEPT, "free")))
     span = lambda r: max(r.max - r.min, 1e-9)
@@ -93,13 +93,13 @@ def closest_feasible(case, robot: str = "ur_like", base: str = "A", seam: str = 
     computed: the fastest speed, not above the default, whose joint speeds stay under the
     limits (the free spin then minimises the peak speed ratio, as for criterion 3). Each
     candidate is screened (``whole_seam``) before it is evaluated in full."""
-    c = _case_of(case)
+    c = case_of(case)
     w = c.welding
-    limits = _bundled_robot(robot, "contact_tip").speed_limits
+    limits = bundled_robot(robot, "contact_tip").speed_limits
     v0, span_v = w.speed_cm_min.default, max(w.speed_cm_min.max - w.speed_cm_min.min, 1e-9)
     defaults = {"camera": camera, "tilt_deg": w.tilt_deg.default, "drag_deg": w.drag_deg.default,
                 "corner_transition_m": w.corner_transition_m.default, "speed_cm_min": v0}
-    others = ~np.uint8(_BITS["speed"])
+    others = ~np.uint8(RULE_BITS["speed"])
     kw = {"collisions": collisions, "spin_step_deg": spin_step_deg, "threads": threads, "base_pose": base_pose,
           "spin_objective": "lowest_speed_ratio"}
 
@@ -124,7 +124,7 @@ def closest_feasible(case, robot: str = "ur_like", base: str = "A", seam: str = 
         if not any(not (p.rules & others).any() for p in res.postures):
             return None
         res = evaluate(c, robot, base, seam, cam, tilt_deg=tilt, drag_deg=drag, corner_transition_m=trans, **kw)
-        for p in sorted(res.postures, key=_rank_key):
+        for p in sorted(res.postures, key=rank_key):
             if (p.rules & others).any():
                 continue
             ratio = float(np.max(np.abs(p.qd) / limits))

@@ -19,7 +19,7 @@ from .path import Path as TorchPath
 # spec/robots.md's rule 0 (joint position limits) and spec/welding.md's rules 1-5, in the
 # order a first failure is reported.
 RULES = ("joint limit", "reach", "collision", "singularity", "speed", "torque")
-_BITS = {name: _core.RULES[name] for name in RULES}
+RULE_BITS = {name: _core.RULES[name] for name in RULES}
 # "jacobian": a general arm's one family (the scaled Jacobian's smallest singular value, spec/robots.md).
 FAMILIES = ("shoulder", "elbow", "wrist", "jacobian")
 # Two postures reach "a similar result" when their criterion values are within 5 % of
@@ -92,7 +92,7 @@ class PostureResult:
 
     def failing(self, rule: str) -> np.ndarray:
         """(N,) True where ``rule`` fails."""
-        return (self.rules & _BITS[rule]) != 0
+        return (self.rules & RULE_BITS[rule]) != 0
 
 
 @dataclass
@@ -154,7 +154,7 @@ def _first_failure(d: dict, s: np.ndarray, ignore: int = 0) -> Failure | None:
 
 def first_rule(bits: int) -> str | None:
     """The first rule of RULES whose bit is set in ``bits`` (None: feasible)."""
-    return next((r for r in RULES if bits & _BITS[r]), None)
+    return next((r for r in RULES if bits & RULE_BITS[r]), None)
 
 
 def failure_what(rule: str, d: dict, q: np.ndarray, i: int) -> str:
@@ -221,7 +221,7 @@ def _length(p: PostureResult, path: TorchPath, robot) -> float:
 def _speed(p: PostureResult, path: TorchPath, robot) -> float:
     """v_max = v * 0.8 / max_i(qd_i / qd_i_max) over the whole seam, for a posture that
     keeps every other rule on every sample (joint speeds scale with travel speed)."""
-    others = p.rules & ~np.uint8(_BITS["speed"])
+    others = p.rules & ~np.uint8(RULE_BITS["speed"])
     if others.any():
         return 0.0
     ratio = float(np.max(np.abs(p.qd) / robot.speed_limits))
@@ -243,11 +243,16 @@ _CRITERIA = {  # case file criterion name -> (per-posture value, unit)
 }
 
 
+def criterion_unit(name: str) -> str:
+    """The unit a criterion's value is in (the study's and the placement sweeps' tables)."""
+    return _CRITERIA[name][1]
+
+
 def _interval_length(p: PostureResult) -> int:
     return 0 if p.interval is None else p.interval[1] - p.interval[0] + 1
 
 
-def _rank_key(p: PostureResult):
+def rank_key(p: PostureResult):
     # spec/welding.md "Posture ranking": maximise the criterion; where it ties (a seam that
     # no posture completes scores 0 for criteria 3-5), the highest feasible fraction, then
     # the longest feasible interval; then minimise torques and speeds.
@@ -266,7 +271,7 @@ def _score(name: str, postures: list[PostureResult], path: TorchPath, robot) -> 
 def _criterion(name: str, postures: list[PostureResult]) -> tuple[Criterion, PostureResult | None]:
     """The run's criterion from scored postures: the best posture and the similar count."""
     _, unit = _CRITERIA[name]
-    best = min(postures, key=_rank_key) if postures else None
+    best = min(postures, key=rank_key) if postures else None
     top = best.criterion_value if best else 0.0
     similar = sum(1 for p in postures if top > 0 and abs(p.criterion_value - top) <= SIMILAR_REL * abs(top))
     details = {}
@@ -283,18 +288,18 @@ def _criterion(name: str, postures: list[PostureResult]) -> tuple[Criterion, Pos
 # --- evaluation ------------------------------------------------------------------------
 
 @cache
-def _bundled_robot(name: str, tool: str):
+def bundled_robot(name: str, tool: str):
     return robots.load(name, tool=tool)
 
 
-def _case_of(case) -> Case:
+def case_of(case) -> Case:
     if isinstance(case, Case):
         return case
     ids = {p.stem.split("_")[0]: p for p in bundled()}
     return load_case(ids.get(case, case))
 
 
-def _scene_of(case: Case):
+def scene_of(case: Case):
     # One collision scene per case object: meshes are loaded and their BVHs built once.
     if getattr(case, "_collision_scene", None) is None:
         case._collision_scene = case.scene()
@@ -343,7 +348,7 @@ def evaluate(case, robot: str = "ur_like", base: str = "A", seam: str = "1", cam
     **overrides : welding parameters by name (tilt_deg, drag_deg, stick_out_m, speed_cm_min,
         corner_transition_m)
     """
-    c = _case_of(case)
+    c = case_of(case)
     if torque_model not in TORQUE_MODELS:
         raise ValueError(f"torque_model: expected one of {', '.join(TORQUE_MODELS)}, got {torque_model!r}")
     b = _base_of(c, base)
@@ -363,7 +368,7 @@ def evaluate(case, robot: str = "ur_like", base: str = "A", seam: str = "1", cam
         key = (robot, base, seam, cam, tuple(sorted(overrides.items())), engine.base_pose.tobytes(), collisions,
                whole_seam, torque_model, verdicts_only)
         p, raw = compute() if cam == "free" else _recent(c, key, compute)
-        postures = [_posture(d, p.s, _BITS["speed"] if name == "max_cartesian_speed" else 0) for d in raw]
+        postures = [_posture(d, p.s, RULE_BITS["speed"] if name == "max_cartesian_speed" else 0) for d in raw]
         _score(name, postures, p, r)
         return p, postures
 
@@ -383,7 +388,7 @@ def _base_of(c: Case, base: str):
 def _tracked_robot(robot: str):
     """A bundled robot with the contact tip as its tool frame: the stick-out is a welding
     parameter, so the path's contact-tip poses are tracked (spec/robots.md "Torch")."""
-    r = _bundled_robot(robot, "contact_tip") if robot in robots.names() else None
+    r = bundled_robot(robot, "contact_tip") if robot in robots.names() else None
     if r is None:
         raise ValueError(f"unknown robot {robot!r}; bundled robots: {', '.join(robots.names())}")
     return r
@@ -409,10 +414,10 @@ class _Engine:
            spin_objective: str | None, whole_seam: bool, torque_model: str, verdicts_only: bool) -> _Engine:
         """For a case's base (moved to ``base_pose`` when given) and scene (none without
         ``collisions``); the spin objective by the case's criterion unless given."""
-        scene = _scene_of(c) if collisions else None
+        scene = scene_of(c) if collisions else None
         return cls(robot, base.pose if base_pose is None else np.asarray(base_pose, float), scene,
                    base.mounted_on if scene else None, spin_step_deg, threads,
-                   spin_objective or _SPIN_OBJECTIVE.get(c.criterion.name, "longest_run"), whole_seam, torque_model,
+                   spin_objective or SPIN_OBJECTIVE.get(c.criterion.name, "longest_run"), whole_seam, torque_model,
                    verdicts_only)
 
     def __call__(self, path: TorchPath, camera: str, samples: int | None = None) -> list[dict]:
@@ -437,10 +442,10 @@ def starts_feasible(case, robot: str = "ur_like", base: str = "A", seam: str = "
     weldcpp.closest asks it first: most of a search's candidates fail at the first sample
     (982 of 1,523 screens of the default study), and the engine's call on one sample took
     0.1 ms (median) where such a screen's took 0.5 ms, its result's assembly aside."""
-    c = _case_of(case)
+    c = case_of(case)
     engine = _Engine.of(c, _tracked_robot(robot), _base_of(c, base), base_pose, collisions, spin_step_deg, threads,
                         spin_objective, True, "static", True)
-    others = ~np.uint8(_BITS["speed"])
+    others = ~np.uint8(RULE_BITS["speed"])
     for cam in (camera, "front", "behind") if camera == "free" else (camera,):
         if any(not (d["rules"][0] & others) for d in engine(c.path(seam, camera=cam, **overrides), cam, 1)):
             return True
@@ -453,8 +458,8 @@ def starts_feasible(case, robot: str = "ur_like", base: str = "A", seam: str = "
 # least as often (a whole-seam run whose step speeds stay under the limits exists iff the
 # lowest peak ratio is under 1; and a peak at 1 or above can still report central speeds
 # under the limits), where the longest-run objective prunes every step at the limit.
-_SPIN_OBJECTIVE = {"max_cartesian_speed": "lowest_speed_ratio", "feasible_quarters": "lowest_speed_ratio",
-                   "postures_per_seam": "lowest_speed_ratio"}
+SPIN_OBJECTIVE = {"max_cartesian_speed": "lowest_speed_ratio", "feasible_quarters": "lowest_speed_ratio",
+                  "postures_per_seam": "lowest_speed_ratio"}
 
 
 def _superset(free: list[PostureResult], run) -> list[PostureResult]:
@@ -468,7 +473,7 @@ def _superset(free: list[PostureResult], run) -> list[PostureResult]:
         kept_path, kept = run(camera)
         for p in kept:
             p.spin = np.full(len(kept_path), spin)
-            if p.label not in best or _rank_key(p) < _rank_key(best[p.label]):
+            if p.label not in best or rank_key(p) < rank_key(best[p.label]):
                 best[p.label] = p
     return list(best.values())
 

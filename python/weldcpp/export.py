@@ -15,7 +15,7 @@ from scipy.spatial.transform import Rotation
 from . import robots
 from .atomic import atomic_path, write_text
 from .cases import Case
-from .evaluation import _SPIN_OBJECTIVE, EvaluationResult, PostureResult
+from .evaluation import SPIN_OBJECTIVE, EvaluationResult, PostureResult
 
 SCENE_FORMAT = "weldcpp-scene/1"
 PATH_HEADER = "t,x,y,z,qx,qy,qz,qw"
@@ -85,7 +85,7 @@ def scene_document(case: Case, base: str, camera: str = "front", spin_step_deg: 
             "objects": objects,
             "check": {"margin_m": 0.01, "singularity_margin_deg": 6.0, "jump_tol_deg": 10.0,
                       "free_spin": camera == "free", "spin_step_deg": float(spin_step_deg),
-                      "spin_objective": _SPIN_OBJECTIVE.get(case.criterion.name, "longest_run"), "threads": threads}}
+                      "spin_objective": SPIN_OBJECTIVE.get(case.criterion.name, "longest_run"), "threads": threads}}
 
 
 def write_path(file: str | Path, times: np.ndarray, poses: np.ndarray) -> Path:

@@ -9,7 +9,7 @@ import base64
 import html
 from pathlib import Path
 
-from .tables import Table, _fmt
+from .tables import Table, format_cell
 
 _CSS = """
 body{font-family:system-ui,sans-serif;margin:24px;color:#222}
@@ -34,7 +34,7 @@ def table_html(t: Table, links: dict[tuple, str] | None = None, key_of=None) -> 
         head += "<th>3D</th>"
     body = []
     for r in t.rows:
-        cells = "".join(f"<td>{html.escape(_fmt(c, v))}</td>" for c, v in zip(t.columns, r))
+        cells = "".join(f"<td>{html.escape(format_cell(c, v))}</td>" for c, v in zip(t.columns, r))
         if linked:
             href = links.get(key_of(r))
             cells += f'<td><a href="{html.escape(href)}">view</a></td>' if href else "<td>–</td>"

@@ -31,7 +31,7 @@ from . import interrupts
 from . import robots as _robots
 from .cases import Case, bundled, load_case
 from .comparison import CANDIDATE, REFERENCE, compare, compared_value, relative_pct
-from .evaluation import TORQUE_MODELS, _bundled_robot, evaluate
+from .evaluation import TORQUE_MODELS, bundled_robot, evaluate
 from .workers import worker_pool
 
 CAMERAS = ("front", "behind", "free")
@@ -76,7 +76,7 @@ def resolve_case(name: str) -> Path:
 
 @cache
 def _load(path: str) -> Case:
-    # One Case (and so one collision scene, see evaluation._scene_of) per process.
+    # One Case (and so one collision scene, see evaluation.scene_of) per process.
     return load_case(path)
 
 
@@ -204,7 +204,7 @@ def run_record(spec: RunSpec, res) -> dict:
 def profile_of(res, p) -> dict:
     """Joint speeds and torques of a posture in % of the limits along the arc length, for
     the plots (not stored in study.json)."""
-    r = _bundled_robot(res.robot, "contact_tip")  # the evaluation's own, loaded once per process
+    r = bundled_robot(res.robot, "contact_tip")  # the evaluation's own, loaded once per process
     return {"s": np.asarray(res.path.s), "qd_pct": 100 * np.abs(p.qd) / r.speed_limits,
             "tau_pct": 100 * np.abs(p.tau) / r.torque_limits, "rules": np.asarray(p.rules),
             "label": p.label, "failure": None if p.first_failure is None else str(p.first_failure)}

@@ -34,12 +34,13 @@ class Table:
         lines = [f"**{self.title}**", "", "| " + " | ".join(self.columns) + " |",
                  "|" + "|".join("---" for _ in self.columns) + "|"]
         for r in self.rows:
-            lines.append("| " + " | ".join(_fmt(c, v) for c, v in zip(self.columns, r)) + " |")
+            lines.append("| " + " | ".join(format_cell(c, v) for c, v in zip(self.columns, r)) + " |")
         lines += [""] + [f"{n}" for n in self.notes]
         return "\n".join(lines).rstrip() + "\n"
 
 
-def _fmt(column: str, v) -> str:
+def format_cell(column: str, v) -> str:
+    """A raw value as the Markdown (and study.html) show it in ``column``."""
     if v is None or v == "":
         return "–"
     if isinstance(v, bool):

@@ -228,10 +228,10 @@ def base_overlaps(case: Case, robot: str, mount: Mount, pose: np.ndarray) -> str
     """The first scene object (other than the mount) the base body is within MARGIN_M of, at
     ``pose``, or None: FCL through Scene.check, keeping the base link's pairs only (the
     arm's own pose does not move the base)."""
-    from ..evaluation import _scene_of
+    from ..evaluation import scene_of
 
     r = _core_robot(robot)
-    res = _scene_of(case).check(r, np.zeros(6), pose, MARGIN_M, mount=mount.object, report="all")
+    res = scene_of(case).check(r, np.zeros(6), pose, MARGIN_M, mount=mount.object, report="all")
     for pair in res.pairs:
         if pair.a == r.base_link and not pair.self_collision:
             return pair.b

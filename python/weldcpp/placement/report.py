@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 
 from ..atomic import atomic_path, write_text
-from ..study import _round
+from ..rounding import round_float
 from .neighbourhood import fragile_cells
 from .sweep import PlacementSweep
 
@@ -25,23 +25,23 @@ def record(s: PlacementSweep) -> dict:
     du, dv = s.mount.units
     out = {"case": s.case, "base": s.base, "criterion": s.criterion, "unit": s.unit, "mount": s.mount.object,
            "mount_kind": s.mount.kind, "u_unit": du, "v_unit": dv, "seams": s.seams, "cameras": s.cameras,
-           "u": [_round(x) for x in s.u], "v": [_round(x) for x in s.v], "robots": {},
-           "share_ur_vs_puma": {k: _round(x) for k, x in (s.share or {}).items()} or None,
+           "u": [round_float(x) for x in s.u], "v": [round_float(x) for x in s.v], "robots": {},
+           "share_ur_vs_puma": {k: round_float(x) for k, x in (s.share or {}).items()} or None,
            "verdicts": s.verdicts or None}
     for name, rp in s.robots.items():
-        r = {"values": [[_round(x) for x in row] for row in rp.values],
+        r = {"values": [[round_float(x) for x in row] for row in rp.values],
              "base_infeasible": [[bool(x == "base") for x in row] for row in rp.reasons],
              "fragile_cells": fragile_cells(rp.values).tolist(),
              # Where each cell's base is in the world, for the viewer's heat map (issue 13).
-             "cells": [{"xyz_m": [_round(x) for x in s.mount.pose(float(u), float(v))[:3, 3]],
-                        "value": _round(rp.values[i][j])}
+             "cells": [{"xyz_m": [round_float(x) for x in s.mount.pose(float(u), float(v))[:3, 3]],
+                        "value": round_float(rp.values[i][j])}
                        for i, u in enumerate(s.u) for j, v in enumerate(s.v)],
-             **{k: (_round(x) if isinstance(x, float) else x) for k, x in rp.figures.items()}}
+             **{k: (round_float(x) if isinstance(x, float) else x) for k, x in rp.figures.items()}}
         if rp.optimum is not None:
             o = rp.optimum
-            r["optimum"] = {"u": _round(o.u), "v": _round(o.v), "value": _round(o.value),
-                            "rechecked_value": _round(rp.optimum_rechecked), "evaluations": o.evaluations,
-                            "generations": o.generations, "base_xyz_m": [_round(x) for x in rp.optimum_xyz]}
+            r["optimum"] = {"u": round_float(o.u), "v": round_float(o.v), "value": round_float(o.value),
+                            "rechecked_value": round_float(rp.optimum_rechecked), "evaluations": o.evaluations,
+                            "generations": o.generations, "base_xyz_m": [round_float(x) for x in rp.optimum_xyz]}
         out["robots"][name] = r
     return out
 

@@ -10,13 +10,13 @@ import numpy as np
 
 from .. import robots as _robots
 from ..comparison import CANDIDATE, REFERENCE
-from ..evaluation import _CRITERIA
+from ..evaluation import criterion_unit
 from ..execution import client_for, close_client, run_tasks
 from ..study import criterion_seams
 from . import neighbourhood as nb
 from .mount import Mount
 from .optimise import BUDGET, Optimum, cma_optimum, search_bounds
-from .tasks import PlacementTask, _mount, load_case_cached, run_batch, run_task, task_key
+from .tasks import PlacementTask, load_case_cached, mount_cached, run_batch, run_task, task_key
 
 
 @dataclass
@@ -120,11 +120,11 @@ def sweep(case_file: str, base: str, robots=(REFERENCE, CANDIDATE), *, seams=Non
     for ``jobs`` and ``scheduler``."""
     case = load_case_cached(case_file)
     seams = list(seams or criterion_seams(case))
-    mount = _mount(case_file, base, robots[0])
+    mount = mount_cached(case_file, base, robots[0])
     u, v = nb.axes(mount.kind, span_m, step_m, around_deg)
     grid = [(float(a), float(b)) for a in u for b in v]
     runner = _Runner(case_file, base, seams, list(cameras), store, jobs, scheduler, progress, torque_model, client)
-    out = PlacementSweep(case.id, case.title, base, case.criterion.name, _CRITERIA[case.criterion.name][1], mount,
+    out = PlacementSweep(case.id, case.title, base, case.criterion.name, criterion_unit(case.criterion.name), mount,
                          seams, list(cameras), u, v, {})
     try:
         for robot in robots:

@@ -69,7 +69,7 @@ def task_key(task: PlacementTask) -> str:
 
 
 def load_case_cached(case_file: str) -> Case:
-    """One Case (so one collision scene, evaluation._scene_of) per worker process and case
+    """One Case (so one collision scene, evaluation.scene_of) per worker process and case
     file version: a long-lived Dask worker reads a changed case file again."""
     return _load(str(case_file), _file_digest(case_file))
 
@@ -79,7 +79,7 @@ def _load(case_file: str, digest: str) -> Case:
     return load_case(case_file)
 
 
-def _mount(case_file: str, base: str, robot: str):
+def mount_cached(case_file: str, base: str, robot: str):
     return _mount_of(str(case_file), _file_digest(case_file), base, robot)
 
 
@@ -95,7 +95,7 @@ def run_task(task: PlacementTask) -> dict:
     from ..evaluation import evaluate
 
     case = load_case_cached(task.case_file)
-    mount = _mount(task.case_file, task.base, task.robot)
+    mount = mount_cached(task.case_file, task.base, task.robot)
     if not mount.on_face(task.u, task.v):
         return _infeasible(case, "base", "off the face of " + mount.object)
     pose = mount.pose(task.u, task.v)
@@ -112,9 +112,9 @@ def run_task(task: PlacementTask) -> dict:
 
 
 def _infeasible(case: Case, reason: str, why: str) -> dict:
-    from ..evaluation import _CRITERIA
+    from ..evaluation import criterion_unit
 
-    return {"value": 0.0, "unit": _CRITERIA[case.criterion.name][1], "reason": reason, "why": why,
+    return {"value": 0.0, "unit": criterion_unit(case.criterion.name), "reason": reason, "why": why,
             "feasible_postures": [], "best_posture": None}
 
 

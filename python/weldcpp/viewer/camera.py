@@ -75,9 +75,9 @@ def _shape_capsules(model) -> list[tuple[str, np.ndarray, np.ndarray, float]]:
                 e[i] = max(size[i] / 2 - r, 0.0)
                 a, b = (T @ np.append(-e, 1.0))[:3], (T @ np.append(e, 1.0))[:3]
             else:  # sphere, or a mesh: its bounding ball
-                from .geometry import _primitive
+                from .geometry import shape_mesh
 
-                v = np.asarray(_primitive(s["type"], size, s["mesh_path"], s["scale"]).vertices)
+                v = np.asarray(shape_mesh(s["type"], size, s["mesh_path"], s["scale"]).vertices)
                 c = (v.min(axis=0) + v.max(axis=0)) / 2
                 r = float(np.linalg.norm(v - c, axis=1).max())
                 a = b = (T @ np.append(c, 1.0))[:3]

@@ -18,7 +18,7 @@ def _mesh_file(path, scale) -> trimesh.Trimesh:
     return trimesh.Trimesh(vertices=vertices, faces=triangles, process=False)
 
 
-def _primitive(kind: str, size, mesh_path=None, scale=1.0) -> trimesh.Trimesh:
+def shape_mesh(kind: str, size, mesh_path=None, scale=1.0) -> trimesh.Trimesh:
     """A shape in its own frame: a box of edge lengths ``size``, a cylinder (radius,
     length) along z centred on its origin (URDF and case files alike), a sphere, a mesh."""
     if kind == "box":
@@ -35,9 +35,9 @@ def _primitive(kind: str, size, mesh_path=None, scale=1.0) -> trimesh.Trimesh:
 def scene_object_mesh(o) -> trimesh.Trimesh:
     """A case's scene object (weldcpp.cases.SceneObject) in world coordinates."""
     if o.kind == "box":
-        m = _primitive("box", o.size)
+        m = shape_mesh("box", o.size)
     elif o.kind == "cylinder":
-        m = _primitive("cylinder", (o.radius, o.length))
+        m = shape_mesh("cylinder", (o.radius, o.length))
     else:
         m = _mesh_file(o.path, o.scale)
     m.apply_transform(o.pose)
@@ -51,7 +51,7 @@ def link_meshes(robot) -> dict[str, trimesh.Trimesh]:
     for link, shapes in robot.collision_geometry.items():
         parts = []
         for s in shapes:
-            m = _primitive(s["type"], s["size"], s["mesh_path"], s["scale"])
+            m = shape_mesh(s["type"], s["size"], s["mesh_path"], s["scale"])
             m.apply_transform(np.asarray(s["origin"]))
             parts.append(m)
         if parts:

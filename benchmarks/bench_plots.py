@@ -72,7 +72,7 @@ def main() -> None:
         def plain_cases():
             for t in cases:
                 case_file, pics = t.args
-                case = study._load(case_file)
+                case = study.load_case_cached(case_file)
                 for k, (_, values, notes, title) in enumerate(pics):
                     colours = {b: (0.2, 0.05 + 0.9 * v, 0.2, 1.0) for b, v in values.items()}
                     plot.draw_case(case, tmp / f"plain_{case.id}_{k}.png", base_colours=colours, base_notes=notes,

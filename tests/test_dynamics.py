@@ -171,9 +171,9 @@ def test_inverse_dynamics_arguments(robot, rng):
 
 
 def test_v_max_scaling_equals_an_engine_run_at_that_speed():
-    """weldcpp.dynamics.at_speed rescales the speeds by k and the accelerations by k^2;
+    """weldcpp.study.dynamics.at_speed rescales the speeds by k and the accelerations by k^2;
     the engine on the same path with its times divided by k gives the same torques."""
-    from weldcpp import dynamics
+    from weldcpp.study import dynamics
 
     case = weldcpp.load_case(weldcpp.cases.bundled()[2])
     res = weldcpp.evaluate(case, "ur_like", "D", "1.1", "behind")

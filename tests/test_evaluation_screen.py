@@ -32,7 +32,7 @@ def test_a_screen_sees_what_the_full_evaluation_sees_up_to_each_first_failure(th
     checked = {"whole": 0, "at 0": 0, "later": 0}
     for case_id, k in ((c, k) for c in ("case1", "case3", "case4", "case5") for k in range(12)):
         rng = np.random.default_rng([sum(map(ord, case_id)), k])
-        case = study._load(study.case_ids()[case_id])
+        case = study.load_case_cached(study.case_ids()[case_id])
         w = case.welding
         seam = study.criterion_seams(case)[k % len(study.criterion_seams(case))]
         base = list(case.bases.values())[k % len(case.bases)]
@@ -77,7 +77,7 @@ def test_starts_feasible_is_the_first_sample_of_the_full_evaluation_and_a_screen
     seen = {"starts": 0, "fails at once": 0, "free": 0}
     for case_id, k in ((c, k) for c in ("case1", "case3", "case4", "case5") for k in range(10)):
         rng = np.random.default_rng([sum(map(ord, case_id)), k, 7])
-        case = study._load(study.case_ids()[case_id])
+        case = study.load_case_cached(study.case_ids()[case_id])
         w = case.welding
         seam = study.criterion_seams(case)[k % len(study.criterion_seams(case))]
         base = list(case.bases)[k % len(case.bases)]

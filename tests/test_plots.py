@@ -74,7 +74,7 @@ def test_a_profile_of_the_wrong_shape_is_refused_and_leaves_the_figure_clean(tmp
 
 @pytest.mark.parametrize("case_id", ["case3", "case5"])  # plates only; meshes
 def test_a_case_s_pictures_on_one_figure_are_those_drawn_alone(tmp_path, case_id):
-    case = study._load(study.case_ids()[case_id])
+    case = study.load_case_cached(study.case_ids()[case_id])
     names = list(case.bases)
     pictures = [
         plot.CasePicture(tmp_path / "a.png", {n: (0.1 * k, 0.8, 0.2, 1.0) for k, n in enumerate(names)},

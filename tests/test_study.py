@@ -32,7 +32,7 @@ def test_relative_pct_is_the_ratio_minus_one_in_percent():
 def test_criterion_seams(case, seams):
     # spec/cases.md: case 3's criterion is at the contour (the whole trajectory "1"); case
     # 5's seams are each a pass of their own (no chained "U": the snipes interrupt it).
-    assert study.criterion_seams(study._load(str(study.resolve_case(case)))) == seams
+    assert study.criterion_seams(study.load_case_cached(str(study.resolve_case(case)))) == seams
 
 
 def test_every_run_and_posture_is_recorded(small):
@@ -94,7 +94,7 @@ def _fake(case_id, runs):
 
 
 def test_case5_one_base_or_the_fewest_bases():
-    case = study._load(str(study.resolve_case("case5")))
+    case = study.load_case_cached(str(study.resolve_case("case5")))
     # A does seams 1 and 2 (2 is done only with the camera behind), B does 3 only with a
     # free spin, C nothing.
     runs = {(b, s, c): [] for b in "ABC" for s in ("1", "2", "3") for c in ALL}
@@ -113,7 +113,7 @@ def test_case5_one_base_or_the_fewest_bases():
 
 
 def test_case4_quarters_with_and_without_the_camera():
-    case = study._load(str(study.resolve_case("case4")))
+    case = study.load_case_cached(str(study.resolve_case("case4")))
     runs = {(b, s, c): [] for b in "AB" for s in ("1.1", "1.2", "1.3", "1.4") for c in ALL}
     runs["A", "1.1", "front"] = ["P1"]
     runs["A", "1.2", "free"] = ["P2"]
@@ -139,7 +139,8 @@ def test_closest_parameters_and_relaxed_counts_where_the_defaults_fail(small, mo
     import copy
     from types import SimpleNamespace
 
-    from weldcpp import relaxed, tables
+    from weldcpp import tables
+    from weldcpp.study import relaxed
 
     s = copy.deepcopy(small)
     # Criterion 1 measures the longest feasible part: no search. Criterion 4: every base's

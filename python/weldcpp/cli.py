@@ -219,7 +219,7 @@ def cmd_study(args: argparse.Namespace) -> int:
                                                        unit="plot", file=sys.stderr, disable=args.quiet))
                     plotting = report.Plotting(tasks, pool, progress=plot_bar.update)
                 if not args.no_relaxed:
-                    from . import relaxed
+                    from .study import relaxed
 
                     with tqdm(total=len(relaxed.targets(result)), desc="closest parameters", unit="seam",
                               file=sys.stderr, disable=args.quiet) as bar:
@@ -291,7 +291,7 @@ def cmd_check(args: argparse.Namespace) -> int:
 
     try:
         path = study.resolve_case(args.case)
-        case = study._load(str(path))
+        case = study.load_case_cached(str(path))
         _check_run_arguments(args, case)
     except ValueError as e:
         print(f"weldcpp check: {one_line(e)}", file=sys.stderr)
@@ -329,7 +329,7 @@ def cmd_export(args: argparse.Namespace) -> int:
     from .evaluation import evaluate
 
     try:
-        case = study._load(str(study.resolve_case(args.case)))
+        case = study.load_case_cached(str(study.resolve_case(args.case)))
         if args.robot not in robots.names():
             raise study.StudyError(f"unknown robot {args.robot!r}; bundled robots: {', '.join(robots.names())}")
         for what, name, known in (("base", args.base, case.bases), ("seam", args.seam, case.seams)):
@@ -371,16 +371,16 @@ def cmd_place(args: argparse.Namespace) -> int:
     from tqdm import tqdm
 
     from . import results_dir, study, workers
-    from .comparison import CANDIDATE, REFERENCE
     from .placement import report
     from .placement.neighbourhood import axes
     from .placement.sweep import sweep
     from .result_store import FILENAME, STORE_FILES, ResultStore
+    from .study.compare import CANDIDATE, REFERENCE
 
     with contextlib.ExitStack() as stack:
         try:
             path = str(study.resolve_case(args.case))
-            _check_run_arguments(args, study._load(path))
+            _check_run_arguments(args, study.load_case_cached(path))
             if args.jobs < 0:
                 raise study.StudyError(f"--jobs: expected 0 (in this process) or more workers, got {args.jobs}")
             # issue 16: capped at the cores like study's (--jobs 1000 started 1000 Dask workers).

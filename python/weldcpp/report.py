@@ -15,7 +15,8 @@ from pathlib import Path
 
 from . import interrupts
 from .atomic import atomic_path, write_text
-from .study import CAMERAS, KEPT, Study, _load
+from .study import CAMERAS, KEPT, Study
+from .study.plan import load_case_cached
 from .tables import Table, all_tables
 from .workers import worker_pool
 
@@ -80,7 +81,7 @@ def _plot_case(args) -> list[Path]:
     cmap = matplotlib.colormaps["RdYlGn"]
     with contextlib.ExitStack() as files:
         tmps = [files.enter_context(atomic_path(out)) for out, *_ in pictures]
-        draw_case_pictures(_load(case_file), [
+        draw_case_pictures(load_case_cached(case_file), [
             CasePicture(tmp, {b: cmap(0.05 + 0.9 * v) for b, v in colours_values.items()}, notes, title)
             for tmp, (_, colours_values, notes, title) in zip(tmps, pictures)])
     return [Path(out) for out, *_ in pictures]
@@ -182,7 +183,7 @@ def markdown(study: Study, tables: dict[str, list[Table]], plots: list[str]) -> 
     for case, tabs in tables.items():
         if case in ("summary", "placement"):
             continue
-        title = _load(study.case_paths[case]).title
+        title = load_case_cached(study.case_paths[case]).title
         crit = next(r["criterion"] for r in data["runs"] if r["case"] == case)
         seams = next((e["seams"] for e in data["bases"] if e["case"] == case), [])
         lines += [f"## {case}: {title}", "", f"Criterion: `{crit}`, judged on seams {', '.join(seams)}.", ""]
@@ -223,7 +224,7 @@ def write_report(study: Study, out_dir: str | Path, *, jobs: int = 1, plots: boo
     written.append(write_text(out_dir / "study.md", markdown(study, tables, [str(p) for p in pngs])))
     from .report_html import document  # issue 13: the same report as one self-contained page
 
-    titles = {c: _load(f).title for c, f in study.case_paths.items()}
+    titles = {c: load_case_cached(f).title for c, f in study.case_paths.items()}
     written.append(write_text(out_dir / "study.html", document(study.to_json(), titles, tables, pngs, links_3d)))
     written.append(write_text(out_dir / "study.json", dumps(study.to_json())))
     return written

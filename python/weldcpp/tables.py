@@ -170,8 +170,8 @@ def relative_table(data: dict) -> Table:
 
 def dynamics_table(data: dict) -> Table:
     """issue 15: per case and robot, the best posture's largest dynamic-minus-static torque
-    difference (weldcpp.dynamics), at the welding speed and, for criterion 3, at v_max."""
-    from .dynamics import COLUMNS
+    difference (weldcpp.study.dynamics), at the welding speed and, for criterion 3, at v_max."""
+    from .study.dynamics import COLUMNS  # here: the other tables need neither the study nor the engine
 
     rows = [[x.get(c) for c in COLUMNS] for x in data.get("dynamics", [])]
     return Table("dynamics", "Dynamic minus static torques of the best postures (what the paper's static rule "

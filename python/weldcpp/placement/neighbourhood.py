@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..study import SINGLE_SEAM
+from ..study.plan import SINGLE_SEAM
 
 # spec/placement.md: +-0.2 m every 0.05 m (81 placements); on a tube +-0.2 m along and
 # +-30 deg around, with as many steps around as along.

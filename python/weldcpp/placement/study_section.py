@@ -8,8 +8,9 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ..comparison import CANDIDATE, REFERENCE
-from ..study import KEPT, _round
+from ..rounding import round_float
+from ..study.compare import CANDIDATE, REFERENCE
+from ..study.plan import KEPT
 from ..tables import Table
 from . import neighbourhood as nb
 from .report import heat_map, record
@@ -32,14 +33,14 @@ def case_rows(case: str, sweeps: list) -> tuple[list[dict], dict]:
         opt = o.robots[robot].optimum
         du, dv = o.mount.units
         rows.append({"case": case, "robot": robot, "criterion": sweeps[0].criterion, "unit": sweeps[0].unit,
-                     "at_base": _round(fig["at_base"][0]), "at_base_base": fig["at_base"][1].base,
-                     "median": _round(fig["median"][0]), "median_base": fig["median"][1].base,
-                     "p10": _round(fig["median"][1].robots[robot].figures["p10"]),
-                     "p90": _round(fig["median"][1].robots[robot].figures["p90"]),
+                     "at_base": round_float(fig["at_base"][0]), "at_base_base": fig["at_base"][1].base,
+                     "median": round_float(fig["median"][0]), "median_base": fig["median"][1].base,
+                     "p10": round_float(fig["median"][1].robots[robot].figures["p10"]),
+                     "p90": round_float(fig["median"][1].robots[robot].figures["p90"]),
                      "fragile": any(s.robots[robot].figures["fragile"] for s in sweeps),
-                     "optimum": _round(fig["optimum"][0]), "optimum_base": o.base,
+                     "optimum": round_float(fig["optimum"][0]), "optimum_base": o.base,
                      "optimum_offsets": f"u {opt.u:+.3f} {du}, v {opt.v:+.3f} {dv}",
-                     "optimum_xyz_m": [_round(x) for x in o.robots[robot].optimum_xyz]})
+                     "optimum_xyz_m": [round_float(x) for x in o.robots[robot].optimum_xyz]})
         best[robot] = {k: v[0] for k, v in fig.items()}
     ur, puma = best[CANDIDATE], best[REFERENCE]
     # The share over the neighbourhood of the base where the PUMA-like (the reference) is
@@ -48,7 +49,7 @@ def case_rows(case: str, sweeps: list) -> tuple[list[dict], dict]:
     verdict = {"case": case, "at_base": nb.verdict(ur["at_base"], puma["at_base"]),
                "neighbourhood": nb.verdict(ur["median"], puma["median"]),
                "optimum": nb.verdict(ur["optimum"], puma["optimum"]),
-               "share_base": ref.base, **{f"ur_{k}_share": _round(x) for k, x in ref.share.items()},
+               "share_base": ref.base, **{f"ur_{k}_share": round_float(x) for k, x in ref.share.items()},
                "fragile": _case_verdict_fragile(sweeps)}
     return rows, verdict
 

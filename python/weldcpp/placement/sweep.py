@@ -9,10 +9,10 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .. import robots as _robots
-from ..comparison import CANDIDATE, REFERENCE
 from ..evaluation import criterion_unit
 from ..execution import client_for, close_client, run_tasks
-from ..study import criterion_seams
+from ..study.compare import CANDIDATE, REFERENCE
+from ..study.plan import criterion_seams
 from . import neighbourhood as nb
 from .mount import Mount
 from .optimise import BUDGET, Optimum, cma_optimum, search_bounds

@@ -90,7 +90,7 @@ def page_name(key: tuple) -> str:
 def export_study(study, out_dir: str | Path, progress=None) -> dict[tuple, str]:
     """One page per run of ``study`` (its best posture) in ``out_dir``/3d/; returns run key ->
     the page's path relative to ``out_dir`` (study.html links them)."""
-    from ..study import _load
+    from ..study.plan import load_case_cached
     from .run import build_run
 
     links = {}
@@ -99,7 +99,7 @@ def export_study(study, out_dir: str | Path, progress=None) -> dict[tuple, str]:
         key = (r["case"], r["robot"], r["base"], r["seam"], r["camera"])
         if not r["postures"]:
             continue  # the first pose has no IK solution: nothing to show
-        run = build_run(_load(study.case_paths[r["case"]]), *key[1:], torque_model=torque_model)
+        run = build_run(load_case_cached(study.case_paths[r["case"]]), *key[1:], torque_model=torque_model)
         export(run, Path(out_dir) / "3d" / page_name(key))
         links[key] = f"3d/{page_name(key)}"
         if progress:

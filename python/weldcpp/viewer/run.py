@@ -23,7 +23,7 @@ class ViewerError(ValueError):
 def load_case(name: str):
     """A bundled case id or a case file; ViewerError otherwise."""
     try:
-        return study._load(str(study.resolve_case(name)))
+        return study.load_case_cached(str(study.resolve_case(name)))
     except ValueError as e:  # StudyError, or a case file that does not validate: every line of it
         raise ViewerError(one_line(e)) from None
 

@@ -12,9 +12,16 @@ so they have no "infeasible seam" to relax.
 from __future__ import annotations
 
 from functools import partial
+from typing import TYPE_CHECKING
 
-from .closest import closest_feasible
-from .study import KEPT, Study, _fewest_bases, _load, _round, pool_map
+from ..closest import closest_feasible
+from ..rounding import round_float
+from .aggregate import fewest_bases
+from .plan import KEPT, load_case_cached
+from .run import pool_map
+
+if TYPE_CHECKING:  # the pipeline, which holds the Study, runs this stage
+    from .pipeline import Study
 
 WHOLE_SEAM = ("max_cartesian_speed", "feasible_quarters", "postures_per_seam")
 COUNTS = ("feasible_quarters", "postures_per_seam")
@@ -43,13 +50,13 @@ def targets(study: Study) -> list[tuple]:
 
 def closest_one(target: tuple, threads: int = 0) -> dict:
     case_file, case, robot, base, seam = target
-    r = closest_feasible(_load(case_file), robot, base, seam, "front", threads=threads)
+    r = closest_feasible(load_case_cached(case_file), robot, base, seam, "front", threads=threads)
     out = {"case": case, "robot": robot, "base": base, "seam": seam, "found": r is not None}
     if r is not None:
-        out.update(camera=r.camera, tilt_deg=_round(r.tilt_deg), drag_deg=_round(r.drag_deg),
-                   speed_cm_min=_round(r.speed_cm_min), corner_transition_m=_round(r.corner_transition_m),
-                   changed=list(r.changed), distance=_round(r.distance),
-                   criterion_value=_round(r.result.criterion.value), feasible_postures=sorted(r.feasible_postures))
+        out.update(camera=r.camera, tilt_deg=round_float(r.tilt_deg), drag_deg=round_float(r.drag_deg),
+                   speed_cm_min=round_float(r.speed_cm_min), corner_transition_m=round_float(r.corner_transition_m),
+                   changed=list(r.changed), distance=round_float(r.distance),
+                   criterion_value=round_float(r.result.criterion.value), feasible_postures=sorted(r.feasible_postures))
     return out
 
 
@@ -102,7 +109,7 @@ def add_relaxed(study: Study, jobs: int = 1, progress=None, pool=None) -> list[d
         done = {e["base"]: set(e["relaxed"]["seams_done"]) for e in mine}
         seams = mine[0]["seams"] if mine else []
         s["one_base_does_all_relaxed"] = sorted(b for b, d in done.items() if set(seams) <= d)
-        s["fewest_bases_relaxed"] = _fewest_bases(done, seams)
+        s["fewest_bases_relaxed"] = fewest_bases(done, seams)
     study.settings["relaxed"] = True
     return found
 

@@ -1,16 +1,15 @@
 """The morphology comparison (spec/welding.md): per case, the UR-like arm's performance
 relative to the PUMA-like arm, the criterion ratio minus one in percent, on the values the
 case is compared on (the defaults with the camera kept; case 5: the relaxed counts,
-weldcpp.relaxed)."""
+weldcpp.study.relaxed)."""
 
 from __future__ import annotations
 
-import math
+from ..rounding import round_float
 
 # Reference morphology of the comparison (spec/welding.md: the UR-like arm's performance
 # relative to the PUMA-like arm).
 REFERENCE, CANDIDATE = "puma_like", "ur_like"
-DIGITS = 6  # as weldcpp.study rounds its floats
 
 
 def relative_pct(candidate: float | None, reference: float | None) -> float | None:
@@ -18,13 +17,12 @@ def relative_pct(candidate: float | None, reference: float | None) -> float | No
     criterion ratio minus one, in percent; None when the reference is 0 (no ratio)."""
     if candidate is None or reference is None or reference == 0:
         return None
-    x = 100.0 * (candidate / reference - 1.0)
-    return round(x, DIGITS) + 0.0 if math.isfinite(x) else None  # JSON has no infinity
+    return round_float(100.0 * (candidate / reference - 1.0))  # None where infinite: JSON has none
 
 
 def compared_value(s: dict) -> float:
     """The criterion value the morphology comparison uses: the relaxed count where the
-    summary says so (weldcpp.relaxed.COMPARED_ON), else the defaults with the camera kept."""
+    summary says so (weldcpp.study.relaxed.COMPARED_ON), else the defaults with the camera kept."""
     return s["criterion_value_relaxed"] if s.get("compared_on") == "relaxed" else s["criterion_value"]
 
 

@@ -30,10 +30,11 @@ import math
 
 import numpy as np
 
-from . import robots as _robots
-from .evaluation import evaluate
+from .. import robots as _robots
+from ..evaluation import evaluate
+from ..rounding import round_float
+from .plan import KEPT, load_case_cached
 
-KEPT = ("front", "behind")
 COLUMNS = ["case", "robot", "base", "seam", "camera", "posture", "at", "speed_cm_min", "tau_max_pct",
            "tau_dyn_max_pct", "tau_diff_max_nm", "tau_diff_max_pct", "tau_diff_max_joint"]
 _FIGURES = ("tau_max_pct", "tau_dyn_max_pct", "tau_diff_max_nm", "tau_diff_max_pct", "tau_diff_max_joint")
@@ -65,9 +66,7 @@ def at_speed(case, robot: str, base: str, seam: str, camera: str, posture: str, 
     """The largest dynamic-minus-static torque difference of one posture over the whole seam
     with the travel speed rescaled to ``speed_cm_min`` (module docstring): tau_max_pct,
     tau_dyn_max_pct, tau_diff_max_nm, tau_diff_max_pct and tau_diff_max_joint (1-based)."""
-    from .study import _load, _round  # the study builds on this module
-
-    c = _load(str(case)) if not hasattr(case, "bases") else case
+    c = load_case_cached(str(case)) if not hasattr(case, "bases") else case
     res = evaluate(c, robot, base, seam, camera)
     p = next(x for x in res.postures if x.label == posture)
     k = speed_cm_min / res.path.params.speed_cm_min
@@ -80,23 +79,21 @@ def at_speed(case, robot: str, base: str, seam: str, camera: str, posture: str, 
     limits = r.torque_limits
     diff = np.abs(dyn - tau)
     pct = 100 * diff / limits
-    return {"tau_max_pct": _round(np.max(100 * np.abs(tau) / limits)),
-            "tau_dyn_max_pct": _round(np.max(100 * np.abs(dyn) / limits)), "tau_diff_max_nm": _round(diff.max()),
-            "tau_diff_max_pct": _round(pct.max()), "tau_diff_max_joint": int(np.unravel_index(pct.argmax(),
-                                                                                              pct.shape)[1]) + 1}
+    return {"tau_max_pct": round_float(np.max(100 * np.abs(tau) / limits)),
+            "tau_dyn_max_pct": round_float(np.max(100 * np.abs(dyn) / limits)),
+            "tau_diff_max_nm": round_float(diff.max()), "tau_diff_max_pct": round_float(pct.max()),
+            "tau_diff_max_joint": int(np.unravel_index(pct.argmax(), pct.shape)[1]) + 1}
 
 
 def add_dynamics(study) -> list[dict]:
     """The rows of the dynamic-minus-static table into ``study.dynamics`` (and returned)."""
-    from .study import _load
-
     rows = []
     for s in study.summary:
         recs = _best_records(study, s)
         if not recs:
             continue
         r = max(recs, key=lambda x: x["tau_diff_max_pct"] or 0.0)
-        speed = _load(study.case_paths[s["case"]]).welding.speed_cm_min.default
+        speed = load_case_cached(study.case_paths[s["case"]]).welding.speed_cm_min.default
         rows.append(_row(r, "default", speed, {k: r[k] for k in _FIGURES}))
         if s["criterion"] != "max_cartesian_speed":
             continue

@@ -10,7 +10,7 @@ from weldcpp.evaluation import evaluate
 from weldcpp.placement import neighbourhood as nb
 from weldcpp.placement.mount import mount_of
 from weldcpp.placement.study_section import add_placement
-from weldcpp.report import markdown
+from weldcpp.report import markdown, study_tables
 from weldcpp.study import run_study
 from weldcpp.tables import all_tables
 
@@ -65,7 +65,7 @@ def test_the_default_study_has_no_placement_section(placed):
 
 
 def markdown_of(study):
-    return markdown(study, all_tables(study.to_json()), [])
+    return markdown(study, study_tables(study.to_json()), [])
 
 
 def test_the_share_equals_a_direct_comparison(placed):

@@ -169,6 +169,17 @@ def draw_plots(study: Study, out_dir: str | Path, jobs: int = 1, progress=None) 
 
 # --- the report ------------------------------------------------------------------------
 
+def study_tables(data: dict) -> dict[str, list[Table]]:
+    """The report's tables (weldcpp.tables.all_tables), then, with ``weldcpp study
+    --placement``, the placement section's under "placement"."""
+    tables = all_tables(data)
+    if data.get("placement"):
+        from .placement.study_section import placement_tables  # only the --placement study needs it
+
+        tables["placement"] = placement_tables(data)
+    return tables
+
+
 def markdown(study: Study, tables: dict[str, list[Table]], plots: list[str]) -> str:
     data = study.to_json()
     s = study.settings
@@ -216,7 +227,7 @@ def write_report(study: Study, out_dir: str | Path, *, jobs: int = 1, plots: boo
         written = list(plots)
     else:
         written = draw_plots(study, out_dir, jobs, progress) if plots else []
-    tables = all_tables(study.to_json())
+    tables = study_tables(study.to_json())
     for tabs in tables.values():
         for t in tabs:
             written.append(write_text(out_dir / "tables" / f"{t.name}.csv", t.csv()))

@@ -1,6 +1,7 @@
 """The study's tables, built from the study.json content (records, runs, bases, summary)
 and rendered as Markdown (study.md) and CSV: one Table object per table, so that both
-renderings hold the same values."""
+renderings hold the same values. The placement section's tables are its own
+(weldcpp.placement.study_section.placement_tables; weldcpp.report puts them beside these)."""
 
 from __future__ import annotations
 
@@ -201,7 +202,8 @@ def closest_table(data: dict) -> Table:
 
 
 def all_tables(data: dict) -> dict[str, list[Table]]:
-    """Tables per case id, then "summary" (the summary and relative-performance tables)."""
+    """Tables per case id, then "summary" (the summary and relative-performance tables);
+    not the placement section's (weldcpp.report.study_tables adds them)."""
     out = {}
     for case in sorted({r["case"] for r in data["runs"]}):
         crit = next(r["criterion"] for r in data["runs"] if r["case"] == case)
@@ -216,8 +218,4 @@ def all_tables(data: dict) -> dict[str, list[Table]]:
         out["summary"].append(dynamics_table(data))
     if data["settings"].get("relaxed"):
         out["summary"].insert(1, closest_table(data))
-    if data.get("placement"):
-        from .placement.study_section import placement_tables
-
-        out["placement"] = placement_tables(data)
     return out

@@ -1,6 +1,7 @@
 """The study's tables, built from the study.json content (records, runs, bases, summary)
 and rendered as Markdown (study.md) and CSV: one Table object per table, so that both
-renderings hold the same values."""
+renderings hold the same values. The placement section's tables are its own
+(weldcpp.placement.study_section.placement_tables; weldcpp.report puts them beside these)."""
 
 from __future__ import annotations
 
@@ -34,12 +35,13 @@ class Table:
         lines = [f"**{self.title}**", "", "| " + " | ".join(self.columns) + " |",
                  "|" + "|".join("---" for _ in self.columns) + "|"]
         for r in self.rows:
-            lines.append("| " + " | ".join(_fmt(c, v) for c, v in zip(self.columns, r)) + " |")
+            lines.append("| " + " | ".join(format_cell(c, v) for c, v in zip(self.columns, r)) + " |")
         lines += [""] + [f"{n}" for n in self.notes]
         return "\n".join(lines).rstrip() + "\n"
 
 
-def _fmt(column: str, v) -> str:
+def format_cell(column: str, v) -> str:
+    """A raw value as the Markdown (and study.html) show it in ``column``."""
     if v is None or v == "":
         return "–"
     if isinstance(v, bool):
@@ -169,8 +171,8 @@ def relative_table(data: dict) -> Table:
 
 def dynamics_table(data: dict) -> Table:
     """issue 15: per case and robot, the best posture's largest dynamic-minus-static torque
-    difference (weldcpp.dynamics), at the welding speed and, for criterion 3, at v_max."""
-    from .dynamics import COLUMNS
+    difference (weldcpp.study.dynamics), at the welding speed and, for criterion 3, at v_max."""
+    from .study.dynamics import COLUMNS  # here: the other tables need neither the study nor the engine
 
     rows = [[x.get(c) for c in COLUMNS] for x in data.get("dynamics", [])]
     return Table("dynamics", "Dynamic minus static torques of the best postures (what the paper's static rule "
@@ -200,7 +202,8 @@ def closest_table(data: dict) -> Table:
 
 
 def all_tables(data: dict) -> dict[str, list[Table]]:
-    """Tables per case id, then "summary" (the summary and relative-performance tables)."""
+    """Tables per case id, then "summary" (the summary and relative-performance tables);
+    not the placement section's (weldcpp.report.study_tables adds them)."""
     out = {}
     for case in sorted({r["case"] for r in data["runs"]}):
         crit = next(r["criterion"] for r in data["runs"] if r["case"] == case)
@@ -215,8 +218,4 @@ def all_tables(data: dict) -> dict[str, list[Table]]:
         out["summary"].append(dynamics_table(data))
     if data["settings"].get("relaxed"):
         out["summary"].insert(1, closest_table(data))
-    if data.get("placement"):
-        from .placement.study_section import placement_tables
-
-        out["placement"] = placement_tables(data)
     return out

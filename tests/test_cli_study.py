@@ -21,6 +21,7 @@ import weldcpp
 from weldcpp import cli
 
 CASES = ["case1", "case4"]
+PAPER = ("puma_like", "ur_like", "wrist_offset")  # the default robots: the paper's three morphologies
 RECORD_FIELDS = {"case", "robot", "base", "seam", "camera", "posture", "feasible", "criterion", "criterion_value",
                  "qd_mean_pct", "tau_mean_pct", "qd_max_pct", "qd_max_joint", "tau_max_pct", "tau_max_joint",
                  "first_failure"}
@@ -74,8 +75,7 @@ def test_files_are_written_and_hold_the_fields(runs):
             assert f["pair"] is None or (f["rule"] == "collision" and len(f["pair"]) == 2)
         for j in ("qd_max_joint", "tau_max_joint"):
             assert r[j] is None or 1 <= r[j] <= 6
-    assert {(s["case"], s["robot"]) for s in data["summary"]} == {(c, r) for c in CASES
-                                                                 for r in ("puma_like", "ur_like")}
+    assert {(s["case"], s["robot"]) for s in data["summary"]} == {(c, r) for c in CASES for r in PAPER}
     assert all(SUMMARY_FIELDS <= set(s) for s in data["summary"])
     md = (out / "study.md").read_text()
     for heading in ("## case1", "## case4", "Relative performance", "quarters feasible from one base"):
@@ -85,7 +85,7 @@ def test_files_are_written_and_hold_the_fields(runs):
     with_posture = {(r["case"], r["robot"], r["base"], r["seam"]) for r in data["records"]}
     pngs = sorted((out / "plots").glob("*.png"))
     assert {p.name for p in pngs} == ({f"{c}_{r}_{b}_seam{s}.png" for c, r, b, s in with_posture}
-                                      | {f"{c}_{r}_bases.png" for c in CASES for r in ("puma_like", "ur_like")})
+                                      | {f"{c}_{r}_bases.png" for c in CASES for r in PAPER})
     for p in pngs[:3] + pngs[-3:]:
         assert matplotlib.image.imread(p).shape[2] in (3, 4)
     assert "relative_pct" in runs["stdout"] and "total time" in runs["stdout"]
@@ -120,20 +120,26 @@ def test_tables_agree_with_study_json(runs):
                 and r["base"] == row["base"] and r["feasible"]]
         assert float(row["quarters_camera_kept"]) == len({r["seam"] for r in recs if r["camera"] != "free"})
         assert float(row["quarters_free"]) == len({r["seam"] for r in recs})
-    # The relative-performance table, recomputed from the summary's values.
+    # The relative-performance table, recomputed from the summary's values: each robot
+    # against the reference (the PUMA-like arm).
     summary = {(s["case"], s["robot"]): s for s in data["summary"]}
     rows = read_csv(out / "tables" / "relative.csv")
-    assert [r["case"] for r in rows] == CASES
+    assert sorted((r["case"], r["robot"]) for r in rows) == sorted(summary)
+    md = (out / "study.md").read_text()
     for r in rows:
-        p, u = summary[r["case"], "puma_like"]["criterion_value"], summary[r["case"], "ur_like"]["criterion_value"]
-        assert float(r["puma_like"]) == p and float(r["ur_like"]) == u
+        p, u = summary[r["case"], "puma_like"]["criterion_value"], summary[r["case"], r["robot"]]["criterion_value"]
+        assert float(r["value"]) == u
         if p == 0:
             assert r["relative_pct"] == ""
         else:
             assert float(r["relative_pct"]) == pytest.approx(100 * (u / p - 1), abs=1e-5)
             # The Markdown shows the same number.
-            assert f"| {r['case']} |" in (out / "study.md").read_text()
-            assert f"{float(r['relative_pct']):+.1f}" in (out / "study.md").read_text()
+            assert f"| {r['case']} |" in md and f"{float(r['relative_pct']):+.1f}" in md
+    # The ranking table: one row per case, the winner the robot of the largest value.
+    for r in read_csv(out / "tables" / "ranking.csv"):
+        values = {rb: summary[r["case"], rb]["criterion_value"] for rb in PAPER}
+        top = max(values.values())
+        assert r["winner"].split(", ") == sorted(rb for rb, v in values.items() if v == top) or top == 0
 
 
 def test_two_runs_and_jobs_2_give_identical_results(runs):

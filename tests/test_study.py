@@ -15,8 +15,9 @@ KEPT, ALL = ("front", "behind"), ("front", "behind", "free")
 
 @pytest.fixture(scope="module")
 def small():
-    # Case 1 (a single-seam criterion) and case 4 (quarters), both robots, every base,
-    # seam and camera; a coarse free spin (30 deg candidates) keeps it short.
+    # Case 1 (a single-seam criterion) and case 4 (quarters), the default robots (the
+    # paper's three morphologies), every base, seam and camera; a coarse free spin (30 deg
+    # candidates) keeps it short.
     return study.run_study(["case1", "case4"], jobs=1, spin_step_deg=30.0, relaxed=False)
 
 
@@ -38,7 +39,7 @@ def test_criterion_seams(case, seams):
 def test_every_run_and_posture_is_recorded(small):
     expected = {(c, r, b, s, cam) for c, bases, seams in (("case1", "A", ["1"]),
                                                           ("case4", "AB", ["1.1", "1.2", "1.3", "1.4"]))
-                for r in ("puma_like", "ur_like") for b in bases for s in seams for cam in ALL}
+                for r in ("puma_like", "ur_like", "wrist_offset") for b in bases for s in seams for cam in ALL}
     assert {(x["case"], x["robot"], x["base"], x["seam"], x["camera"]) for x in small.runs} == expected
     # One record per posture the engine tracks, with its verdict.
     res = weldcpp.evaluate("case4", "ur_like", "B", "1.2", "behind")
@@ -64,13 +65,24 @@ def _independent_values(records):
 
 def test_relative_pct_recomputed_from_records(small):
     values = _independent_values(small.records)
-    for s in small.summary:
+    assert small.settings["reference"] == "puma_like"
+    for s in small.summary:  # each robot against the reference, the PUMA-like arm
         assert s["criterion_value"] == pytest.approx(values[s["case"], s["robot"]])
-        ref, cand = values[s["case"], "puma_like"], values[s["case"], "ur_like"]
+        ref, mine = values[s["case"], "puma_like"], values[s["case"], s["robot"]]
         if ref == 0:
             assert s["relative_pct"] is None
         else:
-            assert s["relative_pct"] == pytest.approx(100 * (cand / ref - 1), abs=1e-5)
+            assert s["relative_pct"] == pytest.approx(100 * (mine / ref - 1), abs=1e-5)
+        # Its rank: one more than the robots with a larger value (ties share a rank).
+        others = [v for (c, r), v in values.items() if c == s["case"]]
+        assert s["rank"] == 1 + sum(v > values[s["case"], s["robot"]] + 1e-9 for v in others)
+    for e in small.comparison:  # the winners and their margin over the runner-up
+        mine = {r: v for (c, r), v in values.items() if c == e["case"]}
+        top = max(mine.values())
+        assert set(e["winners"]) == ({r for r, v in mine.items() if v == pytest.approx(top)} if top > 0 else set())
+        below = [v for v in mine.values() if v < top - 1e-9]
+        if below and max(below) > 0:
+            assert e["margin_pct"] == pytest.approx(100 * (top / max(below) - 1), abs=1e-5)
     # The case-1 height is the engine's h = dz / L_arm over the longest feasible part.
     best = next(s for s in small.summary if s["case"] == "case1" and s["robot"] == "ur_like")
     res = weldcpp.evaluate("case1", "ur_like", best["best_base"], "1", best["best_camera"])
@@ -146,11 +158,11 @@ def test_closest_parameters_and_relaxed_counts_where_the_defaults_fail(small, mo
     # Criterion 1 measures the longest feasible part: no search. Criterion 4: every base's
     # quarters that no posture welds with a kept camera, recounted from the records.
     expected, done = set(), {}
-    for robot, base in itertools.product(("puma_like", "ur_like"), "AB"):
+    for robot, base in itertools.product(("puma_like", "ur_like", "wrist_offset"), "AB"):
         done[robot, base] = {r["seam"] for r in s.records if (r["case"], r["robot"], r["base"]) == ("case4", robot, base)
                              and r["feasible"] and r["camera"] in KEPT}
         expected |= {("case4", robot, base, q) for q in ("1.1", "1.2", "1.3", "1.4") if q not in done[robot, base]}
-    assert {t[1:] for t in relaxed.targets(s)} == expected
+    assert {(case, robot, base, seam) for _, case, robot, _, base, seam in relaxed.targets(s)} == expected
 
     def fake(case, robot, base, seam, camera, threads=0):  # 1.1 is welded by two postures, behind
         if seam != "1.1":
@@ -160,7 +172,7 @@ def test_closest_parameters_and_relaxed_counts_where_the_defaults_fail(small, mo
                                result=SimpleNamespace(criterion=SimpleNamespace(value=1.0)))
     monkeypatch.setattr(relaxed, "closest_feasible", fake)
     found = relaxed.add_relaxed(s)
-    study.compare(s.summary)
+    study.compare(s.summary, s.settings["reference"])
     assert len(found) == len(expected) == len(s.closest)
     rows = tables.closest_table(s.to_json()).rows
     assert sorted((r[1], r[2], r[3], r[4]) for r in rows) == sorted((rb, b, q, q == "1.1") for _, rb, b, q in expected)

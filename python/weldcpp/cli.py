@@ -206,6 +206,7 @@ def cmd_study(args: argparse.Namespace) -> int:
             names = [_split(v, f"--{k}") for k, v in (("robots", args.robots), ("bases", args.bases),
                                                       ("seams", args.seams), ("cameras", args.cameras))]
             specs = study.plan(args.cases or None, *names, args.spin_step_deg, args.torque_model)
+            study.choose_reference(sorted({s.robot for s in specs}), args.reference)  # --reference among them
             jobs, note = workers.cap_jobs(args.jobs, args.force_jobs)
             # Everything is written into a fresh folder beside --out, swapped in whole at the
             # end (weldcpp.results_dir): an interrupt or a failure leaves --out as it was.
@@ -231,7 +232,7 @@ def cmd_study(args: argparse.Namespace) -> int:
                       disable=args.quiet) as bar:
                 result = study.run_study(args.cases or None, *names, jobs=jobs, spin_step_deg=args.spin_step_deg,
                                          relaxed=False, progress=bar.update, torque_model=args.torque_model,
-                                         pool=pool)
+                                         pool=pool, reference=args.reference)
             with contextlib.ExitStack() as bars:
                 plotting = None
                 if pool is not None and drawn:
@@ -247,7 +248,7 @@ def cmd_study(args: argparse.Namespace) -> int:
                     with tqdm(total=len(relaxed.targets(result)), desc="closest parameters", unit="seam",
                               file=sys.stderr, disable=args.quiet) as bar:
                         relaxed.add_relaxed(result, jobs=jobs, progress=bar.update, pool=pool)
-                    study.compare(result.summary)
+                    result.comparison = study.compare(result.summary, result.settings["reference"])
                 if plotting is not None:
                     drawn = plotting.files()
         if args.placement:
@@ -490,7 +491,12 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("study", help="the study: every case, robot, base, seam and camera; tables and plots")
     p.add_argument("cases", nargs="*", metavar="CASE", help="bundled case ids or case files (default: all five)")
-    p.add_argument("--robots", nargs="+", metavar="ROBOT", help=f"default: {' '.join(robots.names())}")
+    p.add_argument("--robots", nargs="+", metavar="ROBOT",
+                   help=f"robot names ({', '.join(robots.names())}), 'all' (every bundled robot), 'paper' (the "
+                        "paper's three morphologies, the default) or URDF files")
+    p.add_argument("--reference", metavar="ROBOT",
+                   help="the robot the others are compared with (default: puma_like, as in the paper, when it is "
+                        "in the study, else the first by name)")
     p.add_argument("--bases", nargs="+", metavar="BASE", help="only these bases (default: every base)")
     p.add_argument("--seams", nargs="+", metavar="SEAM", help="only these seams (default: every seam)")
     p.add_argument("--cameras", nargs="+", metavar="CAMERA", help="default: front behind free")

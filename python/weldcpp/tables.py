@@ -9,6 +9,8 @@ import csv
 import io
 from dataclasses import dataclass, field
 
+from .study.compare import ranking_text
+
 CAMERA_ORDER = ("front", "behind", "free")
 
 
@@ -145,28 +147,39 @@ def summary_table(data: dict) -> Table:
 
 
 def relative_table(data: dict) -> Table:
-    """spec/welding.md: per case, the UR-like arm relative to the PUMA-like arm, criterion
-    ratio minus one in percent, on the values the case's comparison uses (``compared_on``:
-    the defaults with the camera kept, or case 5's relaxed counts); and free."""
-    by = {(s["case"], s["robot"]): s for s in data["summary"]}
+    """spec/welding.md: per case and robot, its performance relative to the reference robot
+    (settings.reference; the paper's is the PUMA-like arm), criterion ratio minus one in
+    percent, on the values the case's comparison uses (``compared_on``: the defaults with
+    the camera kept, or case 5's relaxed counts); and free, and relaxed; with its rank."""
+    reference = data["settings"].get("reference")
     rows = []
-    for case in sorted({s["case"] for s in data["summary"]}):
-        p, u = by.get((case, "puma_like")), by.get((case, "ur_like"))
-        if p is None or u is None:
-            continue
-        on = p.get("compared_on", "defaults")
-        value = (lambda s: s["criterion_value_relaxed"]) if on == "relaxed" else (lambda s: s["criterion_value"])
-        rows.append([case, p["criterion"], p["unit"], on, value(p), value(u), u["relative_pct"],
-                     p["criterion_value_free"], u["criterion_value_free"], u["relative_pct_free"],
-                     p.get("criterion_value_relaxed"), u.get("criterion_value_relaxed"), u.get("relative_pct_relaxed")])
-    return Table("relative", "Relative performance: UR-like vs PUMA-like (criterion ratio - 1, %)",
-                 ["case", "criterion", "unit", "compared_on", "puma_like", "ur_like", "relative_pct", "puma_like_free",
-                  "ur_like_free", "relative_pct_free", "puma_like_relaxed", "ur_like_relaxed", "relative_pct_relaxed"],
+    for s in sorted(data["summary"], key=lambda s: (s["case"], s.get("rank") or 0, s["robot"])):
+        on = s.get("compared_on", "defaults")
+        rows.append([s["case"], s["criterion"], s["unit"], on, s["robot"], s.get("rank"),
+                     s["criterion_value_relaxed"] if on == "relaxed" else s["criterion_value"], s["relative_pct"],
+                     s["criterion_value_free"], s["relative_pct_free"], s.get("criterion_value_relaxed"),
+                     s.get("relative_pct_relaxed")])
+    return Table("relative", f"Relative performance against {reference} (criterion ratio - 1, %)",
+                 ["case", "criterion", "unit", "compared_on", "robot", "rank", "value", "relative_pct", "value_free",
+                  "relative_pct_free", "value_relaxed", "relative_pct_relaxed"],
                  rows,
-                 [("- compared_on: the values of puma_like, ur_like and relative_pct: \"defaults\" (camera kept, "
-                   "front or behind) or \"relaxed\" (case 5: each seam at its closest feasible parameters, "
-                   "spec/welding.md). *_free: any spin, defaults; *_relaxed: cases 4 and 5. "
-                   "– where the PUMA-like value is 0 (no ratio).")])
+                 [(f"- value and relative_pct: on the values the case is compared on, \"defaults\" (camera kept, "
+                   f"front or behind) or \"relaxed\" (case 5: each seam at its closest feasible parameters, "
+                   f"table closest); *_free: any spin, defaults; *_relaxed: cases 4 and 5. rank: 1 is the best "
+                   f"(equal values share a rank). – where {reference}'s value is 0 (no ratio).")])
+
+
+def ranking_table(data: dict) -> Table:
+    """Per case: the robots ranked by the compared criterion value, the winner and its
+    margin over the runner-up (weldcpp.study.compare.rank)."""
+    rows = [[e["case"], e["criterion"], e["unit"], e["compared_on"], ranking_text(e),
+             ", ".join(e["winners"]) or None, e["values"][e["winners"][0]] if e["winners"] else None,
+             e["runner_up_value"], e["margin_pct"]] for e in data.get("comparison", [])]
+    return Table("ranking", "The robots ranked per case (winner and margin over the runner-up)",
+                 ["case", "criterion", "unit", "compared_on", "ranking", "winner", "winner_value", "runner_up_value",
+                  "margin_pct"], rows,
+                 [("- ranking: best first, '=' a tie; margin_pct: the winner's value over the runner-up's, ratio - 1 "
+                   "in %; no winner where no robot welds any of it; – margin where the runner-up's value is 0.")])
 
 
 def dynamics_table(data: dict) -> Table:
@@ -213,7 +226,7 @@ def all_tables(data: dict) -> dict[str, list[Table]]:
         if crit == "postures_per_seam":
             tables.append(postures_table(data, case))
         out[case] = tables
-    out["summary"] = [summary_table(data), relative_table(data)]
+    out["summary"] = [summary_table(data), ranking_table(data), relative_table(data)]
     if data.get("dynamics"):
         out["summary"].append(dynamics_table(data))
     if data["settings"].get("relaxed"):

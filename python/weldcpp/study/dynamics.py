@@ -108,8 +108,8 @@ def add_dynamics(study) -> list[dict]:
             r = top and next((x for x in study.records if x["best"] and all(
                 x[k] == top[k] for k in ("case", "robot", "base", "seam", "camera"))), None)
         if r is not None and v_max and math.isfinite(v_max):
-            figures = at_speed(study.case_paths[s["case"]], r["robot"], r["base"], r["seam"], r["camera"],
-                               r["posture"], v_max)
+            figures = at_speed(study.case_paths[s["case"]], study.robot_refs.get(r["robot"], r["robot"]), r["base"],
+                               r["seam"], r["camera"], r["posture"], v_max)
             rows.append(_row(r, "v_max", v_max, figures))
     study.dynamics = rows
     return rows

@@ -11,9 +11,9 @@ from dataclasses import dataclass, field
 
 from ..workers import worker_pool
 from .aggregate import aggregate
-from .compare import compare
+from .compare import choose_reference, compare
 from .dynamics import add_dynamics
-from .plan import CAMERAS, load_case_cached, plan
+from .plan import CAMERAS, StudyError, load_case_cached, plan
 from .relaxed import add_relaxed
 from .run import execute
 
@@ -30,10 +30,14 @@ class Study:
     placement: dict | None = None  # weldcpp.placement.study_section (study --placement only)
     profiles: dict = field(default_factory=dict)  # run key -> profile of its best posture
     case_paths: dict = field(default_factory=dict)  # case id -> case file (not in study.json)
+    # robot name -> what the engine loads it by (a user's URDF path; not in study.json)
+    robot_refs: dict = field(default_factory=dict)
+    comparison: list[dict] = field(default_factory=list)  # study.compare.rank: the robots ranked per case
 
     def to_json(self) -> dict:
         out = {"settings": self.settings, "records": self.records, "runs": self.runs, "bases": self.bases,
-               "summary": self.summary, "closest": self.closest, "dynamics": self.dynamics}
+               "summary": self.summary, "closest": self.closest, "dynamics": self.dynamics,
+               "comparison": self.comparison}
         if self.placement is not None:  # only with --placement: the default study.json is unchanged
             out["placement"] = self.placement
         return out
@@ -45,8 +49,11 @@ def _sort_key(r: dict) -> tuple:
 
 def run_study(cases=None, robots=None, bases=None, seams=None, cameras=None, *, jobs: int = 1,
               spin_step_deg: float = 10.0, relaxed: bool = True, progress=None, relaxed_progress=None, pool=None,
-              torque_model: str = "static") -> Study:
-    """Plan, run and aggregate a study; see :func:`plan` for the arguments. With ``relaxed``
+              torque_model: str = "static", reference: str | None = None) -> Study:
+    """Plan, run and aggregate a study; see :func:`plan` for the arguments (``robots``: names,
+    'all', 'paper' or URDF paths; default the paper's three morphologies). ``reference``: the
+    robot the others are compared with (default the PUMA-like arm, as in the paper, when it
+    is in the study; study.compare.choose_reference). With ``relaxed``
     (the default), also the closest feasible parameters of every failing criterion seam and
     the relaxed counts of criteria 4 and 5 (weldcpp.study.relaxed). The dynamic-minus-static
     torques of each (case, robot)'s best posture go into ``dynamics`` (weldcpp.study.dynamics).
@@ -56,9 +63,13 @@ def run_study(cases=None, robots=None, bases=None, seams=None, cameras=None, *, 
         with worker_pool(jobs) as own:
             return run_study(cases, robots, bases, seams, cameras, jobs=jobs, spin_step_deg=spin_step_deg,
                              relaxed=relaxed, progress=progress, relaxed_progress=relaxed_progress, pool=own,
-                             torque_model=torque_model)
+                             torque_model=torque_model, reference=reference)
     # 1. plan, 2. run: the records of every posture and run, in a fixed order.
     specs = plan(cases, robots, bases, seams, cameras, spin_step_deg, torque_model)
+    try:
+        reference = choose_reference(sorted({s.robot for s in specs}), reference)
+    except ValueError as e:
+        raise StudyError(str(e)) from None
     records, runs, profiles = [], [], {}
     for spec, (recs, run, prof) in zip(specs, execute(specs, jobs, progress, pool)):
         records += recs
@@ -84,15 +95,17 @@ def run_study(cases=None, robots=None, bases=None, seams=None, cameras=None, *, 
                 "cameras": sorted({s.camera for s in specs}, key=CAMERAS.index),
                 "bases": sorted(set(bases)) if bases else "all", "seams": sorted(set(seams)) if seams else "all",
                 "spin_step_deg": spin_step_deg, "collisions": True, "relaxed": False, "torque_model": torque_model,
+                "reference": reference,
                 "case_files": {cid: os.path.basename(f) for cid, f in sorted(files.items())}}
     study = Study(settings, records, runs, bases_out, summary, profiles=profiles,
-                  case_paths=dict(sorted(files.items())))
+                  case_paths=dict(sorted(files.items())), robot_refs={s.robot: s.engine_robot for s in specs})
     # 4. the dynamic-minus-static torques of the best postures; 5. the closest parameters
-    # and relaxed counts; 6. the morphology comparison, on the values each case uses.
+    # and relaxed counts; 6. the morphology comparison, on the values each case uses, and
+    # the robots ranked per case.
     add_dynamics(study)
     if relaxed:
         add_relaxed(study, jobs, relaxed_progress, pool)
-    compare(study.summary)
+    study.comparison = compare(study.summary, reference)
     return study
 
 

@@ -21,10 +21,9 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import robots as _robots
+from .. import robots as registry
 from ..cases import Case, bundled, load_case
 from ..evaluation import TORQUE_MODELS
-from .compare import CANDIDATE, REFERENCE
 
 CAMERAS = ("front", "behind", "free")
 KEPT = ("front", "behind")
@@ -96,10 +95,17 @@ class RunSpec:
     camera: str
     spin_step_deg: float = 10.0
     torque_model: str = "static"  # weldcpp.evaluate: which torques the torque rule checks
+    # What the engine loads the robot by (weldcpp.robots.RobotInfo.ref): its URDF path for a
+    # user's robot, "" for a bundled one (its name). Records name the robot by ``robot``.
+    robot_ref: str = ""
 
     @property
     def key(self) -> tuple:
         return (self.case, self.robot, self.base, self.seam, self.camera)
+
+    @property
+    def engine_robot(self) -> str:
+        return self.robot_ref or self.robot
 
 
 def plan(cases=None, robots=None, bases=None, seams=None, cameras=None, spin_step_deg: float = 10.0,
@@ -112,10 +118,10 @@ def plan(cases=None, robots=None, bases=None, seams=None, cameras=None, spin_ste
     if torque_model not in TORQUE_MODELS:
         raise StudyError(f"unknown torque model {torque_model!r}; torque models: {', '.join(TORQUE_MODELS)}")
     files = [resolve_case(c) for c in (cases or list(case_ids()))]
-    robots = list(robots or (REFERENCE, CANDIDATE))
-    for r in robots:
-        if r not in _robots.names():
-            raise StudyError(f"unknown robot {r!r}; bundled robots: {', '.join(_robots.names())}")
+    try:  # names, 'all', 'paper' or URDF paths (weldcpp.robots.select); default: the paper's three
+        chosen = registry.select(list(robots) if robots else [registry.PAPER])
+    except registry.RobotError as e:
+        raise StudyError(str(e)) from None
     cameras = list(cameras or CAMERAS)
     for c in cameras:
         if c not in CAMERAS:
@@ -128,10 +134,11 @@ def plan(cases=None, robots=None, bases=None, seams=None, cameras=None, spin_ste
                 raise StudyError(f"unknown {what} {n!r}; {what}s of the selected cases: {', '.join(known)}")
     specs = []
     for f, c in zip(files, loaded):
-        for r, b, s, cam in itertools.product(robots, c.bases, c.seams, cameras):
+        for r, b, s, cam in itertools.product(chosen, c.bases, c.seams, cameras):
             if (bases and b not in bases) or (seams and s not in seams):
                 continue
-            specs.append(RunSpec(str(f), c.id, r, b, s, cam, spin_step_deg, torque_model))
+            specs.append(RunSpec(str(f), c.id, r.name, b, s, cam, spin_step_deg, torque_model,
+                                 "" if r.bundled else r.ref))
     return specs
 
 

@@ -31,8 +31,9 @@ COMPARED_ON = {"postures_per_seam": "relaxed"}
 
 
 def targets(study: Study) -> list[tuple]:
-    """(case file, case, robot, base, seam) for each criterion seam of criteria 3-5 that no
-    posture welds from that base with the defaults and the camera kept."""
+    """(case file, case, robot, the engine's robot, base, seam) for each criterion seam of
+    criteria 3-5 that no posture welds from that base with the defaults and the camera kept
+    (the engine's robot: Study.robot_refs, a user's URDF path)."""
     value = {(r["case"], r["robot"], r["base"], r["seam"], r["camera"]): r["value"] for r in study.runs}
     out = []
     for e in study.bases:
@@ -44,13 +45,14 @@ def targets(study: Study) -> list[tuple]:
             else:
                 failed = all(value.get((e["case"], e["robot"], e["base"], seam, c), 0.0) == 0 for c in KEPT)
             if failed:
-                out.append((study.case_paths[e["case"]], e["case"], e["robot"], e["base"], seam))
+                out.append((study.case_paths[e["case"]], e["case"], e["robot"],
+                            study.robot_refs.get(e["robot"], e["robot"]), e["base"], seam))
     return out
 
 
 def closest_one(target: tuple, threads: int = 0) -> dict:
-    case_file, case, robot, base, seam = target
-    r = closest_feasible(load_case_cached(case_file), robot, base, seam, "front", threads=threads)
+    case_file, case, robot, engine_robot, base, seam = target
+    r = closest_feasible(load_case_cached(case_file), engine_robot, base, seam, "front", threads=threads)
     out = {"case": case, "robot": robot, "base": base, "seam": seam, "found": r is not None}
     if r is not None:
         out.update(camera=r.camera, tilt_deg=round_float(r.tilt_deg), drag_deg=round_float(r.drag_deg),

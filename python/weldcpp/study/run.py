@@ -15,7 +15,7 @@ from .records import posture_record, profile_of, run_record
 
 def run_one(spec: RunSpec, threads: int = 0) -> tuple[list[dict], dict, dict | None]:
     """Evaluate one run: (posture records, run record, best posture's profile)."""
-    res = evaluate(load_case_cached(spec.case_file), spec.robot, spec.base, spec.seam, spec.camera,
+    res = evaluate(load_case_cached(spec.case_file), spec.engine_robot, spec.base, spec.seam, spec.camera,
                    spin_step_deg=spec.spin_step_deg, threads=threads, torque_model=spec.torque_model)
     records = [posture_record(spec, res, p) for p in res.postures]
     return records, run_record(spec, res), (profile_of(res, res.best) if res.best is not None else None)

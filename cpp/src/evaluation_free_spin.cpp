@@ -384,11 +384,13 @@ std::vector<PostureTrack> evaluate_path_free_spin(const EvaluationContext& ctx, 
     // The samples either side of the run are where the DP found no allowed step: the spin
     // would turn more than a grid step, or the joints jump or move too fast across it
     // (rules 1 and 4 of the step, which `pieces` keeps finish() from seeing). Such a sample
-    // can pass every rule on its own (issue 26: wrist_offset, case 4's quarter 1.1, P2);
-    // the reach rule then marks it, so that a run's end always has its failure.
-    for (const int i : {run_end + 1, run_begin - 1})
-      if (!request.whole_seam && i >= 0 && i < dp.n && tr.verdicts[size_t(i)].rules == 0)
-        tr.verdicts[size_t(i)].rules |= kRuleReach;
+    // can pass every rule on its own (issue 26: wrist_offset, case 4's quarter 1.1, P2). The
+    // one that names the posture's failure (the sample after the run, or before it where the
+    // run ends the seam: weldcpp.evaluation's first failure) is then marked by the reach
+    // rule, so that the failure has a rule; the other side is left as it was.
+    const int failure_at = run_end + 1 < dp.n ? run_end + 1 : run_begin - 1;
+    if (!request.whole_seam && failure_at >= 0 && tr.verdicts[size_t(failure_at)].rules == 0)
+      tr.verdicts[size_t(failure_at)].rules |= kRuleReach;
     // The run and what is followed before and after it are three pieces: their speeds are
     // not differenced across (the DP rejected the step from the run's end on, so the
     // outside sample would otherwise flag the run's end), nor does the interval cross them.

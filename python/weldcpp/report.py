@@ -15,6 +15,7 @@ from pathlib import Path
 
 from . import interrupts
 from .atomic import atomic_path, write_text
+from .plot_comparison import COMPARISON_PLOT
 from .study import CAMERAS, KEPT, Study
 from .study.plan import load_case_cached
 from .tables import Table, all_tables
@@ -117,6 +118,14 @@ def plot_tasks(study: Study, out_dir: str | Path) -> list[PlotTask]:
     return tasks
 
 
+def _plot_comparison(study: Study, out: Path) -> Path:
+    from .plot_comparison import draw_comparison, optimum_values
+
+    with atomic_path(out) as tmp:
+        draw_comparison(study.comparison, tmp, optimum_values(study.placement))
+    return out
+
+
 def _draw(tasks: list[PlotTask]) -> list[list[Path]]:
     return [t() for t in tasks]
 
@@ -206,6 +215,8 @@ def markdown(study: Study, tables: dict[str, list[Table]], plots: list[str]) -> 
     lines += ["## Summary", ""]
     for t in tables["summary"]:
         lines += [t.markdown(), ""]
+    if any(Path(p).name == COMPARISON_PLOT for p in plots):
+        lines += [f"Plot: [the criteria of every robot per case](plots/{COMPARISON_PLOT})", ""]
     if "placement" in tables:  # weldcpp study --placement (spec/placement.md)
         lines += ["## Robustness and best placement", ""]
         for t in tables["placement"]:
@@ -227,6 +238,10 @@ def write_report(study: Study, out_dir: str | Path, *, jobs: int = 1, plots: boo
         written = list(plots)
     else:
         written = draw_plots(study, out_dir, jobs, progress) if plots else []
+    if plots is not False and study.comparison:
+        # The robots' criteria per case: drawn last, as it needs the comparison, which needs
+        # the relaxed counts and, with --placement, the optima.
+        written.append(_plot_comparison(study, out_dir / "plots" / COMPARISON_PLOT))
     tables = study_tables(study.to_json())
     for tabs in tables.values():
         for t in tabs:

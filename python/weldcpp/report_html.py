@@ -9,6 +9,7 @@ import base64
 import html
 from pathlib import Path
 
+from .plot_comparison import COMPARISON_PLOT
 from .tables import Table, format_cell
 
 _CSS = """
@@ -80,6 +81,7 @@ def document(data: dict, titles: dict[str, str], tables: dict[str, list[Table]],
         parts.append("</section>")
     parts.append('<section id="summary-section"><h2>Summary</h2>')
     parts += [table_html(t) for t in tables["summary"]]
+    parts += [_image(p) for p in plots if p.name == COMPARISON_PLOT]  # the criteria of every robot per case
     parts.append("</section></body></html>")
     return "\n".join(parts) + "\n"
 

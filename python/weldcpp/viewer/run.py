@@ -30,8 +30,10 @@ def load_case(name: str):
 
 def check_names(case, robot: str, base: str, seam: str, camera: str) -> None:
     """Each name must exist; the message names the argument and the choices."""
-    if robot not in robots.names():
-        raise ViewerError(f"unknown robot {robot!r}; bundled robots: {', '.join(robots.names())}")
+    try:
+        robots.info(robot)  # a bundled name or a URDF path
+    except robots.RobotError as e:
+        raise ViewerError(str(e)) from None
     for what, name, known in (("base", base, case.bases), ("seam", seam, case.seams),
                               ("camera", camera, study.CAMERAS)):
         if name not in known:

@@ -69,3 +69,17 @@ def tube_seam(folder: Path) -> str:
     path = Path(folder) / "tubeseam.yaml"
     path.write_text(TUBE_SEAM)
     return str(path)
+
+
+def user_urdf(folder: Path, name: str = "my_arm") -> str:
+    """ur_like.urdf renamed, without its <weldcpp> element: a robot a user brings, by path."""
+    import xml.etree.ElementTree as ET
+
+    from weldcpp import robots
+
+    root = ET.parse(robots.urdf_path("ur_like")).getroot()
+    root.set("name", name)
+    root.remove(root.find("weldcpp"))
+    Path(folder).mkdir(parents=True, exist_ok=True)
+    ET.ElementTree(root).write(Path(folder) / f"{name}.urdf")
+    return str(Path(folder) / f"{name}.urdf")

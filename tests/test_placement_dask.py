@@ -17,7 +17,9 @@ from placement_cases import floor_seam
 from weldcpp.placement.sweep import sweep
 
 BIN = Path(sys.executable).parent
-ARGS = ["--robot", "puma_like", "--base", "A", "--span-m", "0.1", "--grid-step", "0.05", "--quiet"]
+ARGS = ["--robot", "puma_like", "--compare", "ur_like", "--base", "A", "--span-m", "0.1", "--grid-step", "0.05",
+        "--quiet"]
+ROBOTS = ("puma_like", "ur_like")
 
 
 @pytest.fixture(scope="module")
@@ -27,11 +29,11 @@ def case_file(tmp_path_factory):
 
 @pytest.fixture(scope="module")
 def serial(case_file):
-    return sweep(case_file, "A", span_m=0.1, step_m=0.05, jobs=0)
+    return sweep(case_file, "A", ROBOTS, span_m=0.1, step_m=0.05, jobs=0)
 
 
 def test_local_cluster_of_two_workers_equals_serial(case_file, serial):
-    s = sweep(case_file, "A", span_m=0.1, step_m=0.05, jobs=2)
+    s = sweep(case_file, "A", ROBOTS, span_m=0.1, step_m=0.05, jobs=2)
     assert s.stats[0].workers == 2 and s.stats[0].batches >= 2  # the work was split
     for robot in serial.robots:
         np.testing.assert_array_equal(s.robots[robot].values, serial.robots[robot].values)

@@ -13,13 +13,15 @@ import time
 from pathlib import Path
 
 import pytest
-from placement_cases import floor_seam
+from placement_cases import floor_seam, user_urdf
 from weldcpp.placement.tasks import PlacementTask, task_key
 from weldcpp.result_store import FILENAME, ResultStore, StoreError
 
 BIN = Path(sys.executable).parent
-# 13 x 13 placements x 2 robots = 338 tasks, in this process (one store write per task).
-ARGS = ["--robot", "puma_like", "--base", "A", "--span-m", "0.3", "--grid-step", "0.05", "--jobs", "0", "--quiet"]
+# 13 x 13 placements x 2 robots (--robot and --compare) = 338 tasks, in this process (one
+# store write per task).
+ARGS = ["--robot", "puma_like", "--compare", "ur_like", "--base", "A", "--span-m", "0.3", "--grid-step", "0.05",
+        "--jobs", "0", "--quiet"]
 TASKS = 2 * 13 * 13
 
 
@@ -111,3 +113,23 @@ def test_keys_follow_the_inputs(tmp_path):
         assert task_key(other) != task_key(t)
     c = floor_seam(tmp_path / "c", base_x=-0.55)  # a changed case file: its own keys change
     assert task_key(PlacementTask(c, "puma_like", "A", 0.05, 0.0, "1", "front")) != task_key(t)
+
+
+
+def test_a_user_urdf_is_keyed_by_its_name_and_contents_not_its_path(tmp_path):
+    from weldcpp.placement.sweep import sweep
+
+    case = floor_seam(tmp_path)
+    here, there = user_urdf(tmp_path / "a"), user_urdf(tmp_path / "b")  # one file in two places
+    def key(robot):
+        return task_key(PlacementTask(case, robot, "A", 0.0, 0.0, "1", "front"))
+
+    assert key(here) == key(there) != key("ur_like")
+    Path(there).write_text(Path(there).read_text() + "\n")  # changed contents: new keys
+    assert key(there) != key(here)
+    # A sweep of it names it by its name, and runs it against a bundled robot.
+    with ResultStore(tmp_path / FILENAME) as store:
+        s = sweep(case, "A", [here, "ur_like"], reference="ur_like", span_m=0.0, jobs=0, store=store)
+        assert len(store) == 2
+    assert list(s.robots) == ["my_arm", "ur_like"] and s.robots["my_arm"].ref == here
+    assert set(s.verdicts) == {"my_arm"} and s.verdicts["my_arm"]["at_base"] == "tie"  # the same arm

@@ -183,10 +183,10 @@ def test_an_interrupted_place_leaves_out_as_it_was_and_its_store_resumable(tmp_p
     assert code == 130 and err == "weldcpp place: stopped by SIGINT; nothing was left half-written\n", err
     assert outputs(out) == before and litter(tmp_path, "out") == []
     with ResultStore(out / FILENAME) as store:
-        assert len(store) == 2  # both robots' task: the next run takes them from the store
+        assert len(store) == 1  # --robot's task (no --compare): the next run takes it from the store
     monkeypatch.setattr(report, "write_text", real)
     code, stdout, _ = place_main([*CHEAP_PLACE, "--out", str(out)], capsys)
-    assert code == 0 and "0 tasks evaluated, 2 from the store" in stdout
+    assert code == 0 and "0 tasks evaluated, 1 from the store" in stdout
 
 
 def test_a_second_place_on_the_same_out_stops_at_once(tmp_path, capsys):

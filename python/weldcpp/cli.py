@@ -398,12 +398,12 @@ def cmd_place(args: argparse.Namespace) -> int:
     from .placement.neighbourhood import axes
     from .placement.sweep import sweep
     from .result_store import FILENAME, STORE_FILES, ResultStore
-    from .study.compare import CANDIDATE, REFERENCE
 
     with contextlib.ExitStack() as stack:
         try:
             path = str(study.resolve_case(args.case))
             _check_run_arguments(args, study.load_case_cached(path))
+            swept = _place_robots(args)
             if args.jobs < 0:
                 raise study.StudyError(f"--jobs: expected 0 (in this process) or more workers, got {args.jobs}")
             # issue 16: capped at the cores like study's (--jobs 1000 started 1000 Dask workers).
@@ -425,12 +425,11 @@ def cmd_place(args: argparse.Namespace) -> int:
         except ValueError as e:  # StudyError, CaseError, ResultsDirError, StoreError, a bad grid, ExecutionError
             print(f"weldcpp place: {one_line(e)}", file=sys.stderr)
             raise _Exit(2) from None
-        others = [r for r in (REFERENCE, CANDIDATE) if r != args.robot]
         try:
             with tqdm(desc="placements", unit="task", file=sys.stderr, disable=args.quiet) as bar:
-                s = sweep(path, args.base, [args.robot, *others], seams=[args.seam] if args.seam else None,
+                s = sweep(path, args.base, swept, reference=args.compare, seams=[args.seam] if args.seam else None,
                           cameras=[args.camera], span_m=args.span_m, step_m=args.grid_step,
-                          optimise=[args.robot] if args.optimise else [], store=store, jobs=jobs,
+                          optimise=swept if args.optimise else [], store=store, jobs=jobs,
                           client=client, progress=bar.update)
         except ValueError as e:  # a case error only the sweep finds
             print(f"weldcpp place: {one_line(e)}", file=sys.stderr)
@@ -440,10 +439,22 @@ def cmd_place(args: argparse.Namespace) -> int:
         except OSError as e:  # a full disk: nothing of this run reaches --out
             raise _Exit(write_failure("place", "--out", args.out, e)) from None
     print("\n".join(report.summary_lines(s)))
-    print(report.table(s, args.robot))
+    if s.verdicts:
+        print(report.verdict_table(s))
+    print(report.table(s, robots.info(args.robot).name))
     print(f"{s.evaluated} tasks evaluated, {s.from_store} from the store ({store.path}); wrote "
           f"{', '.join(str(p) for p in written)}")
     return 0
+
+
+def _place_robots(args: argparse.Namespace) -> list[str]:
+    """The robots `weldcpp place` sweeps: --robot, and --compare only when asked for (was:
+    both of the paper's arms whatever --robot, the other one's tasks for nothing)."""
+    if args.compare is None:
+        return [args.robot]
+    if robots.info(args.compare).name == robots.info(args.robot).name:
+        raise ValueError(f"--compare {args.compare}: is --robot itself; name another robot to compare with")
+    return [args.robot, args.compare]
 
 
 def _placement_client(stack, jobs: int, scheduler: str | None):
@@ -540,7 +551,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--span-m", type=_finite, default=0.2, metavar="M",
                    help="the neighbourhood: +-M around the paper's base (0.2; on a tube along it, +-30 deg around)")
     p.add_argument("--grid-step", type=_finite, default=0.05, metavar="M", help="grid step (0.05)")
-    p.add_argument("--optimise", action="store_true", help="also the optimum on the whole mount face (CMA-ES)")
+    p.add_argument("--optimise", action="store_true",
+                   help="also the optimum on the whole mount face (CMA-ES; with --compare, of both robots)")
+    p.add_argument("--compare", metavar="ROBOT",
+                   help="also sweep this robot (a bundled name or a URDF file) and compare --robot with it: win, "
+                        "tie or loss at the paper's base, over the neighbourhood and at the optima")
     p.add_argument("--out", default="placement", metavar="DIR",
                    help="table, heat map, JSON and the resumable result store (default: placement)")
     where = p.add_mutually_exclusive_group()

@@ -6,7 +6,7 @@ criterion over the neighbourhood of the paper's base, the optimum on the whole f
 - weldcpp.placement.tasks: one task per (case, robot, placement, seam, camera), its key
 - weldcpp.placement.neighbourhood: the grid, the figures, win/tie/loss, fragile cells
 - weldcpp.placement.optimise: CMA-ES seeded at the best grid point
-- weldcpp.placement.sweep: one (case, base) for both robots
+- weldcpp.placement.sweep: one (case, base) for any robots, each against a reference
 - weldcpp.placement.report: table, JSON and heat map
 """
 

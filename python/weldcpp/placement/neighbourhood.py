@@ -1,6 +1,6 @@
 """The neighbourhood figures (spec/placement.md "The three figures", 2): the grid of
 placements around the paper's base, the criterion of a placement from its tasks, the
-median and 10th-90th percentiles, the UR-vs-PUMA share and fragility."""
+median and 10th-90th percentiles, a robot's share against the reference and fragility."""
 
 from __future__ import annotations
 
@@ -71,16 +71,17 @@ def fragile_cells(values: np.ndarray) -> np.ndarray:
     return out
 
 
-def verdict(ur: float, puma: float) -> str:
-    """The UR-like against the PUMA-like: "win", "tie" or "loss" (spec/placement.md)."""
-    if abs(ur - puma) <= TIE:
+def verdict(robot: float, reference: float) -> str:
+    """A robot against the reference (the paper's: the UR-like against the PUMA-like):
+    "win", "tie" or "loss" (spec/placement.md)."""
+    if abs(robot - reference) <= TIE:
         return "tie"
-    return "win" if ur > puma else "loss"
+    return "win" if robot > reference else "loss"
 
 
-def share(ur: np.ndarray, puma: np.ndarray) -> dict:
-    """The share of the placements where the UR-like wins, ties or loses."""
-    v = [verdict(a, b) for a, b in zip(np.ravel(ur), np.ravel(puma))]
+def share(robot: np.ndarray, reference: np.ndarray) -> dict:
+    """The share of the placements where the robot wins, ties or loses against the reference."""
+    v = [verdict(a, b) for a, b in zip(np.ravel(robot), np.ravel(reference))]
     return {k: v.count(k) / len(v) for k in ("win", "tie", "loss")}
 
 

@@ -1,7 +1,12 @@
 """What a placement sweep writes (spec/placement.md "Heat maps"): a Markdown table of the
-grid, a JSON record and a heat map PNG per (case, base), both robots side by side on one
+grid, a JSON record and a heat map PNG per (case, base), every robot side by side on one
 colour scale, the paper's base and the optimum marked, fragile cells hatched. Every file
-is written atomically (weldcpp.atomic)."""
+is written atomically (weldcpp.atomic).
+
+The record's comparison (weldcpp.placement.sweep): "reference", the robot the others are
+compared with (None with one robot); "share", {robot: {"win", "tie", "loss"}} and
+"verdicts", {robot: {"at_base", "neighbourhood", "optimum", "fragile"}}, for every robot but
+the reference (None when there is none to compare)."""
 
 from __future__ import annotations
 
@@ -26,7 +31,8 @@ def record(s: PlacementSweep) -> dict:
     out = {"case": s.case, "base": s.base, "criterion": s.criterion, "unit": s.unit, "mount": s.mount.object,
            "mount_kind": s.mount.kind, "u_unit": du, "v_unit": dv, "seams": s.seams, "cameras": s.cameras,
            "u": [round_float(x) for x in s.u], "v": [round_float(x) for x in s.v], "robots": {},
-           "share_ur_vs_puma": {k: round_float(x) for k, x in (s.share or {}).items()} or None,
+           "reference": s.reference if s.verdicts else None,
+           "share": {r: {k: round_float(x) for k, x in sh.items()} for r, sh in s.share.items()} or None,
            "verdicts": s.verdicts or None}
     for name, rp in s.robots.items():
         r = {"values": [[round_float(x) for x in row] for row in rp.values],
@@ -77,18 +83,33 @@ def summary_lines(s: PlacementSweep) -> list[str]:
             line += (f"; optimum {rp.optimum_rechecked:.4g} at u = {o.u:+.4g} {du}, v = {o.v:+.4g} {dv} "
                      f"({o.evaluations} placements tried)")
         lines.append(line)
-    if s.share:
-        sh = s.share
-        lines.append(f"UR-like vs PUMA-like: at the paper's base {s.verdicts['at_base']}, neighbourhood "
-                     f"{s.verdicts['neighbourhood']} (UR wins {100 * sh['win']:.0f} %, ties {100 * sh['tie']:.0f} %, "
+    for name, v in s.verdicts.items():
+        sh = s.share[name]
+        lines.append(f"{name} vs {s.reference}: at the paper's base {v['at_base']}, neighbourhood "
+                     f"{v['neighbourhood']} ({name} wins {100 * sh['win']:.0f} %, ties {100 * sh['tie']:.0f} %, "
                      f"loses {100 * sh['loss']:.0f} % of the placements)"
-                     + (f", optimum {s.verdicts['optimum']}" if "optimum" in s.verdicts else "")
-                     + ("; the verdict is fragile" if s.verdicts.get("fragile") else ""))
+                     + (f", optimum {v['optimum']}" if "optimum" in v else "")
+                     + ("; the verdict is fragile" if v.get("fragile") else ""))
     return lines
 
 
+def verdict_table(s: PlacementSweep) -> str:
+    """Each robot against the reference as Markdown ("" with none to compare): the verdicts
+    at the paper's base, over the neighbourhood and at the optima, the shares of the grid."""
+    if not s.verdicts:
+        return ""
+    rows = ["| robot | reference | at_base | neighbourhood | optimum | win | tie | loss | fragile |",
+            "|---" * 9 + "|"]
+    for name, v in s.verdicts.items():
+        sh = s.share[name]
+        rows.append(f"| {name} | {s.reference} | {v['at_base']} | {v['neighbourhood']} | {v.get('optimum', '–')} | "
+                    + " | ".join(f"{100 * sh[k]:.0f} %" for k in ("win", "tie", "loss"))
+                    + f" | {'yes' if v['fragile'] else 'no'} |")
+    return "\n".join(rows)
+
+
 def heat_map(s: PlacementSweep, out: str | Path) -> Path:
-    """Both robots side by side, one colour scale (0 to the largest value of either)."""
+    """Every robot side by side, one colour scale (0 to the largest value of any)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -144,6 +165,8 @@ def write_outputs(s: PlacementSweep, out_dir: str | Path) -> list[Path]:
     stem = f"placement_{s.case}_{s.base}"
     md = [f"# {s.case} base {s.base}: placements on {s.mount.object} ({s.mount.kind})", "",
           *summary_lines(s), ""]
+    if s.verdicts:
+        md += [verdict_table(s), ""]
     for name in s.robots:
         md += [f"## {name}", "", table(s, name), ""]
     png = heat_map(s, out_dir / f"{stem}.png")
@@ -151,4 +174,4 @@ def write_outputs(s: PlacementSweep, out_dir: str | Path) -> list[Path]:
             write_text(out_dir / f"{stem}.json", json.dumps(record(s), sort_keys=True, indent=1) + "\n"), png]
 
 
-__all__ = ["OUTPUTS", "heat_map", "record", "summary_lines", "table", "write_outputs"]
+__all__ = ["OUTPUTS", "heat_map", "record", "summary_lines", "table", "verdict_table", "write_outputs"]

@@ -30,7 +30,7 @@ class PlacementTask:
     around a tube)."""
 
     case_file: str
-    robot: str
+    robot: str  # what the engine loads: a bundled name or a URDF path (weldcpp.robots.RobotInfo.ref)
     base: str
     u: float
     v: float
@@ -59,11 +59,14 @@ def _case_digest(case_file: str) -> str:
 
 
 def task_key(task: PlacementTask) -> str:
-    """The store key: a SHA-256 of the case file's contents (and meshes), the robot's URDF,
-    the placement, the parameters and the package version; not of the case file's path."""
+    """The store key: a SHA-256 of the case file's contents (and meshes), the robot's name and
+    URDF contents, the placement, the parameters and the package version; not of the case
+    file's path, nor of a user's URDF path (``task.robot`` may be one: weldcpp.robots), so
+    that a moved file keeps its results and a changed one gets new keys."""
     fields = asdict(task)
     fields.pop("case_file")
-    fields.update(case=_case_digest(task.case_file), robot_file=_file_digest(str(robots.urdf_path(task.robot))),
+    info = robots.info(task.robot)
+    fields.update(case=_case_digest(task.case_file), robot=info.name, robot_file=_file_digest(str(info.path)),
                   version=PACKAGE_VERSION, u=round(task.u, 9) + 0.0, v=round(task.v, 9) + 0.0)
     return hashlib.sha256(json.dumps(fields, sort_keys=True).encode()).hexdigest()
 

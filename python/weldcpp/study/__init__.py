@@ -20,7 +20,7 @@ load_case_cached``.
 from __future__ import annotations
 
 from .aggregate import aggregate, fewest_bases
-from .compare import CANDIDATE, REFERENCE, choose_reference, compare, compared_value, rank, ranking_text, relative_pct
+from .compare import REFERENCE, choose_reference, compare, compared_value, rank, ranking_text, relative_pct
 from .pipeline import Study, run_study
 from .plan import (
     CAMERAS,
@@ -38,7 +38,7 @@ from .plan import (
 from .records import posture_record, profile_of, run_record
 from .run import execute, pool_map, run_one
 
-__all__ = ["CAMERAS", "CANDIDATE", "KEPT", "REFERENCE", "SINGLE_SEAM", "RunSpec", "Study", "StudyError", "aggregate",
+__all__ = ["CAMERAS", "KEPT", "REFERENCE", "SINGLE_SEAM", "RunSpec", "Study", "StudyError", "aggregate",
            "case_ids", "chains", "choose_reference", "compare", "compared_value", "criterion_seams", "execute", "fewest_bases",
            "load_case_cached", "plan", "pool_map", "posture_record", "profile_of", "rank", "ranking_text", "relative_pct", "resolve_case",
            "run_one", "run_record", "run_study"]

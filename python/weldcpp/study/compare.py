@@ -13,9 +13,8 @@ from __future__ import annotations
 from ..rounding import round_float
 
 # spec/welding.md: the paper compares the UR-like arm against the PUMA-like arm, its
-# reference. CANDIDATE: the paper's other arm, which the placement section still compares
-# the reference with (weldcpp.placement.study_section).
-REFERENCE, CANDIDATE = "puma_like", "ur_like"
+# reference.
+REFERENCE = "puma_like"
 
 
 def relative_pct(candidate: float | None, reference: float | None) -> float | None:
@@ -99,5 +98,5 @@ def ranking_text(entry: dict) -> str:
     return " ".join(parts)
 
 
-__all__ = ["CANDIDATE", "REFERENCE", "choose_reference", "compare", "compared_value", "rank", "ranking_text", "ranks",
+__all__ = ["REFERENCE", "choose_reference", "compare", "compared_value", "rank", "ranking_text", "ranks",
            "relative_pct"]

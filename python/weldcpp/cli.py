@@ -440,7 +440,7 @@ def cmd_place(args: argparse.Namespace) -> int:
             raise _Exit(write_failure("place", "--out", args.out, e)) from None
     print("\n".join(report.summary_lines(s)))
     if s.verdicts:
-        print(report.verdict_table(s))
+        print(report.verdict_table(s) + "\n")  # a blank line before --robot's grid
     print(report.table(s, robots.info(args.robot).name))
     print(f"{s.evaluated} tasks evaluated, {s.from_store} from the store ({store.path}); wrote "
           f"{', '.join(str(p) for p in written)}")

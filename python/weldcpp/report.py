@@ -222,7 +222,7 @@ def markdown(study: Study, tables: dict[str, list[Table]], plots: list[str]) -> 
         for t in tables["placement"]:
             lines += [t.markdown(), ""]
         maps = [f"placement_{w['case']}_{w['base']}" for w in data["placement"]["sweeps"]]
-        lines += ["Heat maps (both robots, camera kept): " + ", ".join(f"[{m}](plots/{m}.png)" for m in maps), ""]
+        lines += ["Heat maps (every robot, camera kept): " + ", ".join(f"[{m}](plots/{m}.png)" for m in maps), ""]
     return "\n".join(lines).rstrip() + "\n"
 
 

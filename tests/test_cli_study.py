@@ -80,12 +80,12 @@ def test_files_are_written_and_hold_the_fields(runs):
     md = (out / "study.md").read_text()
     for heading in ("## case1", "## case4", "Relative performance", "quarters feasible from one base"):
         assert heading in md
-    # One joint-profile plot per (case, robot, base, seam) that has a posture, and one case
-    # picture per (case, robot); each a complete PNG.
+    # One joint-profile plot per (case, robot, base, seam) that has a posture, one case
+    # picture per (case, robot) and the comparison of the robots; each a complete PNG.
     with_posture = {(r["case"], r["robot"], r["base"], r["seam"]) for r in data["records"]}
     pngs = sorted((out / "plots").glob("*.png"))
     assert {p.name for p in pngs} == ({f"{c}_{r}_{b}_seam{s}.png" for c, r, b, s in with_posture}
-                                      | {f"{c}_{r}_bases.png" for c in CASES for r in PAPER})
+                                      | {f"{c}_{r}_bases.png" for c in CASES for r in PAPER} | {"comparison.png"})
     for p in pngs[:3] + pngs[-3:]:
         assert matplotlib.image.imread(p).shape[2] in (3, 4)
     assert "relative_pct" in runs["stdout"] and "total time" in runs["stdout"]

@@ -12,22 +12,14 @@ import xml.etree.ElementTree as ET
 
 import numpy as np
 import pytest
-from weldcpp import cli, robots
+from test_cli_hostile import run_cli  # (exit code, stdout, stderr) of weldcpp.cli.main
+from weldcpp import robots
 
 # spec/robots.md (paper arms) and docs/robots.md's DH tables (the real cobots).
 L_ARM = {"puma_like": 0.793, "ur_like": 0.735, "wrist_offset": 0.793,
          "ur5e": 0.425 + 0.3922, "ur10e": 0.6127 + 0.57155, "crx10ia_l": 0.710 + 0.540, "doosan_m1013": 0.62 + 0.559}
 MORPHOLOGY = {"puma_like": "puma_like", "ur_like": "ur_like", "wrist_offset": "wrist_offset", "ur5e": "ur_like",
               "ur10e": "ur_like", "crx10ia_l": "wrist_offset", "doosan_m1013": "puma_like"}
-
-
-def run_cli(argv, capsys):
-    try:
-        code = cli.main(argv)
-    except SystemExit as e:
-        code = e.code
-    out, err = capsys.readouterr()
-    return code, out, err
 
 
 def test_bundled_robots_and_their_metadata():

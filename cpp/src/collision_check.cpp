@@ -14,6 +14,7 @@
 
 #include "collision_bounds.hpp"
 #include "weldcpp/collision.hpp"
+#include "weldcpp/kinematics.hpp"
 #include "weldcpp/validate.hpp"
 
 namespace weldcpp {
@@ -383,6 +384,47 @@ void check(const Scene& scene, const Robot& robot, const RobotCollisionModel& mo
     self_pair(k);
     if (query.done) w = {a, int(k), true, query.upper, q, coherent ? memo.epoch : 0};  // (other: the index in model.self_pairs())
   }
+}
+
+ToolBody tool_body(const Robot& robot, const RobotCollisionModel& model) {
+  // The poses at q = 0: the last body is rigid, so its shapes keep these relative to the tool.
+  RobotData data(robot);
+  const Vector6d zero = Vector6d::Zero();
+  const Pose tool_inverse = fk(robot, data, zero).inverse();
+  joint_frames(robot, data, zero);
+  ToolBody out;
+  const auto& shapes = model.shapes();
+  for (size_t s = 0; s < shapes.size(); ++s)
+    if (shapes[s].body == kDof)
+      out.shapes.emplace_back(s, tool_inverse * link_pose(robot, data, size_t(shapes[s].link), Pose::Identity()) *
+                                     shapes[s].origin);
+  return out;
+}
+
+bool tool_body_offends(const Scene& scene, const RobotCollisionModel& model, const ToolBody& body,
+                       const Pose& tool_in_world, const CheckRequest& request) {
+  const auto& objects = scene.objects();
+  const int mount = request.mount.empty() ? -1 : scene.object_index(request.mount);
+  CheckRequest verdict = request;
+  verdict.verdict_only = true;
+  verdict.report = Report::First;
+  verdict.exact_min_distance = false;
+  thread_local CheckResult result;  // one per thread, its capacity reused: no allocation per call
+  result.clear();
+  for (const auto& [s, in_tool] : body.shapes) {
+    const RobotShape& shape = model.shapes()[s];
+    const Pose pose = tool_in_world * in_tool;
+    const Eigen::AlignedBox3d box = shape.shape.world_aabb(pose);
+    for (size_t o = 0; o < objects.size(); ++o) {
+      if (allowed_scene_collision(shape, objects[o], int(o) == mount)) continue;
+      PairQuery query{verdict, result};
+      double lower;
+      query.run(shape.shape, pose, box, objects[o].shape, objects[o].pose, objects[o].aabb,
+                CollisionPair{shape.link, -1, int(o)}, lower);
+      if (query.done && query.upper < request.margin - 1e-9) return true;
+    }
+  }
+  return false;
 }
 
 std::pair<std::string, std::string> pair_names(const Scene& scene, const Robot& robot, const CollisionPair& pair) {

@@ -145,12 +145,58 @@ std::vector<PostureTrack> evaluate_path_free_spin(const EvaluationContext& ctx, 
     dp.drift[size_t(i)] = dp.drift[size_t(i) - 1] + std::atan2(M(1, 0), M(0, 0));
   }
   dp.solutions.resize(size_t(dp.n) * dp.spins);
+  auto target = [&](int i, int k) -> Pose {
+    return local[size_t(i)] * Eigen::AngleAxisd(dp.spin(i, k), Eigen::Vector3d::UnitZ());
+  };
+  // A general arm's IK is some 50 times a closed form's, and most spin candidates put the
+  // torch into the workpiece, which rule 2 refuses at any joint angles. So a general arm's
+  // postures are defined on the candidates where its tool body (ToolBody: the last link,
+  // the flange, the torch) is clear of the scene (issue 26): elsewhere ("blocked") no state
+  // is feasible, the IK is left unsolved, and a posture label found only there is not
+  // reported; one without a feasible run is followed from its first unblocked candidate.
+  // No run starts, passes or ends differently. The postures followed outside their runs
+  // solve a blocked candidate's IK when they get there (`solved`). The reference path
+  // solves every candidate and finds the blocked ones by its plain check of the robot
+  // (a tool-body pair with the scene), so that both paths give the same postures. The
+  // closed forms, cheap, keep every candidate.
+  const bool general_in_scene = ctx.ik.family() == IkFamily::General && request.check_collisions && ctx.scene &&
+                                ctx.collision_model;
+  const bool skip_blocked = general_in_scene && !request.collision.reference;
+  const ToolBody tool = skip_blocked ? tool_body(ctx.robot, *ctx.collision_model) : ToolBody{};
+  std::vector<std::uint8_t> unsolved(dp.solutions.size(), 0), blocked(dp.solutions.size(), 0);
+  std::unique_ptr<CollisionData> plain_data;
+  CheckRequest plain = request.collision;
+  plain.report = Report::All;
+  CheckResult plain_result;
+  std::vector<int> body_of_link(ctx.robot.links().size(), -1);
+  if (general_in_scene && !skip_blocked) {
+    plain_data = std::make_unique<CollisionData>(ctx.robot, *ctx.collision_model);
+    for (const RobotShape& shape : ctx.collision_model->shapes()) body_of_link[size_t(shape.link)] = shape.body;
+  }
   for (int i = 0; i < dp.n; ++i) {
     poll_stop(request.stop);
-    for (int k = 0; k < dp.spins; ++k)
-      ctx.ik.solve(local[size_t(i)] * Eigen::AngleAxisd(dp.spin(i, k), Eigen::Vector3d::UnitZ()),
-                   dp.solutions[size_t(i) * dp.spins + k]);
+    for (int k = 0; k < dp.spins; ++k) {
+      const size_t c = dp.slot(i, k);
+      const Pose t = target(i, k);
+      if (skip_blocked && tool_body_offends(*ctx.scene, *ctx.collision_model, tool, base * t, request.collision)) {
+        unsolved[c] = blocked[c] = 1;  // no solution listed (count 0) until asked
+        continue;
+      }
+      ctx.ik.solve(t, dp.solutions[c]);
+      if (plain_data && dp.solutions[c].count > 0) {  // the reference path: is a tool-body pair in contact?
+        check(*ctx.scene, ctx.robot, *ctx.collision_model, *plain_data, dp.solutions[c][0].q, base, plain, plain_result);
+        for (const CollisionPair& p : plain_result.pairs)
+          if (p.object >= 0 && body_of_link[size_t(p.link)] == kDof) blocked[c] = 1;
+      }
+    }
   }
+  auto solved = [&](int i, int k) -> const IkSolutions& {
+    if (unsolved[dp.slot(i, k)]) {
+      unsolved[dp.slot(i, k)] = 0;
+      ctx.ik.solve(target(i, k), dp.solutions[dp.slot(i, k)]);
+    }
+    return dp.at(i, k);
+  };
   const size_t states = size_t(dp.n) * dp.spins * S;
   dp.state.assign(states, 0);
   const int never = std::numeric_limits<int>::max();
@@ -196,7 +242,8 @@ std::vector<PostureTrack> evaluate_path_free_spin(const EvaluationContext& ctx, 
   std::vector<std::vector<size_t>> label_states(size_t(dp.slots));
   for (int i = 0; i < dp.n; ++i)
     for (int k = 0; k < dp.spins; ++k)
-      for (int j = 0; j < dp.at(i, k).count; ++j) label_states[dp.at(i, k)[j].label].push_back(dp.id(i, k, j));
+      if (!blocked[dp.slot(i, k)])
+        for (int j = 0; j < dp.at(i, k).count; ++j) label_states[dp.at(i, k)[j].label].push_back(dp.id(i, k, j));
   std::vector<size_t> touched, reached, reached_next, order;
 
   std::vector<PostureTrack> tracks;
@@ -367,7 +414,7 @@ std::vector<PostureTrack> evaluate_path_free_spin(const EvaluationContext& ctx, 
         Vector6d q = Vector6d::Zero();
         double jump;
         tr.spin[size_t(i)] = dp.spin(i, k);
-        if (lost || nearest_solution(dp.at(i, k), prev, q, jump) < 0) {
+        if (lost || nearest_solution(solved(i, k), prev, q, jump) < 0) {
           tr.verdicts[size_t(i)].rules |= kRuleReach;
           continue;
         }

@@ -254,4 +254,20 @@ void check(const Scene& scene, const Robot& robot, const RobotCollisionModel& mo
 // Names of the two sides of a pair ("link2", "link4" or "link6", "floor").
 std::pair<std::string, std::string> pair_names(const Scene& scene, const Robot& robot, const CollisionPair& pair);
 
+// The robot's last body (the links the last joint moves, with everything fixed to them: the
+// flange, the torch, its nozzle and camera): its shapes and their poses in the tool frame.
+// Where they are depends on the tool's pose alone, not on the joint angles.
+struct ToolBody {
+  std::vector<std::pair<size_t, Pose>> shapes;  // index into RobotCollisionModel::shapes(), pose in the tool frame
+};
+ToolBody tool_body(const Robot& robot, const RobotCollisionModel& model);
+
+// Whether a shape of the tool body, the tool frame at `tool_in_world`, is within
+// request.margin of a scene object it may not touch (the allowed-collision list), by the
+// verdict-only logic of check() and by more than 1e-9 m, so that check() could not find the
+// pair clear at any joint angles that put the tool there. The free spin of a general arm
+// solves no IK where it does (evaluation_free_spin.cpp).
+bool tool_body_offends(const Scene& scene, const RobotCollisionModel& model, const ToolBody& body,
+                       const Pose& tool_in_world, const CheckRequest& request);
+
 }  // namespace weldcpp

@@ -72,7 +72,7 @@ def test_limits_and_l_arm(robot, robot_name):
 
 
 def test_unknown_bundled_robot():
-    with pytest.raises(ValueError, match="unknown robot 'kuka'.*puma_like, ur_like"):
+    with pytest.raises(ValueError, match="unknown robot 'kuka'; bundled robots: puma_like, wrist_offset, ur_like, "):
         weldcpp.robots.load("kuka")
 
 

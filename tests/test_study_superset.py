@@ -30,7 +30,7 @@ def test_free_spin_is_never_worse_than_a_kept_camera(default_study):
     runs = {(r["case"], r["robot"], r["base"], r["seam"], r["camera"]): r for r in default_study.runs}
     records = _by_run(default_study.records)
     keys = {k[:4] for k in runs}
-    assert len(keys) == 62  # 2 robots x (1 + 1 + 4 x 3 + 2 x 4 + 3 x 3) (case, base, seam)
+    assert len(keys) == 93  # 3 robots (the paper's morphologies) x (1 + 1 + 4 x 3 + 2 x 4 + 3 x 3) (case, base, seam)
     worse = []
     for k in sorted(keys):
         free, kept = runs[k + ("free",)], [runs[k + (c,)] for c in ("front", "behind")]

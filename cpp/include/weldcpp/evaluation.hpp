@@ -154,7 +154,10 @@ std::vector<PostureTrack> evaluate_path(const EvaluationContext& ctx, const std:
 // starting posture (the IK label where its run starts), the longest run of samples that
 // are all feasible, then, by request.spin_objective, the least total joint motion (rules
 // 0-5, speed included) or the lowest peak joint speed ratio (rules 0, 1, 2, 3, 5;
-// criterion 3); outside that run the posture is followed with the run's end spins.
+// criterion 3); outside that run the posture is followed with the run's end spins. For a
+// general arm in a scene, the candidates where the tool body is within the margin of the
+// scene (tool_body_offends) are left out of the postures' labels and unsolved until a track
+// needs them (docs/feasibility.md "The free spin of a general arm").
 std::vector<PostureTrack> evaluate_path_free_spin(const EvaluationContext& ctx, const std::vector<Pose>& poses,
                                                   const std::vector<double>& times, const Pose& base,
                                                   const EvaluationRequest& request);

@@ -197,7 +197,7 @@ def markdown(study: Study, tables: dict[str, list[Table]], plots: list[str]) -> 
              f"bases {s['bases'] if isinstance(s['bases'], str) else ', '.join(s['bases'])}; "
              f"seams {s['seams'] if isinstance(s['seams'], str) else ', '.join(s['seams'])}; "
              f"free spin every {s['spin_step_deg']:g} deg."), "",
-             ("Criteria and figures as spec/welding.md defines them; percentages of the joint limits; joints "
+             ("Criteria and figures as the README (\"The study\") and docs/feasibility.md define them; percentages of the joint limits; joints "
              "numbered from 1; the first failure is the one that ends the best posture's longest feasible part. "
              "\"camera kept\" is the best of front and behind, \"free\" the best of all three options."), ""]
     for case, tabs in tables.items():

@@ -60,7 +60,7 @@ def document(data: dict, titles: dict[str, str], tables: dict[str, list[Table]],
     parts = ["<!doctype html><html lang=\"en\"><head><meta charset=\"utf-8\"><title>weldcpp study</title>",
              f"<style>{_CSS}</style></head><body><h1>weldcpp study</h1>",
              (f"<p>Cases {html.escape(', '.join(s['cases']))}; robots {html.escape(', '.join(s['robots']))}; "
-              f"cameras {html.escape(', '.join(s['cameras']))}. Criteria and figures as spec/welding.md defines "
+              f"cameras {html.escape(', '.join(s['cameras']))}. Criteria and figures as the README (&quot;The study&quot;) and docs/feasibility.md define "
               "them; percentages of the joint limits; joints numbered from 1.</p>")]
     cases = [c for c in tables if c != "summary"]
     parts.append("<nav><h2>Contents</h2><ul>" + "".join(

@@ -8,4 +8,4 @@ target_link_libraries(_core PRIVATE weldcpp::core)
 install(TARGETS _core LIBRARY DESTINATION weldcpp COMPONENT python)
 # The bundled robots travel with the package (weldcpp.robots.load).
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/urdf/ DESTINATION weldcpp/urdf COMPONENT python
-  FILES_MATCHING PATTERN "*.urdf")
+  FILES_MATCHING PATTERN "*.urdf" PATTERN "uncertainty.yaml")

@@ -51,7 +51,10 @@ class RobotInfo:
 
     @property
     def bundled(self) -> bool:
-        return self.group != "user"
+        # By where the file is, not by its <weldcpp group>: a copy of a bundled URDF (a
+        # user's edit, or a weldcpp.robot_uncertainty variant) keeps the element, and the
+        # engine must load the copy, not the bundled file of the same name.
+        return self.path.parent == _URDF_DIR
 
     @property
     def ref(self) -> str:

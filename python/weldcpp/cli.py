@@ -568,9 +568,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=cmd_place)
 
+    from .sensitivity.command import add_parser as add_sensitivity_parser  # issue 27
     from .viewer.command import add_parser as add_view_parser  # issue 13: weldcpp view
 
     add_view_parser(sub)
+    add_sensitivity_parser(sub)
     return parser
 
 

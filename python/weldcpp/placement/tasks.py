@@ -40,7 +40,7 @@ class PlacementTask:
     spin_step_deg: float = 10.0
 
 
-def _file_digest(path: str) -> str:
+def file_digest(path: str) -> str:
     st = Path(path).stat()  # a file changed in place is hashed again
     return _digest(str(path), st.st_mtime_ns, st.st_size)
 
@@ -50,12 +50,12 @@ def _digest(path: str, mtime_ns: int, size: int) -> str:
     return hashlib.sha256(Path(path).read_bytes()).hexdigest()
 
 
-def _case_digest(case_file: str) -> str:
+def case_digest(case_file: str) -> str:
     """The case file's contents and the mesh files it names (a changed mesh changes the
     scene as much as a changed case file)."""
     case = load_case_cached(case_file)
     meshes = sorted(str(o.path) for o in case.scene_objects.values() if o.path is not None)
-    return hashlib.sha256("".join([_file_digest(case_file), *map(_file_digest, meshes)]).encode()).hexdigest()
+    return hashlib.sha256("".join([file_digest(case_file), *map(file_digest, meshes)]).encode()).hexdigest()
 
 
 def task_key(task: PlacementTask) -> str:
@@ -66,7 +66,7 @@ def task_key(task: PlacementTask) -> str:
     fields = asdict(task)
     fields.pop("case_file")
     info = robots.info(task.robot)
-    fields.update(case=_case_digest(task.case_file), robot=info.name, robot_file=_file_digest(str(info.path)),
+    fields.update(case=case_digest(task.case_file), robot=info.name, robot_file=file_digest(str(info.path)),
                   version=PACKAGE_VERSION, u=round(task.u, 9) + 0.0, v=round(task.v, 9) + 0.0)
     return hashlib.sha256(json.dumps(fields, sort_keys=True).encode()).hexdigest()
 
@@ -74,7 +74,7 @@ def task_key(task: PlacementTask) -> str:
 def load_case_cached(case_file: str) -> Case:
     """One Case (so one collision scene, evaluation.scene_of) per worker process and case
     file version: a long-lived Dask worker reads a changed case file again."""
-    return _load(str(case_file), _file_digest(case_file))
+    return _load(str(case_file), file_digest(case_file))
 
 
 @cache
@@ -83,7 +83,7 @@ def _load(case_file: str, digest: str) -> Case:
 
 
 def mount_cached(case_file: str, base: str, robot: str):
-    return _mount_of(str(case_file), _file_digest(case_file), base, robot)
+    return _mount_of(str(case_file), file_digest(case_file), base, robot)
 
 
 @cache
@@ -133,4 +133,4 @@ def run_batch(batch: list[tuple[str, PlacementTask]]) -> list[tuple[str, dict, f
     return out
 
 
-__all__ = ["PACKAGE_VERSION", "PlacementTask", "run_batch", "run_task", "task_key"]
+__all__ = ["PACKAGE_VERSION", "PlacementTask", "case_digest", "file_digest", "run_batch", "run_task", "task_key"]

@@ -29,6 +29,7 @@ from .plan import (
     RunSpec,
     StudyError,
     case_ids,
+    case_ref,
     chains,
     criterion_seams,
     load_case_cached,
@@ -39,6 +40,6 @@ from .records import posture_record, profile_of, run_record
 from .run import execute, pool_map, run_one
 
 __all__ = ["CAMERAS", "KEPT", "REFERENCE", "SINGLE_SEAM", "RunSpec", "Study", "StudyError", "aggregate",
-           "case_ids", "chains", "choose_reference", "compare", "compared_value", "criterion_seams", "execute", "fewest_bases",
+           "case_ids", "case_ref", "chains", "choose_reference", "compare", "compared_value", "criterion_seams", "execute", "fewest_bases",
            "load_case_cached", "plan", "pool_map", "posture_record", "profile_of", "rank", "ranking_text", "relative_pct", "resolve_case",
            "run_one", "run_record", "run_study"]

@@ -15,8 +15,9 @@ Conventions (stated in the README):
 from __future__ import annotations
 
 import itertools
+import json
 from dataclasses import dataclass
-from functools import cache
+from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
@@ -45,22 +46,49 @@ def case_ids() -> dict[str, Path]:
     return {p.name.split("_")[0]: p for p in bundled()}
 
 
+# A case reference: a case file, or a case file and values of its parameters (a
+# weldcpp.sensitivity point): "<file>#parameters=<JSON>". RunSpec.case_file holds one, so
+# that every stage of a study that loads its case by file loads the varied case.
+PARAMETERS_MARK = "#parameters="
+
+
+def case_ref(path, values: dict | None = None) -> str:
+    """The reference of a case file with ``values`` of its parameters (none: the file)."""
+    if not values:
+        return str(path)
+    return f"{path}{PARAMETERS_MARK}{json.dumps(dict(sorted(values.items())), separators=(',', ':'))}"
+
+
+def split_case_ref(ref: str) -> tuple[str, dict]:
+    """(case file, parameter values) of a case reference (:func:`case_ref`)."""
+    ref = str(ref)
+    if PARAMETERS_MARK in ref and not Path(ref).is_file():
+        path, values = ref.split(PARAMETERS_MARK, 1)
+        return path, json.loads(values)
+    return ref, {}
+
+
 def resolve_case(name: str) -> Path:
-    """A bundled case id or an existing case file; StudyError otherwise."""
+    """A bundled case id, an existing case file or a case reference; StudyError otherwise."""
     ids = case_ids()
     if name in ids:
         return ids[name]
     if Path(name).is_file():
         return Path(name).resolve()
+    path, values = split_case_ref(name)
+    if values and Path(path).is_file():
+        return Path(case_ref(Path(path).resolve(), values))
     raise StudyError(f"unknown case {name!r}; bundled cases: {', '.join(ids)} (or a case file path)")
 
 
-@cache
+# Bounded: a sensitivity run's worker loads one varied case per point.
+@lru_cache(maxsize=64)
 def load_case_cached(path: str) -> Case:
-    """The case of a file, loaded once per process (so one collision scene, see
-    evaluation.scene_of): every stage of the study shares it. Unlike
+    """The case of a file (or a case reference), loaded once per process (so one collision
+    scene, see evaluation.scene_of): every stage of the study shares it. Unlike
     weldcpp.placement.tasks.load_case_cached, a file changed meanwhile is not read again."""
-    return load_case(path)
+    file, values = split_case_ref(path)
+    return load_case(file, parameters=values) if values else load_case(file)
 
 
 def _endpoints(seg) -> tuple:
@@ -143,4 +171,4 @@ def plan(cases=None, robots=None, bases=None, seams=None, cameras=None, spin_ste
 
 
 __all__ = ["CAMERAS", "KEPT", "SINGLE_SEAM", "SPIN_STEP_RANGE_DEG", "RunSpec", "StudyError", "case_ids", "chains",
-           "criterion_seams", "load_case_cached", "plan", "resolve_case"]
+           "case_ref", "criterion_seams", "load_case_cached", "plan", "resolve_case", "split_case_ref"]

@@ -122,12 +122,13 @@ def run(p: Plan, *, jobs: int = 0, scheduler: str | None = None, client=None, st
     results, stats = run_tasks(p.tasks, run_batch, store=store, jobs=jobs, scheduler=scheduler, client=client,
                                progress=progress)
     cases = []
+    def at(cp: CasePlan, i) -> dict:
+        return {r: results[cp.keys[(i, r)]]["value"] for r in p.robots}
+
     for cp in p.cases:
-        def at(i):
-            return {r: results[cp.keys[(i, r)]]["value"] for r in p.robots}
         first = results[cp.keys[("nominal", p.robots[0])]]
         cases.append(analyse(cp.case, first["criterion"], first["unit"], p.settings["method"], cp.factors,
-                             cp.points, [at(i) for i in range(len(cp.points))], at("nominal"), p.robots,
+                             cp.points, [at(cp, i) for i in range(len(cp.points))], at(cp, "nominal"), p.robots,
                              p.reference, p.settings["seed"]))
     return Sensitivity(dict(p.settings), cases, stats)
 

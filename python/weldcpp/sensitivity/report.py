@@ -40,8 +40,8 @@ def verdict(entry: dict) -> str:
 def markdown(data: dict) -> str:
     s = data["settings"]
     lines = [f"# Sensitivity ({s['method']}, robots {', '.join(s['robots'])}, reference {s['reference']})", "",
-             "What each verdict depends on: the criterion of every robot over the box of the uncertain "
-             "parameters (docs/sensitivity.md).", ""]
+             ("What each verdict depends on: the criterion of every robot over the box of the uncertain "
+              "parameters (docs/sensitivity.md)."), ""]
     for e in data["cases"]:
         lines += [f"## {e['case']}: {e['criterion']}", "", verdict(e), "",
                   "| parameter | scope | nominal | range | reason |", "|---|---|---|---|---|"]

@@ -170,5 +170,5 @@ def plan(cases=None, robots=None, bases=None, seams=None, cameras=None, spin_ste
     return specs
 
 
-__all__ = ["CAMERAS", "KEPT", "SINGLE_SEAM", "SPIN_STEP_RANGE_DEG", "RunSpec", "StudyError", "case_ids", "chains",
-           "case_ref", "criterion_seams", "load_case_cached", "plan", "resolve_case", "split_case_ref"]
+__all__ = ["CAMERAS", "KEPT", "SINGLE_SEAM", "SPIN_STEP_RANGE_DEG", "RunSpec", "StudyError", "case_ids", "case_ref",
+           "chains", "criterion_seams", "load_case_cached", "plan", "resolve_case", "split_case_ref"]

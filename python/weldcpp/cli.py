@@ -199,8 +199,10 @@ def cmd_study(args: argparse.Namespace) -> int:
 
     from . import report, results_dir, study, workers
     from .result_store import FILENAME, STORE_FILES, ResultStore
+    from .sensitivity import report as sensitivity_report
 
     t0 = time.perf_counter()
+    stores = STORE_FILES + sensitivity_report.STORE_FILES
     with contextlib.ExitStack() as stack:
         try:
             names = [_split(v, f"--{k}") for k, v in (("robots", args.robots), ("bases", args.bases),
@@ -212,11 +214,12 @@ def cmd_study(args: argparse.Namespace) -> int:
             # end (weldcpp.results_dir): an interrupt or a failure leaves --out as it was.
             # The placement sweep's resume store lives in --out across runs (kept by the swap).
             out_dir = stack.enter_context(results_dir.staged_results(
-                args.out, own=results_dir.STUDY_OUTPUTS + STORE_FILES, keep=STORE_FILES))
+                args.out, own=results_dir.STUDY_OUTPUTS + stores, keep=stores))
             # A --scheduler is reached before any work: unreachable, it is one line now, not
             # after minutes of evaluation below a progress bar. A LocalCluster is started
             # later, for the placement section only.
-            client = _placement_client(stack, jobs, args.scheduler) if args.placement and args.scheduler else None
+            remote = (args.placement or args.sensitivity) and args.scheduler
+            client = _placement_client(stack, jobs, args.scheduler) if remote else None
         except ValueError as e:  # StudyError, a case file that does not validate, a bad --out
             print(f"weldcpp study: {one_line(e)}", file=sys.stderr)
             raise _Exit(2) from None
@@ -265,6 +268,26 @@ def cmd_study(args: argparse.Namespace) -> int:
             with tqdm(desc="placements", unit="task", file=sys.stderr, disable=args.quiet) as bar:
                 add_placement(result, jobs=jobs, scheduler=args.scheduler, store=store, progress=bar.update,
                               out_dir=None if args.no_plots else out_dir, client=client)
+        sensitivity_plots = []
+        if args.sensitivity:
+            from .sensitivity import run as run_sensitivity
+            from .sensitivity.study_section import add_sensitivity, study_plan
+
+            try:  # like the placement store: in --out itself, kept across the swap
+                store = stack.enter_context(ResultStore(Path(args.out) / sensitivity_report.STORE, fresh=args.fresh))
+                client = client or _placement_client(stack, jobs, None)
+            except ValueError as e:  # StoreError: a damaged store, named
+                print(f"weldcpp study: {one_line(e)}", file=sys.stderr)
+                raise _Exit(2) from None
+            try:
+                sp = study_plan(result, args.sensitivity, args.samples)
+            except ValueError as e:  # SensitivityError: a bad --samples
+                print(f"weldcpp study: {one_line(e)}", file=sys.stderr)
+                raise _Exit(2) from None
+            with tqdm(total=len(sp.tasks), desc=f"sensitivity {args.sensitivity}", unit="run", file=sys.stderr,
+                      disable=args.quiet) as bar:
+                s = run_sensitivity(sp, client=client, store=store, progress=bar.update)
+            sensitivity_plots = add_sensitivity(result, s, out_dir=None if args.no_plots else out_dir)
         links_3d = None
         if args.export_3d:  # issue 13: one 3D page per run, linked from study.html
             from .viewer.export_html import export_study
@@ -276,7 +299,7 @@ def cmd_study(args: argparse.Namespace) -> int:
         with tqdm(total=n_plots, desc="plotting", unit="plot", file=sys.stderr,
                   disable=args.quiet or not n_plots) as bar:
             written = report.write_report(result, out_dir, jobs=jobs, plots=drawn, progress=bar.update,
-                                          links_3d=links_3d)
+                                          links_3d=links_3d, extra_plots=sensitivity_plots)
     print(report.relative_text(result))
     print(f"{len(specs)} runs, {len(result.records)} posture records; {len(written)} files in {args.out}/ "
           f"(study.json, study.md, study.html, tables/, plots/{', 3d/' if args.export_3d else ''})")
@@ -524,9 +547,15 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.add_argument("--placement", action="store_true",
                    help="add the robustness and best placement section (spec/placement.md; on Dask, resumable)")
-    p.add_argument("--fresh", action="store_true", help="with --placement: discard the stored placement results")
+    p.add_argument("--sensitivity", choices=("oat", "morris", "sobol"),
+                   help="also what each verdict depends on: the criteria over the uncertain parameters "
+                        "(docs/sensitivity.md; weldcpp sensitivity runs it alone)")
+    p.add_argument("--samples", type=int, metavar="N", help="with --sensitivity morris or sobol: the sample count")
+    p.add_argument("--fresh", action="store_true",
+                   help="with --placement or --sensitivity: discard the stored results")
     p.add_argument("--scheduler", metavar="tcp://HOST:PORT",
-                   help="with --placement: run the placement tasks on this Dask scheduler (default: --jobs workers)")
+                   help="with --placement or --sensitivity: run their tasks on this Dask scheduler (default: --jobs "
+                        "workers)")
     p.add_argument("--export-3d", action="store_true",
                    help="also write one self-contained 3D page per run (3d/*.html), linked from study.html")
     _torque_model_argument(p)

@@ -186,6 +186,10 @@ def study_tables(data: dict) -> dict[str, list[Table]]:
         from .placement.study_section import placement_tables  # only the --placement study needs it
 
         tables["placement"] = placement_tables(data)
+    if data.get("sensitivity"):
+        from .sensitivity.study_section import sensitivity_tables  # only the --sensitivity study needs it
+
+        tables["sensitivity"] = sensitivity_tables(data)
     return tables
 
 
@@ -201,7 +205,7 @@ def markdown(study: Study, tables: dict[str, list[Table]], plots: list[str]) -> 
              "numbered from 1; the first failure is the one that ends the best posture's longest feasible part. "
              "\"camera kept\" is the best of front and behind, \"free\" the best of all three options."), ""]
     for case, tabs in tables.items():
-        if case in ("summary", "placement"):
+        if case in ("summary", "placement", "sensitivity"):
             continue
         title = load_case_cached(study.case_paths[case]).title
         crit = next(r["criterion"] for r in data["runs"] if r["case"] == case)
@@ -223,14 +227,22 @@ def markdown(study: Study, tables: dict[str, list[Table]], plots: list[str]) -> 
             lines += [t.markdown(), ""]
         maps = [f"placement_{w['case']}_{w['base']}" for w in data["placement"]["sweeps"]]
         lines += ["Heat maps (every robot, camera kept): " + ", ".join(f"[{m}](plots/{m}.png)" for m in maps), ""]
+    if "sensitivity" in tables:  # weldcpp study --sensitivity (docs/sensitivity.md)
+        lines += ["## What each verdict depends on", ""]
+        for t in tables["sensitivity"]:
+            lines += [t.markdown(), ""]
+        pics = [Path(p).name for p in plots if Path(p).name.startswith("sensitivity_")]
+        if pics:
+            lines += ["Plots: " + ", ".join(f"[{Path(p).stem}](plots/{p})" for p in pics), ""]
     return "\n".join(lines).rstrip() + "\n"
 
 
 def write_report(study: Study, out_dir: str | Path, *, jobs: int = 1, plots: bool | list[Path] = True,
-                 progress=None, links_3d: dict[tuple, str] | None = None) -> list[Path]:
+                 progress=None, links_3d: dict[tuple, str] | None = None, extra_plots=()) -> list[Path]:
     """Write every output of ``study`` into ``out_dir``; returns the files written.
     ``plots``: draw them (True), leave them out (False), or the files of plots drawn already
-    (:class:`Plotting`), which study.md and study.html then show.
+    (:class:`Plotting`), which study.md and study.html then show. ``extra_plots``: drawn by
+    another section (--sensitivity), shown as well.
     ``links_3d``: run key -> its 3D page relative to ``out_dir`` (study.html links them)."""
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
@@ -242,6 +254,7 @@ def write_report(study: Study, out_dir: str | Path, *, jobs: int = 1, plots: boo
         # The robots' criteria per case: drawn last, as it needs the comparison, which needs
         # the relaxed counts and, with --placement, the optima.
         written.append(_plot_comparison(study, out_dir / "plots" / COMPARISON_PLOT))
+    written += [Path(p) for p in extra_plots]
     tables = study_tables(study.to_json())
     for tabs in tables.values():
         for t in tabs:
@@ -251,6 +264,7 @@ def write_report(study: Study, out_dir: str | Path, *, jobs: int = 1, plots: boo
     from .report_html import document  # issue 13: the same report as one self-contained page
 
     titles = {c: load_case_cached(f).title for c, f in study.case_paths.items()}
+    titles.update(placement="Robustness and best placement", sensitivity="What each verdict depends on")
     written.append(write_text(out_dir / "study.html", document(study.to_json(), titles, tables, pngs, links_3d)))
     written.append(write_text(out_dir / "study.json", dumps(study.to_json())))
     return written

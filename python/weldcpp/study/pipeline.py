@@ -33,6 +33,7 @@ class Study:
     # robot name -> what the engine loads it by (a user's URDF path; not in study.json)
     robot_refs: dict = field(default_factory=dict)
     comparison: list[dict] = field(default_factory=list)  # study.compare.rank: the robots ranked per case
+    sensitivity: dict | None = None  # weldcpp.sensitivity.study_section (study --sensitivity only)
 
     def to_json(self) -> dict:
         out = {"settings": self.settings, "records": self.records, "runs": self.runs, "bases": self.bases,
@@ -40,6 +41,8 @@ class Study:
                "comparison": self.comparison}
         if self.placement is not None:  # only with --placement: the default study.json is unchanged
             out["placement"] = self.placement
+        if self.sensitivity is not None:  # likewise with --sensitivity
+            out["sensitivity"] = self.sensitivity
         return out
 
 

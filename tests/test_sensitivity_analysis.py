@@ -5,7 +5,6 @@ test_sensitivity.py."""
 
 import numpy as np
 import pytest
-
 from weldcpp.sensitivity.analyse import analyse, margin, winners
 from weldcpp.sensitivity.box import Factor, SensitivityError
 from weldcpp.sensitivity.design import OAT_LEVELS, nominal_point, points

@@ -99,7 +99,7 @@ def test_a_run_killed_and_resumed_gives_the_same_sensitivity_json(tmp_path):
 def test_bad_arguments_are_one_line_and_exit_2(tmp_path, args, message):
     cmd = [sys.executable, "-m", "weldcpp.cli", "sensitivity", str(CASE), "--jobs", "0", "--out",
            str(tmp_path / "out"), *args]
-    res = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
+    res = subprocess.run(cmd, capture_output=True, text=True, timeout=120, check=False)
     assert res.returncode == 2
     assert message in res.stderr and len(res.stderr.strip().splitlines()) == 1
     assert not (tmp_path / "out").exists()

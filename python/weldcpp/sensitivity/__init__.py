@@ -119,8 +119,11 @@ def run(p: Plan, *, jobs: int = 0, scheduler: str | None = None, client=None, st
     """Evaluate the plan's tasks (weldcpp.execution.run_tasks: ``jobs`` 0 in this process,
     else a Dask LocalCluster or ``scheduler``; results from and into ``store``) and analyse
     each case. The result does not depend on where or in which order the tasks ran."""
+    # One task a batch: a task is a whole study of a case (0.1-10 s), so Dask's few ms per
+    # future do not matter, and single tasks let the workers share out the slow ones (the
+    # relaxed counts of case 5) instead of one worker getting a batch of them.
     results, stats = run_tasks(p.tasks, run_batch, store=store, jobs=jobs, scheduler=scheduler, client=client,
-                               progress=progress)
+                               progress=progress, batch_size=1)
     cases = []
     def at(cp: CasePlan, i) -> dict:
         return {r: results[cp.keys[(i, r)]]["value"] for r in p.robots}

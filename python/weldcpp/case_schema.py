@@ -17,6 +17,8 @@ from typing import Annotated, Literal, Optional, Union
 
 from pydantic import AfterValidator, BaseModel, ConfigDict, Field, model_validator
 
+from .case_expressions import MAX_PARAMETERS, reserved
+from .case_meshes import convexity_error
 from .seams import Arc, Line
 
 MAX_COORD_M = 1000.0  # |coordinate| and sizes, metres: far beyond any welding cell
@@ -96,7 +98,32 @@ class MeshSpec(_ObjectSpec):
     pose: PoseSpec = PoseSpec()
 
 
-SceneObjectSpec = Annotated[Union[BoxSpec, CylinderSpec, MeshSpec], Field(discriminator="kind")]
+MAX_OUTLINE_POINTS = 256  # an extrusion's outline: a profile, not a scanned mesh
+
+
+class ExtrusionSpec(_ObjectSpec):
+    """A straight prism: a convex polygon ``outline_m`` in the plane of the two axes other
+    than ``along`` (in their order: x then z for ``along: y``), extruded over ``span_m``
+    along ``along``, all in the object's frame. It becomes a mesh (weldcpp.case_meshes), so
+    that a profile's dimensions can be parameters (case 5's sniped stiffener)."""
+
+    kind: Literal["extrusion"]
+    along: Literal["x", "y", "z"]
+    outline_m: list[tuple[Coord, Coord]] = Field(min_length=3, max_length=MAX_OUTLINE_POINTS)
+    span_m: tuple[Coord, Coord]
+    pose: PoseSpec = PoseSpec()
+
+    @model_validator(mode="after")
+    def _prism(self):
+        if not self.span_m[0] < self.span_m[1]:
+            raise ValueError(f"span_m: expected start < end, got {list(self.span_m)}")
+        error = convexity_error(self.outline_m)
+        if error:
+            raise ValueError(f"outline_m: {error}")
+        return self
+
+
+SceneObjectSpec = Annotated[Union[BoxSpec, CylinderSpec, MeshSpec, ExtrusionSpec], Field(discriminator="kind")]
 
 
 class BaseSpec(PoseSpec):
@@ -218,6 +245,41 @@ class PictureSpec(_Strict):
     azim_deg: Degrees = -60.0
 
 
+class ParameterSpec(_Strict):
+    """A case parameter (a dimension the case had to guess): its nominal value, the range a
+    study may move it in, and a one-line reason for both."""
+
+    nominal: Number
+    min: Number
+    max: Number
+    reason: str = Field(min_length=1, max_length=300, pattern=r"^[^\n]*\S[^\n]*$")
+
+    @model_validator(mode="after")
+    def _ordered(self):
+        if not self.min <= self.nominal <= self.max:
+            raise ValueError(f"expected min <= nominal <= max, got {self.min} <= {self.nominal} <= {self.max}")
+        return self
+
+
+def _parameter_names(parameters: dict) -> dict:
+    if len(parameters) > MAX_PARAMETERS:
+        raise ValueError(f"{len(parameters)} parameters (at most {MAX_PARAMETERS})")
+    for name in parameters:
+        why = reserved(name)
+        if why:
+            raise ValueError(f"parameter name {name[:64]!r}: {why}")
+    return parameters
+
+
+Parameters = Annotated[dict[str, ParameterSpec], AfterValidator(_parameter_names)]
+
+
+class ParametersSpec(_Strict):
+    """The ``parameters:`` block alone (read before the expressions that use it)."""
+
+    parameters: Parameters = {}
+
+
 class CaseSpec(_Strict):
     id: str = Field(pattern=r"^[A-Za-z0-9_.-]+$")
     title: str
@@ -227,6 +289,7 @@ class CaseSpec(_Strict):
     welding: WeldingSpec = WeldingSpec()
     criterion: CriterionSpec
     picture: PictureSpec = PictureSpec()
+    parameters: Parameters = {}  # already substituted into scene, bases and seams
 
     @model_validator(mode="after")
     def _references(self):

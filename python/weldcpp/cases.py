@@ -3,6 +3,16 @@ world poses, a collision scene and sampled torch paths.
 
 >>> case = weldcpp.load_case(weldcpp.cases.bundled()[0])
 >>> case.bases["A"].pose, case.seams, case.path(case.seams[0], camera="front")
+
+A case file may declare parameters (the dimensions it had to guess) and use them in
+expressions in its scene, bases and seams (weldcpp.case_expressions):
+
+>>> weldcpp.cases.declared_parameters(path)          # name -> Parameter, without building the case
+>>> case = weldcpp.load_case(path, parameters={"rib_t_m": 0.03})   # others at their nominal
+>>> case.parameters["rib_t_m"].high, case.parameter_values["rib_t_m"]
+
+An override outside the parameter's range, or of a name the file does not declare, is a
+:class:`CaseError` naming the file and the parameter.
 """
 
 from __future__ import annotations
@@ -16,6 +26,7 @@ import numpy as np
 from pydantic import ValidationError
 from scipy.spatial.transform import Rotation
 
+from .case_expressions import Parameter, substitute, values_of
 from .case_input import (
     MAX_ERROR_LINES,
     MAX_VALUE_CHARS,
@@ -25,7 +36,8 @@ from .case_input import (
     read_case_data,
     short_repr,
 )
-from .case_schema import BoxSpec, CaseSpec, CylinderSpec, MeshSpec, PoseSpec
+from .case_meshes import extrusion, mesh_file
+from .case_schema import BoxSpec, CaseSpec, CylinderSpec, ExtrusionSpec, MeshSpec, ParametersSpec, PoseSpec
 from .path import MAX_PATH_SAMPLES, WeldParams, sample_count, sample_path
 from .path import Path as TorchPath
 from .seams import Seam
@@ -87,7 +99,7 @@ def _loc(loc) -> str:
             out += f"[{part}]"
         elif part == "[key]":
             out += " (the name)"
-        elif part in ("line", "arc", "box", "cylinder", "mesh"):
+        elif part in ("line", "arc", "box", "cylinder", "mesh", "extrusion"):
             continue  # the tag pydantic adds for a discriminated union: not a key of the file
         else:
             out += f".{part}" if out else str(part)
@@ -122,8 +134,13 @@ def _format(file: Path, err: ValidationError) -> str:
 class Case:
     """An application case loaded from a case file (see :func:`load_case`)."""
 
-    def __init__(self, spec: CaseSpec, file: Path):
+    def __init__(self, spec: CaseSpec, file: Path, parameter_values: dict | None = None):
         self.spec, self.file = spec, file
+        # The declared parameters (name -> Parameter, in file order) and the values this case
+        # was built with (the nominals unless load_case was given overrides).
+        self.parameters = OrderedDict((n, Parameter(n, p.nominal, p.min, p.max, p.reason))
+                                      for n, p in spec.parameters.items())
+        self.parameter_values = dict(parameter_values or {n: p.nominal for n, p in self.parameters.items()})
         self.id, self.title, self.criterion, self.welding = spec.id, spec.title, spec.criterion, spec.welding
         self.bases = {n: Base(n, _pose(b), b.mounted_on) for n, b in spec.bases.items()}
         self.seams = tuple(spec.seams)
@@ -164,6 +181,12 @@ class Case:
             return SceneObject(name, "box", pose, size=tuple(o.size_m), workpiece=o.workpiece)
         if isinstance(o, CylinderSpec):
             return SceneObject(name, "cylinder", pose, radius=o.radius_m, length=o.length_m, workpiece=o.workpiece)
+        if isinstance(o, ExtrusionSpec):
+            try:
+                path = mesh_file(*extrusion(o.outline_m, o.along, o.span_m))
+            except OSError as e:
+                raise CaseError(bounded(f"{self.file}: scene.{name}: {e}")) from None
+            return SceneObject(name, "mesh", pose, path=path, workpiece=o.workpiece)
         assert isinstance(o, MeshSpec)
         path = check_mesh_file(self.file, f"scene.{name}.path", o.path)
         return SceneObject(name, "mesh", pose, path=path, scale=o.scale, workpiece=o.workpiece)
@@ -243,8 +266,7 @@ class Case:
         return scene
 
 
-def load_case(path: str | Path) -> Case:
-    """Read and validate a case file; raises :class:`CaseError` naming the file and field."""
+def _read(path) -> tuple[Path, dict]:
     try:
         file = Path(path).resolve()
     except (OSError, RuntimeError, ValueError) as e:  # a symlink loop, a NUL byte
@@ -252,13 +274,45 @@ def load_case(path: str | Path) -> Case:
     data = read_case_data(file)  # CaseError naming the file: unreadable, not text, not YAML
     if not isinstance(data, dict):
         raise CaseError(f"{file}: expected a mapping of keys (id, title, scene, ...), got {type(data).__name__}")
+    return file, data
+
+
+def _declared(file: Path, data: dict) -> OrderedDict:
+    if data.get("parameters") is None:
+        return OrderedDict()
+    try:
+        spec = ParametersSpec.model_validate({"parameters": data["parameters"]})
+    except ValidationError as e:
+        raise CaseError(_format(file, e)) from None
+    return OrderedDict((n, Parameter(n, p.nominal, p.min, p.max, p.reason)) for n, p in spec.parameters.items())
+
+
+def declared_parameters(path: str | Path) -> OrderedDict:
+    """The parameters a case file declares (name -> :class:`Parameter`, in file order),
+    read and validated without building the case; empty if it declares none."""
+    return _declared(*_read(path))
+
+
+def load_case(path: str | Path, parameters: dict | None = None) -> Case:
+    """Read and validate a case file; raises :class:`CaseError` naming the file and field.
+
+    ``parameters``: name -> value for some of the file's declared parameters (the others
+    stay nominal); each is checked against its declared range."""
+    file, data = _read(path)
+    declared = _declared(file, data)
+    values = values_of(file, declared, parameters)
+    if declared:  # a file without parameters is read as it always was: no expressions
+        try:
+            data = substitute(file, data, values)
+        except RecursionError:  # a very deep self-nesting through aliases
+            raise CaseError(f"{file}: invalid case file: a value refers to itself (a YAML alias loop)") from None
     try:
         spec = CaseSpec.model_validate(data)
     except ValidationError as e:
         raise CaseError(_format(file, e)) from None
     except RecursionError:  # a self-referencing YAML value (&a [*a]) where a list is expected
         raise CaseError(f"{file}: invalid case file: a value refers to itself (a YAML alias loop)") from None
-    return Case(spec, file)
+    return Case(spec, file, values)
 
 
 def bundled() -> list:
@@ -267,4 +321,5 @@ def bundled() -> list:
     return sorted(folder.glob("case*.yaml"))
 
 
-__all__ = ["Base", "Case", "CaseError", "SceneObject", "bundled", "load_case", "placement"]
+__all__ = ["Base", "Case", "CaseError", "Parameter", "SceneObject", "bundled", "declared_parameters", "load_case",
+           "placement"]

@@ -4,6 +4,16 @@
 id: case1
 title: Upward seam, base on the ground
 
+# The dimensions this case had to guess (the paper's figures are lost), each with the range
+# a reader of the paper could defend; the scene and the seam below use them by name.
+parameters:
+  # Reconstruction: the plates' height, which is the seam's length (z from 0 to it). The
+  # paper only says "upward trajectory from the ground"; the criterion is the height
+  # welded, so a plate lower than the arm's reach would cap it.
+  plate_height_m:
+    {nominal: 1.2, min: 1.0, max: 1.6,
+     reason: "the plates' height (the seam's length) is not in the paper; 1.0-1.6 m are common plate sizes"}
+
 scene:
   # The robot's mounting surface: top face z = 0, 3 m x 3 m (spec). Reconstruction: 0.02 m
   # thick, centred on the world origin (it then holds the plates and base A).
@@ -11,29 +21,32 @@ scene:
     kind: box
     size_m: [3.0, 3.0, 0.02]
     pose: {xyz_m: [0.0, 0.0, -0.01]}
-  # Plate P1 in the plane y = 0: y in [0, 0.01], x in [0, 1.0], z in [0, 1.2] (spec).
+  # Plate P1 in the plane y = 0: y in [0, 0.01], x in [0, 1.0], z in [0, 1.2] (spec; the
+  # height is plate_height_m).
   P1:
     kind: box
-    size_m: [1.0, 0.01, 1.2]
-    pose: {xyz_m: [0.5, 0.005, 0.6]}
-  # Plate P2 in the plane x = 0: x in [-0.01, 0], y in [-1.0, 0], z in [0, 1.2] (spec).
+    size_m: [1.0, 0.01, plate_height_m]
+    pose: {xyz_m: [0.5, 0.005, "plate_height_m / 2"]}
+  # Plate P2 in the plane x = 0: x in [-0.01, 0], y in [-1.0, 0], z in [0, 1.2] (spec; the
+  # height is plate_height_m).
   # P1 and P2 form an inside corner; the robot stands in its open quadrant x > 0, y < 0.
   P2:
     kind: box
-    size_m: [0.01, 1.0, 1.2]
-    pose: {xyz_m: [-0.005, -0.5, 0.6]}
+    size_m: [0.01, 1.0, plate_height_m]
+    pose: {xyz_m: [-0.005, -0.5, "plate_height_m / 2"]}
 
 bases:
   # (0.5, -0.3, 0, 0, 0, pi) on the floor (spec; the paper's table of base positions).
   A: {xyz_m: [0.5, -0.3, 0.0], rpy_deg: [0, 0, 180], mounted_on: floor}
 
 seams:
-  # The corner line x = 0, y = 0 from z = 0 to z = 1.2, welded vertically up (travel +z).
+  # The corner line x = 0, y = 0 from z = 0 to z = 1.2 (plate_height_m), welded vertically
+  # up (travel +z).
   # Surface 1 = P2 (normal +x), surface 2 = P1 (normal -y) (spec).
   "1":
     surfaces: [P2, P1]
     segments:
-      - {kind: line, start_m: [0, 0, 0], end_m: [0, 0, 1.2], n1: [1, 0, 0], n2: [0, -1, 0]}
+      - {kind: line, start_m: [0, 0, 0], end_m: [0, 0, plate_height_m], n1: [1, 0, 0], n2: [0, -1, 0]}
 
 # spec/welding.md defaults; ranges from the paper's "Welding Process" section.
 welding:

@@ -4,6 +4,23 @@
 id: case2
 title: Horizontal seam, base on a wall
 
+# The dimensions this case had to guess (the paper's figures are lost), each with the range
+# a reader of the paper could defend; the scene and the seam below use them by name. Base A
+# (0, 0, 0.8) is the paper's; where the seam lies relative to it is ours.
+parameters:
+  # Reconstruction: the seam 0.40 m below base A (z = 0.8 - drop_m), on the top of plate H.
+  drop_m:
+    {nominal: 0.40, min: 0.25, max: 0.60,
+     reason: "the seam's drop below the wall-mounted base is not in the paper; 0.25-0.60 m keeps it within the arms' reach below the base"}
+  # Reconstruction: plate H's depth from the wall (x in [0, plate_depth_m]).
+  # Not a parameter (yet): the seam's stand-off from the wall. The seam is the corner of H
+  # and the wall W that base A is bolted on, so a seam in front of that wall needs a second
+  # vertical plate, a scene object this case does not have today (it would change the
+  # nominal scene, and which object a collision names).
+  plate_depth_m:
+    {nominal: 0.40, min: 0.20, max: 0.60,
+     reason: "the horizontal plate's depth from the wall is not in the paper; 0.2-0.6 m, the arm's links pass over its edge"}
+
 scene:
   # Wall W, the robot's mounting surface: x in [-0.02, 0], y in [-2, 2], z in [0, 2] (spec).
   W:
@@ -17,23 +34,25 @@ scene:
     size_m: [3.0, 4.0, 0.02]
     pose: {xyz_m: [1.5, 0.0, -0.01]}
   # Horizontal plate H, top face z = 0.40: x in [0, 0.40], y in [-1.5, 1.5], z in [0.39, 0.40]
-  # (spec). Its supports are not modelled (the spec has none).
+  # (spec; the top at 0.8 - drop_m, the depth plate_depth_m). Its supports are not modelled
+  # (the spec has none).
   H:
     kind: box
-    size_m: [0.40, 3.0, 0.01]
-    pose: {xyz_m: [0.20, 0.0, 0.395]}
+    size_m: [plate_depth_m, 3.0, 0.01]
+    pose: {xyz_m: ["plate_depth_m / 2", 0.0, "0.8 - drop_m - 0.005"]}
 
 bases:
   # (0, 0, 0.8, 0, pi/2, 0): on the wall, 0.4 m above the seam, base z along +x (spec).
   A: {xyz_m: [0.0, 0.0, 0.8], rpy_deg: [0, 90, 0], mounted_on: W}
 
 seams:
-  # The corner between W and the top of H: x = 0, z = 0.40, y from -1.5 to +1.5, travel +y.
+  # The corner between W and the top of H: x = 0, z = 0.40 (0.8 - drop_m), y from -1.5 to
+  # +1.5, travel +y.
   # Surface 1 = H (normal +z), surface 2 = W (normal +x) (spec).
   "1":
     surfaces: [H, W]
     segments:
-      - {kind: line, start_m: [0, -1.5, 0.40], end_m: [0, 1.5, 0.40], n1: [0, 0, 1], n2: [1, 0, 0]}
+      - {kind: line, start_m: [0, -1.5, "0.8 - drop_m"], end_m: [0, 1.5, "0.8 - drop_m"], n1: [0, 0, 1], n2: [1, 0, 0]}
 
 # spec/welding.md defaults; ranges from the paper's "Welding Process" section.
 welding:

@@ -4,6 +4,19 @@
 id: case3
 title: Fillet weld around the end of a rib
 
+# The dimensions this case had to guess (the paper's figures are lost), each with the range
+# a reader of the paper could defend; the scene and the seams below use them by name.
+parameters:
+  # Reconstruction: a 20 mm rib. Its rounded end's radius is half of it, so the rib's faces
+  # (x = +-rib_t_m / 2), its rounded end and the seam around it all move with it.
+  rib_t_m:
+    {nominal: 0.02, min: 0.01, max: 0.04,
+     reason: "the rib's thickness is not in the paper; 10-40 mm plates are what a fillet around the end is welded on"}
+  # Reconstruction: the bead covers the last 0.24 m of each side, from y = -0.25.
+  seam_start_y_m:
+    {nominal: -0.25, min: -0.40, max: -0.15,
+     reason: "where the bead starts on each side is not in the paper; from base A a bead nearer the wall is out of reach, one shorter than 0.09 m hardly a side"}
+
 scene:
   # Floor z = 0 (spec). Reconstruction: 3 m x 3 m, 0.02 m thick, covering the rib, the
   # pedestal and every base.
@@ -17,22 +30,23 @@ scene:
     kind: box
     size_m: [1.4, 0.02, 0.8]
     pose: {xyz_m: [0.1, 0.01, 0.4]}
-  # Rib plate 0.02 m thick standing on the floor against the wall (spec): x in [-0.01, 0.01],
-  # z in [0, 0.25], from the wall (y = 0) to y = -0.49, where its rounded end begins.
+  # Rib plate 0.02 m thick (rib_t_m) standing on the floor against the wall (spec):
+  # x in [-0.01, 0.01], z in [0, 0.25], from the wall (y = 0) to y = -0.49, where its
+  # rounded end begins.
   # Reconstruction: the straight part as a box and the rounded end as a cylinder (exact
   # distances for the collision check, and no facets for the bead to run off).
   rib:
     kind: box
-    size_m: [0.02, 0.49, 0.25]
+    size_m: [rib_t_m, 0.49, 0.25]
     pose: {xyz_m: [0.0, -0.245, 0.125]}
-  # The rib's rounded end (spec): the half-cylinder of radius 0.01 (half the thickness, as
-  # spec/welding.md "contour" has it) about the vertical line x = 0, y = -0.49, so the tip
-  # is at y = -0.50. Reconstruction: a whole cylinder, radius 0.01, 0.25 long along z,
-  # centred at (0, -0.49, 0.125); its other half lies inside the box, so the union is the
-  # spec's rib.
+  # The rib's rounded end (spec): the half-cylinder of radius 0.01 (half the thickness,
+  # rib_t_m / 2, as spec/welding.md "contour" has it) about the vertical line x = 0,
+  # y = -0.49, so the tip is at y = -0.50 (-(0.49 + rib_t_m / 2)). Reconstruction: a whole
+  # cylinder, 0.25 long along z, centred at (0, -0.49, 0.125); its other half lies inside
+  # the box, so the union is the spec's rib.
   rib_end:
     kind: cylinder
-    radius_m: 0.01
+    radius_m: "rib_t_m / 2"
     length_m: 0.25
     pose: {xyz_m: [0.0, -0.49, 0.125]}
   # Pedestal 0.25 x 0.25 x 0.30 under base A (spec), standing on the floor, top at z = 0.3.
@@ -53,21 +67,25 @@ bases:
 # One trajectory in three parts around the rib's free end, at the rib's foot (spec).
 # Surfaces: the floor (n1 = +z) and the rib face the bead runs on (n2; on the rounded end
 # the outward radial normal). The bead covers the last 0.24 m of each flat side, from
-# y = -0.25 (spec: from base A a bead reaching the wall is out of reach) to y = -0.49
+# y = -0.25 (seam_start_y_m; spec: from base A a bead reaching the wall is out of reach) to y = -0.49
 # where the rounded end begins. The anchors (&) let seam "1" reuse 1.1 and 1.2 exactly.
 seams:
-  # 1.1: along the +x face (x = +0.01) from y = -0.25 to y = -0.49 (travel -y); e1 = n2 = +x.
+  # 1.1: along the +x face (x = +0.01 = rib_t_m / 2) from y = -0.25 to y = -0.49 (travel -y);
+  # e1 = n2 = +x.
   "1.1":
     surfaces: [floor, rib]
     segments:
-      - &side_1_1 {kind: line, start_m: [0.01, -0.25, 0], end_m: [0.01, -0.49, 0], n1: [0, 0, 1], n2: [1, 0, 0]}
-  # 1.2: back along the -x face (x = -0.01) from y = -0.49 to y = -0.25 (travel +y); n2 = -x.
+      - &side_1_1 {kind: line, start_m: ["rib_t_m / 2", seam_start_y_m, 0], end_m: ["rib_t_m / 2", -0.49, 0],
+                   n1: [0, 0, 1], n2: [1, 0, 0]}
+  # 1.2: back along the -x face (x = -0.01 = -rib_t_m / 2) from y = -0.49 to y = -0.25
+  # (travel +y); n2 = -x.
   "1.2":
     surfaces: [floor, rib]
     segments:
-      - &side_1_2 {kind: line, start_m: [-0.01, -0.49, 0], end_m: [-0.01, -0.25, 0], n1: [0, 0, 1], n2: [-1, 0, 0]}
+      - &side_1_2 {kind: line, start_m: ["-rib_t_m / 2", -0.49, 0], end_m: ["-rib_t_m / 2", seam_start_y_m, 0],
+                   n1: [0, 0, 1], n2: [-1, 0, 0]}
   # The whole trajectory (spec/welding.md "contour"): 1.1, the 180 deg arc of radius 0.01
-  # about the vertical through (0, -0.49, 0) around the rounded end, then 1.2, one chain.
+  # (rib_t_m / 2) about the vertical through (0, -0.49, 0) around the rounded end, then 1.2, one chain.
   # The arc's start tangent is axis x radial = +z x +x = +y, so the sweep is -180 deg: the
   # travel starts along -y (continuing 1.1), passes the tip (0, -0.50, 0) at -90 deg and
   # ends at (-0.01, -0.49, 0) travelling +y (continuing 1.2). n1 = +z and n2 = +x (the
@@ -79,7 +97,7 @@ seams:
     surfaces: [floor, rib]
     segments:
       - *side_1_1
-      - {kind: arc, center_m: [0.0, -0.49, 0], axis: [0, 0, 1], start_m: [0.01, -0.49, 0], sweep_deg: -180,
+      - {kind: arc, center_m: [0.0, -0.49, 0], axis: [0, 0, 1], start_m: ["rib_t_m / 2", -0.49, 0], sweep_deg: -180,
          n1: [0, 0, 1], n2: [1, 0, 0], contour: true}
       - *side_1_2
 

@@ -49,10 +49,15 @@ def example(tmp_path_factory):
 
 @pytest.fixture
 def good():
-    """Case 4's file as data, to be mutated and written elsewhere (the mesh path made absolute)."""
+    """Case 4's file as plain data, to be mutated and written elsewhere (the mesh path made
+    absolute): its parameters substituted at their nominals and the block removed, so that
+    the tests of the schema see numbers (a file without parameters has no expressions)."""
     import yaml
+    from weldcpp.case_expressions import substitute
 
     case4 = next(p for p in weldcpp.cases.bundled() if p.name.startswith("case4_"))
     data = yaml.safe_load(case4.read_text())
+    nominals = {name: p["nominal"] for name, p in data.pop("parameters").items()}
+    data = substitute(case4, data, nominals)
     data["scene"]["tube"]["path"] = str(case4.parent / data["scene"]["tube"]["path"])
     return data

@@ -4,8 +4,8 @@ by the collision scene like any mesh file (assimp), so the scene, the viewer and
 are unchanged. The file's name is a digest of its bytes: the same outline gives the same
 file, a parameter change a new one, and a file someone altered is rewritten.
 
-Cache folder: ``$WELDCPP_CACHE_DIR``, else ``$XDG_CACHE_HOME/weldcpp/meshes`` (default
-``~/.cache``), else (not writable) a folder of the system's temporary directory.
+Cache folder: ``meshes`` in weldcpp.cache.cache_root(), else (not writable) a folder of the
+system's temporary directory.
 """
 
 from __future__ import annotations
@@ -19,6 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from .atomic import atomic_path
+from .cache import cache_root
 
 _AXES = {"x": (1, 2, 0), "y": (0, 2, 1), "z": (0, 1, 2)}  # along -> (outline u, outline v, along) axes
 MIN_AREA_M2 = 1e-10  # (0.01 mm)^2: below this an outline is degenerate
@@ -86,10 +87,7 @@ def stl_bytes(vertices: np.ndarray, faces: np.ndarray) -> bytes:
 
 
 def cache_dir() -> Path:
-    if os.environ.get("WELDCPP_CACHE_DIR"):
-        return Path(os.environ["WELDCPP_CACHE_DIR"])
-    home = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
-    return Path(home) / "weldcpp" / "meshes"
+    return cache_root() / "meshes"
 
 
 def mesh_file(vertices: np.ndarray, faces: np.ndarray) -> Path:

@@ -26,7 +26,6 @@ from __future__ import annotations
 import hashlib
 import json
 import math
-import os
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 from functools import cache
@@ -36,6 +35,7 @@ import yaml
 
 from . import robots
 from .atomic import write_text
+from .cache import cache_root
 
 _DATA = Path(robots.__file__).resolve().parent / "urdf" / "uncertainty.yaml"
 NAMES = ("link_radius_scale", "torch_radius_scale", "camera_offset_m", "payload_mass_scale")
@@ -148,9 +148,8 @@ def varied_urdf(text: str, values: dict[str, float]) -> str:
 
 
 def cache_dir() -> Path:
-    """Where varied URDFs are written: $WELDCPP_CACHE, else $XDG_CACHE_HOME/weldcpp, else ~/.cache/weldcpp."""
-    root = os.environ.get("WELDCPP_CACHE") or Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "weldcpp"
-    return Path(root) / "robot_variants"
+    """Where varied URDFs are written (weldcpp.cache)."""
+    return cache_root() / "robot_variants"
 
 
 def variant(robot, values: dict) -> robots.RobotInfo:

@@ -15,7 +15,7 @@ import tempfile
 import time
 from pathlib import Path
 
-import weldcpp.sensitivity as sensitivity
+from weldcpp import sensitivity
 from weldcpp.result_store import ResultStore
 
 

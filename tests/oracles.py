@@ -12,7 +12,7 @@ DH = {  # (d, a, alpha) per row, spec/robots.md
     "puma_like": [(0.11, 0, H), (0, 0.42, 0), (0, 0, -H), (0.38, 0, H), (0, 0, -H), (0, 0, 0)],
     "ur_like": [(0.117, 0, H), (0, 0.38, 0), (0, 0.355, 0), (-0.11, 0, H), (0.22, 0, -H), (0.19, 0, 0)],
 }
-MASSES = {  # (mass, centre of mass in DH frame i)
+MASSES = {  # (mass, centre of mass in the frame of joint i: joint_frames below)
     "ur_like": [(1.04, (0, -0.08, 0)), (3.19, (0.362, 0, 0.05)), (0.89, (0.295, 0, 0)),
                 (0.74, (0, 0, 0)), (0.74, (0, 0, 0)), (2.0, (0, -0.03, 0.08))],
     "puma_like": [(1.04, (0, 0.08, 0)), (3.21, (0.4, 0, 0)), (1.04, (0, 0.05, 0)),
@@ -20,13 +20,14 @@ MASSES = {  # (mass, centre of mass in DH frame i)
 }
 HOSE = 2.0  # kg at the origin of DH frame 2
 # The inertia assumption (urdf/make_urdf.py, issue 15), written again by hand: each body a
-# solid cylinder (radius, length, axis in DH frame i) of its largest collision cylinder,
-# centred on the spec's centre of mass. Body 6: the torch tube.
+# solid cylinder (radius, length, axis in the frame of joint i, which is turned as link i's
+# URDF frame) of its largest collision cylinder, centred on the spec's centre of mass. Body
+# 6: the torch tube.
 CYLINDERS = {
-    "puma_like": [(0.055, 0.12, "z"), (0.04, 0.42, "x"), (0.045, 0.10, "z"), (0.04, 0.28, "y"),
-                  (0.045, 0.04, "z"), (0.02, 0.28, "z")],
-    "ur_like": [(0.055, 0.12, "z"), (0.04, 0.38, "x"), (0.04, 0.355, "x"), (0.045, 0.10, "z"),
-                (0.04, 0.17, "y"), (0.02, 0.10, "z")],
+    "puma_like": [(0.055, 0.12, "y"), (0.04, 0.42, "x"), (0.045, 0.10, "y"), (0.04, 0.28, "z"),
+                  (0.045, 0.04, "y"), (0.02, 0.28, "z")],
+    "ur_like": [(0.055, 0.12, "y"), (0.04, 0.38, "x"), (0.04, 0.355, "x"), (0.045, 0.10, "y"),
+                (0.04, 0.17, "z"), (0.02, 0.10, "z")],
 }
 TIP = {"puma_like": (0.03, 0, 0.37), "ur_like": (0.04, 0, 0)}
 STICK_OUT = 0.015
@@ -46,6 +47,20 @@ def frames(robot: str, q) -> list[np.ndarray]:
     return out
 
 
+def joint_frames(robot: str, q) -> list[np.ndarray]:
+    """The frames of joints 1..6 at q, in which spec/robots.md "Masses" (corrected, issue 27)
+    gives the centres of mass: PUMA-like F_i = T_{0,i-1} Rz(q_i) Tz(d_i), UR-like
+    F_i = T_{0,i-1} Rz(q_i)."""
+    T = frames(robot, q)
+    out = []
+    for i, (qi, (d, _, _)) in enumerate(zip(q, DH[robot])):
+        F = np.eye(4)
+        F[:2, :2] = [[math.cos(qi), -math.sin(qi)], [math.sin(qi), math.cos(qi)]]
+        F[2, 3] = d if robot == "puma_like" else 0.0
+        out.append(T[i] @ F)
+    return out
+
+
 def flange_to_weld_tip(robot: str) -> np.ndarray:
     c = s = math.sqrt(0.5)
     T = np.array([[c, 0, s, 0], [0, 1, 0, 0], [-s, 0, c, 0], [0, 0, 0, 1.0]])
@@ -61,12 +76,12 @@ def weld_tip(robot: str, q) -> np.ndarray:
 
 def potential_energy(robot: str, q, base: np.ndarray) -> float:
     """V = -sum m g.c over the spec's point masses, for a base placed at `base`."""
-    F = frames(robot, q)
+    F = joint_frames(robot, q)
     V = 0.0
-    for i, (m, com) in enumerate(MASSES[robot], start=1):
-        c = base @ F[i] @ np.array([*com, 1.0])
+    for Fi, (m, com) in zip(F, MASSES[robot]):
+        c = base @ Fi @ np.array([*com, 1.0])
         V -= m * GRAVITY @ c[:3]
-    hose = base @ F[2] @ np.array([0, 0, 0, 1.0])
+    hose = base @ frames(robot, q)[2] @ np.array([0, 0, 0, 1.0])
     V -= HOSE * GRAVITY @ hose[:3]
     return V
 

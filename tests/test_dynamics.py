@@ -9,7 +9,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 import weldcpp
-from oracles import BASES, CYLINDERS, HOSE, MASSES, frames
+from oracles import BASES, CYLINDERS, HOSE, MASSES, frames, joint_frames
 from test_statics import pinocchio_model, pinocchio_q
 from weldcpp import _core
 
@@ -57,17 +57,17 @@ def centripetal_load_j2(robot_name: str, q) -> float:
     w^2 (I_t - I_a) u_x u_z. So
         tau_2 / w^2 = sum_k m_k x_k (z_k - d1) + sum_k (I_t,k - I_a,k) u_x,k u_z,k,
     the y coordinates dropping out, the hose a point mass (no second term)."""
-    F = frames(robot_name, q)
-    d1 = F[1][2, 3]
+    T, F = frames(robot_name, q), joint_frames(robot_name, q)  # F[k - 1]: body k's frame
+    d1 = T[1][2, 3]
     total = 0.0
     for k in range(2, 7):
         m, com = MASSES[robot_name][k - 1]
-        c = F[k] @ np.array([*com, 1.0])
+        c = F[k - 1] @ np.array([*com, 1.0])
         total += m * c[0] * (c[2] - d1)
         r, length, axis = CYLINDERS[robot_name][k - 1]
-        u = F[k][:3, "xyz".index(axis)]
+        u = F[k - 1][:3, "xyz".index(axis)]
         total += (m * (3 * r**2 + length**2) / 12 - m * r**2 / 2) * u[0] * u[2]
-    hose = F[2][:3, 3]
+    hose = T[2][:3, 3]
     total += HOSE * hose[0] * (hose[2] - d1)
     return total
 

@@ -5,7 +5,8 @@ keep every record they had before the study took N robots.
 
 Oracles: the criterion values recomputed from the posture records by the spec's definitions
 (test_study._independent_values), competition ranks counted here, and the digests of the
-paper's arms' records written by the study at commit 8d62217 (tests/data), before this change."""
+paper's arms' records written by the study at commit 8d62217 (tests/data), before this change,
+restricted since issue 27 to the records' identity fields (see test_the_paper_arms_records_are_unchanged)."""
 
 from __future__ import annotations
 
@@ -18,7 +19,7 @@ import pytest
 from test_study import _independent_values
 from weldcpp import robots, study
 
-DATA = Path(__file__).resolve().parent / "data" / "paper_records_8d62217.json"
+DATA = Path(__file__).resolve().parent / "data" / "paper_record_keys_8d62217.json"
 
 
 @pytest.fixture(scope="module")
@@ -76,12 +77,19 @@ def test_without_the_paper_reference_the_first_robot_by_name_is_it():
 def test_the_paper_arms_records_are_unchanged():
     # Each robot's records depend on that robot alone: the paper's two arms, run here at the
     # study's defaults, must give the records the two-robot study gave before (8d62217).
-    expected = json.loads(DATA.read_text())["digests"]
+    # Issue 27 moved the arms' centres of mass into the frames of their joints (spec/robots.md
+    # "Masses", corrected): the torques change, and through the torque rule the intervals,
+    # criteria, speeds over the interval and best flags may too. So only the fields no mass can
+    # change are compared: which records each run writes (DATA, digests of the 8d62217
+    # records' identity fields, written before the change; not the new code's output).
+    golden = json.loads(DATA.read_text())
+    expected, fields = golden["digests"], golden["fields"]
     s = study.run_study(None, ["puma_like", "ur_like"], jobs=2, relaxed=False)
     key = lambda r: (r["case"], r["robot"])
     got = {}
     for (case, robot), recs in itertools.groupby(sorted(s.records, key=key), key=key):
-        recs = sorted(recs, key=lambda r: (r["base"], r["seam"], r["camera"], r["posture"]))
+        recs = sorted(({f: r[f] for f in fields} for r in recs), key=lambda r: (r["base"], r["seam"], r["camera"],
+                                                                               r["posture"]))
         got[f"{case} {robot}"] = {"records": len(recs),
                                   "sha256": hashlib.sha256(json.dumps(recs, sort_keys=True).encode()).hexdigest()}
     assert got == expected

@@ -103,3 +103,27 @@ def test_bad_arguments_are_one_line_and_exit_2(tmp_path, args, message):
     assert res.returncode == 2
     assert message in res.stderr and len(res.stderr.strip().splitlines()) == 1
     assert not (tmp_path / "out").exists()
+
+
+def test_study_sensitivity_section_agrees_with_the_study(tmp_path):
+    """`weldcpp study --sensitivity oat`: the analysis's nominal value is the study's own
+    compared criterion (the same pipeline, run again per point), the comparison gains the
+    winners at nominal, their share and the first flip, and study.md and study.html the
+    section."""
+    out = tmp_path / "study"
+    env = {**os.environ, "WELDCPP_CACHE": str(tmp_path / "cache")}
+    subprocess.run([sys.executable, "-m", "weldcpp.cli", "study", str(CASE), "--robots", "ur_like", "--jobs", "1",
+                    "--sensitivity", "oat", "--no-plots", "--quiet", "--out", str(out)],
+                   check=True, env=env, capture_output=True, timeout=600)
+    data = json.loads((out / "study.json").read_text())
+    (row,) = data["summary"]
+    (entry,) = data["sensitivity"]["cases"]
+    assert entry["nominal"]["values"]["ur_like"] == row["criterion_value"]
+    assert row["criterion_value"] == pytest.approx((0.7 - 0.3) / L_ARM, abs=2e-6)
+    (comparison,) = data["comparison"]
+    assert comparison["winner_at_nominal"] == ["ur_like"] and comparison["winner_share"] == 1.0
+    assert {p["name"] for p in entry["parameters"]} == {*PARAMS, "link_radius_scale", "torch_radius_scale",
+                                                        "camera_offset_m", "payload_mass_scale"}
+    assert "## What each verdict depends on" in (out / "study.md").read_text()
+    assert '<section id="sensitivity">' in (out / "study.html").read_text()
+    assert (out / "sensitivity_results.sqlite").is_file()

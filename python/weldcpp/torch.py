@@ -43,8 +43,14 @@ def torch_frames(t, n1, n2, tilt: float, drag: float, camera: str = "front") -> 
     # spec/welding.md, drag angle: w' = cos(beta) w - sin(beta) t; pushing (beta > 0)
     # puts the wire's point ahead along t. Tool z is the wire direction, -w'.
     z = -(np.cos(drag) * w - np.sin(drag) * t)
-    # Camera maintained: tool x is the projection of t on the plane normal to tool z
-    # (in front of the pool), or its opposite (behind).
+    return spun_frames(t, z, camera)
+
+
+def spun_frames(t: np.ndarray, z: np.ndarray, camera: str = "front") -> np.ndarray:
+    """Rotation matrices ``(N, 3, 3)`` with tool z ``z`` (unit, ``(N, 3)``) spun by the
+    camera rule about it: tool x is the projection of the travel ``t`` on the plane normal
+    to tool z (camera in front of the pool), or its opposite ("behind"); "free" gives the
+    "front" frame (spec/welding.md, spin about tool z). ``t`` may not be along ``z``."""
     x = t - np.einsum("ij,ij->i", t, z)[:, None] * z
     x /= np.linalg.norm(x, axis=1, keepdims=True)
     if camera == "behind":

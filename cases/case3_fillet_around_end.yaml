@@ -73,7 +73,8 @@ seams:
   # ends at (-0.01, -0.49, 0) travelling +y (continuing 1.2). n1 = +z and n2 = +x (the
   # radial normal at the start) turn with the arc, so n2 is -y at the tip and -x at the
   # end: the rule frames meet those of 1.1 and 1.2 exactly, there is no corner and no
-  # slerp, and the torch turns about z at v / r. contour: welded 15 % faster (spec).
+  # slerp; with welding.end_transition_m = 0 the torch turns about z at v / r, by default
+  # its lean turns over the end transition (below). contour: welded 15 % faster (spec).
   # Surface 2 is the rib: the box on the sides, its rounded end (rib_end) on the arc.
   "1":
     surfaces: [floor, rib]
@@ -93,6 +94,10 @@ welding:
   # spec/welding.md: a corner transition of 0.02 to 0.20 m (none occurs in this case: the
   # contour is an arc, not a corner).
   corner_transition_m: {default: 0.20, min: 0.02, max: 0.20}
+  # spec/welding.md "contour": the torch's lean turns round the rib's end at a constant rate
+  # over this much seam, centred on the arc's middle (0.20 m: pi / 0.20 rad per metre, the
+  # window reaching 0.084 m into each side); 0 keeps the arc's rule frames (1 / r).
+  end_transition_m: {default: 0.20, min: 0, max: 0.20}
   contour_speed_factor: 1.15
   max_step_m: 0.002
   max_rotation_deg: 0.5

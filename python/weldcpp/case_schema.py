@@ -189,6 +189,10 @@ class WeldingSpec(_Strict):
     # one would turn the torch almost in place).
     corner_transition_m: Annotated[Range, AfterValidator(_within(0.02, 0.20))] = Range(
         default=0.20, min=0.02, max=0.20)
+    # spec/welding.md "contour": the end transition is 0 (the arc's own rule frames) to
+    # 0.20 m. Optional, with the spec's default, so that a case file written before it
+    # loads (and gets the spec's default turn around a contour arc).
+    end_transition_m: Annotated[Range, AfterValidator(_within(0, 0.20))] = Range(default=0.20, min=0, max=0.20)
     contour_speed_factor: Annotated[float, Field(strict=True, allow_inf_nan=False, gt=0,
                                                  le=MAX_CONTOUR_FACTOR)] = 1.15
     # spec/welding.md sampling limits: a case may sample finer, never coarser.

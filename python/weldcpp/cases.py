@@ -35,7 +35,7 @@ _PACKAGE_CASES = Path(__file__).resolve().parent / "data" / "cases"  # installed
 _SOURCE_CASES = Path(__file__).resolve().parents[2] / "cases"  # a source checkout
 
 # Welding parameters a path may override, checked against the case's ranges.
-_RANGED = ("tilt_deg", "drag_deg", "stick_out_m", "speed_cm_min", "corner_transition_m")
+_RANGED = ("tilt_deg", "drag_deg", "stick_out_m", "speed_cm_min", "corner_transition_m", "end_transition_m")
 _BOUNDED = {"max_step_m": 0.002, "max_rotation_deg": 0.5}  # spec/welding.md: finer only
 _PATHS_KEPT = 16  # Case.path: sampled paths kept per case (a study asks a few per seam)
 _PATHS_LOCK = threading.Lock()  # issue 16: Python threads evaluate one case at once

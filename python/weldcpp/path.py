@@ -1,6 +1,7 @@
 """The sampled torch path along a seam (spec/welding.md): weld-tip poses, times, arc
-lengths, with corner transitions (slerp over at most 0.20 m), the contour speed-up, and
-sampling fine enough for the 2 mm and 0.5 deg limits."""
+lengths, with corner transitions (slerp over at most 0.20 m), the contour's end transition
+(weldcpp.end_transition), the contour speed-up, and sampling fine enough for the 2 mm and
+0.5 deg limits."""
 
 from __future__ import annotations
 
@@ -10,6 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.spatial.transform import Rotation, Slerp
 
+from .end_transition import end_windows
 from .seams import Seam
 from .torch import CAMERAS, poses, torch_frames
 
@@ -44,6 +46,9 @@ class WeldParams:
     stick_out_m: float = 0.015
     speed_cm_min: float = 90.0
     corner_transition_m: float = 0.20
+    # spec/welding.md "contour": the turn around a plate's end spread over this much seam
+    # centred on the arc's middle; 0 keeps the arc's rule frames (turning at v / r).
+    end_transition_m: float = 0.20
     contour_speed_factor: float = 1.15
     max_step_m: float = 0.002
     max_rotation_deg: float = 0.5
@@ -62,7 +67,8 @@ class Path:
     back along tool z; ``times`` (N,) s; ``s`` (N,) arc length in m; ``segment`` (N,) the
     segment index (a sample on a joint belongs to the segment that starts there);
     ``speeds`` (N,) travel speed in m/s from each sample to the next (the last repeats);
-    ``transitions``: the (s_start, s_end) of each corner transition. With ``camera``
+    ``transitions``: the (s_start, s_end) of each corner transition; ``end_transitions``:
+    those of each contour's end transition (spec/welding.md "contour"). With ``camera``
     "free", ``spin_free`` is true and the poses carry the "front" spin as a nominal value.
     """
 
@@ -76,6 +82,7 @@ class Path:
     segment: np.ndarray
     speeds: np.ndarray
     transitions: tuple
+    end_transitions: tuple = ()
 
     @property
     def spin_free(self) -> bool:
@@ -144,7 +151,20 @@ class SampleCount:
     by_rotation: bool
 
 
-def _pieces(seam: Seam, p: WeldParams, windows) -> tuple[list, SampleCount]:
+def _end_windows(seam: Seam, p: WeldParams, camera: str, corners) -> list:
+    """The contour's end transitions (weldcpp.end_transition), none at end_transition_m = 0.
+    A corner's slerp and an end transition may not share seam: each sets the whole frame."""
+    ends = end_windows(seam, p.end_transition_m, lambda k, u: _rule_frames(seam, k, u, p, camera)[0])
+    for e in ends:
+        for w0, w1, _, _ in corners:
+            if w0 < e.w1 and e.w0 < w1:
+                raise ValueError(f"seam {seam.name}: the end transition over [{e.w0:.6g}, {e.w1:.6g}] m overlaps a "
+                                 f"corner transition over [{w0:.6g}, {w1:.6g}] m; shorten end_transition_m or "
+                                 f"corner_transition_m")
+    return ends
+
+
+def _pieces(seam: Seam, p: WeldParams, windows, ends=(), camera: str = "front") -> tuple[list, SampleCount]:
     """The pieces (u0, u1, samples) of the path, and their count."""
     starts, total = seam.starts, seam.length
     max_rot = math.radians(p.max_rotation_deg)
@@ -154,6 +174,7 @@ def _pieces(seam: Seam, p: WeldParams, windows) -> tuple[list, SampleCount]:
     breaks = set(starts.tolist()) | {total}
     for w0, w1, key_s, _ in windows:
         breaks |= {w0, w1, *key_s.tolist()}
+    breaks |= {x for e in ends for x in (e.w0, e.w1)}
     breaks = np.array(sorted(breaks))
     # Break points that rounding makes a hair apart (a window edge on a joint) are one.
     breaks = breaks[np.concatenate([[True], np.diff(breaks) > _SAME_S])]
@@ -163,8 +184,13 @@ def _pieces(seam: Seam, p: WeldParams, windows) -> tuple[list, SampleCount]:
     for u0, u1 in zip(breaks[:-1], breaks[1:]):
         mid = (u0 + u1) / 2
         win = next((w for w in windows if w[0] <= mid <= w[1]), None)
-        if win is None:
-            k = int(np.searchsorted(starts, mid, side="right") - 1)
+        end = next((e for e in ends if e.w0 <= mid <= e.w1), None)
+        k = int(np.searchsorted(starts, mid, side="right") - 1)
+        if end is not None:
+            # Pieces lie in one segment (its joints are break points): the rate is
+            # measured there (the spin follows the travel, which turns only on the arc).
+            angle = end.turn_bound(seam, k, float(u0), float(u1), camera)
+        elif win is None:
             angle = seam.segments[k].rotation_angle(u0, u1)
         else:
             key_s, key_R = win[2], win[3]
@@ -185,7 +211,8 @@ def sample_count(seam: Seam, params: WeldParams = WeldParams(), camera: str = "f
     computed without making any array (issue 16: checked when a case file is loaded)."""
     if camera not in CAMERAS:
         raise ValueError(f"camera: expected one of {', '.join(CAMERAS)}, got {camera!r}")
-    return _pieces(seam, params, _transition_windows(seam, params, camera))[1]
+    windows = _transition_windows(seam, params, camera)
+    return _pieces(seam, params, windows, _end_windows(seam, params, camera, windows), camera)[1]
 
 
 def sample_path(seam: Seam, params: WeldParams = WeldParams(), camera: str = "front") -> Path:
@@ -195,7 +222,8 @@ def sample_path(seam: Seam, params: WeldParams = WeldParams(), camera: str = "fr
     p = params
     starts, lengths, total = seam.starts, seam.lengths, seam.length
     windows = _transition_windows(seam, p, camera)
-    pieces, count = _pieces(seam, p, windows)
+    ends = _end_windows(seam, p, camera, windows)
+    pieces, count = _pieces(seam, p, windows, ends, camera)
     if count.samples > MAX_PATH_SAMPLES:
         shown = str(count.samples) if count.samples <= _HUGE else f"over {_HUGE:.0e}"
         raise PathTooLongError(f"seam {seam.name}: {shown} path samples ({total:.6g} m at max_step_m = "
@@ -206,15 +234,19 @@ def sample_path(seam: Seam, params: WeldParams = WeldParams(), camera: str = "fr
 
     segment = np.clip(np.searchsorted(starts, s, side="right") - 1, 0, len(lengths) - 1)
     points = np.empty((len(s), 3))
+    travel = np.empty((len(s), 3))
     R = np.empty((len(s), 3, 3))
     for k, seg in enumerate(seam.segments):
         m = segment == k
         u = np.clip(s[m] - starts[k], 0.0, lengths[k])
-        points[m] = seg.evaluate(u)[0]
+        points[m], travel[m] = seg.evaluate(u)[:2]
         R[m] = _rule_frames(seam, k, u, p, camera)
     for w0, w1, key_s, key_R in windows:
         m = (s >= w0) & (s <= w1)
         R[m] = Slerp(key_s, Rotation.from_matrix(key_R))(s[m]).as_matrix()
+    for e in ends:
+        m = (s >= e.w0) & (s <= e.w1)
+        R[m] = e.frames(s[m], travel[m], camera)
 
     # spec/welding.md: the travel speed, raised by 15 % along a contour.
     seg_of_interval = np.clip(np.searchsorted(starts, (s[:-1] + s[1:]) / 2, side="right") - 1, 0, len(lengths) - 1)
@@ -227,4 +259,5 @@ def sample_path(seam: Seam, params: WeldParams = WeldParams(), camera: str = "fr
     tips = T.copy()
     tips[:, :3, 3] -= p.stick_out_m * R[:, :, 2]
     return Path(seam=seam.name, camera=camera, params=p, poses=T, contact_tips=tips, times=times, s=s,
-                segment=segment, speeds=speeds, transitions=tuple((w[0], w[1]) for w in windows))
+                segment=segment, speeds=speeds, transitions=tuple((w[0], w[1]) for w in windows),
+                end_transitions=tuple((e.w0, e.w1) for e in ends))

@@ -90,14 +90,15 @@ def test_cluster_of_corners_transition_within_020():
 
 
 def test_case3_contour_has_no_transition(case3):
-    # spec/welding.md "contour": around the rounded end the rules hold everywhere (radial
-    # n2 on the arc), so seam 1 has no corner and no slerp. Parts by hand: side 1.1 0.24 m
-    # (travel -y, e1 = +x), the arc of length pi * 0.01 about (0, -0.49), side 1.2 (travel
-    # +y, e1 = -x).
+    # spec/welding.md "contour", on the arc (end_transition_m = 0; the default 0.20 spreads
+    # the turn, tests/test_end_transition.py): around the rounded end the rules hold
+    # everywhere (radial n2 on the arc), so seam 1 has no corner and no slerp. Parts by
+    # hand: side 1.1 0.24 m (travel -y, e1 = +x), the arc of length pi * 0.01 about
+    # (0, -0.49), side 1.2 (travel +y, e1 = -x).
     L, r, c = 0.24, 0.01, np.array([0.0, -0.49, 0.0])
     for camera in ("front", "behind"):
-        path = case3.path("1", camera=camera)
-        assert path.transitions == ()
+        path = case3.path("1", camera=camera, end_transition_m=0)
+        assert path.transitions == () and path.end_transitions == ()
         flip = np.diag([-1.0, -1.0, 1.0]) if camera == "behind" else np.eye(3)  # spin 180 about tool z
         for s, T in zip(path.s, path.poses):
             p = T[:3, 3]

@@ -168,6 +168,7 @@ def test_closest_parameters_and_relaxed_counts_where_the_defaults_fail(small, mo
         if seam != "1.1":
             return None
         return SimpleNamespace(camera="behind", tilt_deg=42.5, drag_deg=7.0, speed_cm_min=90.0, corner_transition_m=0.2,
+                               end_transition_m=0.2,
                                changed=("camera", "tilt_deg"), distance=0.25, feasible_postures=["S+E-W+", "S-E+W-"],
                                result=SimpleNamespace(criterion=SimpleNamespace(value=1.0)))
     monkeypatch.setattr(relaxed, "closest_feasible", fake)
@@ -176,7 +177,8 @@ def test_closest_parameters_and_relaxed_counts_where_the_defaults_fail(small, mo
     assert len(found) == len(expected) == len(s.closest)
     rows = tables.closest_table(s.to_json()).rows
     assert sorted((r[1], r[2], r[3], r[4]) for r in rows) == sorted((rb, b, q, q == "1.1") for _, rb, b, q in expected)
-    assert all(r[6] == 42.5 and r[10] == ["camera", "tilt_deg"] for r in rows if r[4])
+    # Columns: tables.CLOSEST_COLUMNS (end_transition_m after corner_transition_m).
+    assert all(r[6] == 42.5 and r[11] == ["camera", "tilt_deg"] for r in rows if r[4])
     # Relaxed quarters: those done with the defaults, plus 1.1 wherever it was missing.
     for e in s.bases:
         if e["case"] != "case4":

@@ -1,14 +1,16 @@
 """The closest achievable welding parameters (spec/welding.md, last paragraphs): where the
 defaults make a seam infeasible, the parameters nearest to them, within the case's ranges
-(drag, tilt, speed, corner transition, camera option), that make it feasible for some
-posture."""
+(drag, tilt, speed, corner transition, end transition, camera option), that make it
+feasible for some posture."""
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass
 
 import numpy as np
 
+from .end_transition import contour_arcs
 from .evaluation import RULE_BITS, EvaluationResult, bundled_robot, case_of, evaluate, rank_key, starts_feasible
 
 KEPT = ("front", "behind")
@@ -19,6 +21,10 @@ FREE_STEP_DEG = 5.0
 # Corner transition lengths tried (m), when the seam has a corner (spec/welding.md: the
 # length is a parameter in [0.02, 0.20]; the closest-feasible search may shorten it).
 TRANSITION_STEP_M = 0.03
+# End transition lengths tried (m), when the seam has a contour arc (spec/welding.md
+# "contour": varied over [0, 0.20] like the corner transition): 0.20 to 0 by this step,
+# both the spread turn and the arc's own rule frames among them.
+END_TRANSITION_STEP_M = 0.05
 
 
 @dataclass(frozen=True)
@@ -31,6 +37,7 @@ class ClosestParameters:
     drag_deg: float
     speed_cm_min: float
     corner_transition_m: float
+    end_transition_m: float
     changed: tuple[str, ...]
     distance: float
     result: EvaluationResult
@@ -49,19 +56,21 @@ def _grid(r, x0: float, step: float) -> list[float]:
 def candidates(case, seam: str, camera: str = "front", *, step_deg: float = 2.5, cameras=None,
                free_grid: bool = False):
     """The parameter sets in the order they are tried: (tier, distance, camera, tilt, drag,
-    transition). Tier 0 keeps the camera in line (front, behind; the requested one first),
-    tier 1 is the free spin (spec/welding.md, "the camera kept where it can be"), at the
+    transition, end transition). Tier 0 keeps the camera in line (front, behind; the
+    requested one first), tier 1 is the free spin (spec/welding.md, "the camera kept where it can be"), at the
     defaults only unless ``free_grid`` (then on a grid of FREE_STEP_DEG). The
-    distance is |d drag| / range + |d tilt| / range + |d transition| / range; the
-    transition length is searched only where the seam has a corner (elsewhere it changes
+    distance is |d drag| / range + |d tilt| / range + |d transition| / range + |d end
+    transition| / range; the transition length is searched only where the seam has a
+    corner, the end transition's only where it has a contour arc (elsewhere they change
     nothing)."""
     c = case_of(case)
     w = c.welding
     options = tuple(dict.fromkeys(cameras or (camera, *KEPT, "free")))
     span = lambda r: max(r.max - r.min, 1e-9)
     x0 = {"tilt_deg": w.tilt_deg.default, "drag_deg": w.drag_deg.default,
-          "corner_transition_m": w.corner_transition_m.default}
+          "corner_transition_m": w.corner_transition_m.default, "end_transition_m": w.end_transition_m.default}
     corners = bool(c.path(seam, camera="front").transitions)
+    contour = bool(contour_arcs(c.seam(seam)))
     out = []
     for cam in options:
         tier = 1 if cam == "free" else 0
@@ -71,13 +80,14 @@ def candidates(case, seam: str, camera: str = "front", *, step_deg: float = 2.5,
         drags = _grid(w.drag_deg, x0["drag_deg"], step) if search else [x0["drag_deg"]]
         trans = (_grid(w.corner_transition_m, x0["corner_transition_m"], TRANSITION_STEP_M) if corners and search
                  else [x0["corner_transition_m"]])
-        for t in tilts:
-            for d in drags:
-                for tr in trans:
-                    dist = (abs(d - x0["drag_deg"]) / span(w.drag_deg) + abs(t - x0["tilt_deg"]) / span(w.tilt_deg)
-                            + abs(tr - x0["corner_transition_m"]) / span(w.corner_transition_m))
-                    out.append((tier, dist, cam, t, d, tr))
-    return sorted(out, key=lambda x: (x[0], x[1], options.index(x[2]), x[3], x[4], -x[5]))
+        ends = (_grid(w.end_transition_m, x0["end_transition_m"], END_TRANSITION_STEP_M) if contour and search
+                else [x0["end_transition_m"]])
+        for t, d, tr, e in itertools.product(tilts, drags, trans, ends):
+            dist = (abs(d - x0["drag_deg"]) / span(w.drag_deg) + abs(t - x0["tilt_deg"]) / span(w.tilt_deg)
+                    + abs(tr - x0["corner_transition_m"]) / span(w.corner_transition_m)
+                    + abs(e - x0["end_transition_m"]) / span(w.end_transition_m))
+            out.append((tier, dist, cam, t, d, tr, e))
+    return sorted(out, key=lambda x: (x[0], x[1], options.index(x[2]), x[3], x[4], -x[5], -x[6]))
 
 
 def closest_feasible(case, robot: str = "ur_like", base: str = "A", seam: str = "1", camera: str = "front",
@@ -85,8 +95,8 @@ def closest_feasible(case, robot: str = "ur_like", base: str = "A", seam: str = 
                      spin_step_deg: float = 10.0, threads: int = 0, base_pose=None,
                      free_grid: bool = False) -> ClosestParameters | None:
     """Search the allowed ranges (spec/welding.md: drag -10..+15 deg, tilt 40..50 deg, speed
-    15..90 cm/min, corner transition 0.02..0.20 m, camera front / behind / free) for the
-    parameters nearest to the defaults that make the seam feasible for some posture, or
+    15..90 cm/min, corner transition 0.02..0.20 m, end transition 0..0.20 m, camera front /
+    behind / free) for the parameters nearest to the defaults that make the seam feasible for some posture, or
     None. Candidates are tried in the order of :func:`candidates`, coarse to fine (below).
     Joint speeds scale
     linearly with travel speed along a fixed path, so the speed is not searched but
@@ -98,7 +108,8 @@ def closest_feasible(case, robot: str = "ur_like", base: str = "A", seam: str = 
     limits = bundled_robot(robot, "contact_tip").speed_limits
     v0, span_v = w.speed_cm_min.default, max(w.speed_cm_min.max - w.speed_cm_min.min, 1e-9)
     defaults = {"camera": camera, "tilt_deg": w.tilt_deg.default, "drag_deg": w.drag_deg.default,
-                "corner_transition_m": w.corner_transition_m.default, "speed_cm_min": v0}
+                "corner_transition_m": w.corner_transition_m.default,
+                "end_transition_m": w.end_transition_m.default, "speed_cm_min": v0}
     others = ~np.uint8(RULE_BITS["speed"])
     kw = {"collisions": collisions, "spin_step_deg": spin_step_deg, "threads": threads, "base_pose": base_pose,
           "spin_objective": "lowest_speed_ratio"}
@@ -111,19 +122,18 @@ def closest_feasible(case, robot: str = "ur_like", base: str = "A", seam: str = 
         return tried[candidate]
 
     def evaluate_candidate(candidate) -> ClosestParameters | None:
-        _, dist, cam, tilt, drag, trans = candidate
+        _, dist, cam, tilt, drag, trans, end = candidate
         # Screened first (each posture checked up to its first failure, verdicts only: no
         # exact pair distances or dynamic torques, the rules as usual), evaluated in full
         # where a posture welds the whole seam. Before the screen, its first sample alone
         # (starts_feasible, a necessary condition): most candidates fail there.
-        overrides = {"tilt_deg": tilt, "drag_deg": drag, "corner_transition_m": trans}
+        overrides = {"tilt_deg": tilt, "drag_deg": drag, "corner_transition_m": trans, "end_transition_m": end}
         if not starts_feasible(c, robot, base, seam, cam, **overrides, **kw):
             return None
-        res = evaluate(c, robot, base, seam, cam, tilt_deg=tilt, drag_deg=drag, corner_transition_m=trans,
-                       whole_seam=True, verdicts_only=True, **kw)
+        res = evaluate(c, robot, base, seam, cam, whole_seam=True, verdicts_only=True, **overrides, **kw)
         if not any(not (p.rules & others).any() for p in res.postures):
             return None
-        res = evaluate(c, robot, base, seam, cam, tilt_deg=tilt, drag_deg=drag, corner_transition_m=trans, **kw)
+        res = evaluate(c, robot, base, seam, cam, **overrides, **kw)
         for p in sorted(res.postures, key=rank_key):
             if (p.rules & others).any():
                 continue
@@ -132,13 +142,11 @@ def closest_feasible(case, robot: str = "ur_like", base: str = "A", seam: str = 
             speed = v0 if ratio < 1 else v0 / ratio * (1 - 1e-9)
             if speed < w.speed_cm_min.min:
                 continue
-            values = {"camera": cam, "tilt_deg": tilt, "drag_deg": drag, "corner_transition_m": trans,
-                      "speed_cm_min": speed}
+            values = {"camera": cam, **overrides, "speed_cm_min": speed}
             changed = tuple(k for k in defaults if values[k] != defaults[k])
             if speed != v0:
-                res = evaluate(c, robot, base, seam, cam, tilt_deg=tilt, drag_deg=drag, corner_transition_m=trans,
-                               speed_cm_min=speed, **kw)
-            return ClosestParameters(cam, tilt, drag, speed, trans, changed, dist + abs(speed - v0) / span_v, res)
+                res = evaluate(c, robot, base, seam, cam, **overrides, speed_cm_min=speed, **kw)
+            return ClosestParameters(cam, tilt, drag, speed, trans, end, changed, dist + abs(speed - v0) / span_v, res)
         return None
 
     fine = candidates(c, seam, camera, step_deg=step_deg, cameras=cameras, free_grid=free_grid)

@@ -347,7 +347,7 @@ def evaluate(case, robot: str = "ur_like", base: str = "A", seam: str = "1", cam
         unless nothing is feasible), and the dynamic torques not at all (tau_dyn NaN) unless
         ``torque_model`` is "dynamic" (weldcpp._core.evaluate_path).
     **overrides : welding parameters by name (tilt_deg, drag_deg, stick_out_m, speed_cm_min,
-        corner_transition_m)
+        corner_transition_m, end_transition_m)
     """
     c = case_of(case)
     if torque_model not in TORQUE_MODELS:

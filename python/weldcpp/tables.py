@@ -201,7 +201,7 @@ def dynamics_table(data: dict) -> Table:
 
 
 CLOSEST_COLUMNS = ["case", "robot", "base", "seam", "found", "camera", "tilt_deg", "drag_deg", "speed_cm_min",
-                   "corner_transition_m", "changed", "criterion_value", "feasible_postures"]
+                   "corner_transition_m", "end_transition_m", "changed", "criterion_value", "feasible_postures"]
 
 
 def closest_table(data: dict) -> Table:

@@ -57,6 +57,7 @@ def closest_one(target: tuple, threads: int = 0) -> dict:
     if r is not None:
         out.update(camera=r.camera, tilt_deg=round_float(r.tilt_deg), drag_deg=round_float(r.drag_deg),
                    speed_cm_min=round_float(r.speed_cm_min), corner_transition_m=round_float(r.corner_transition_m),
+                   end_transition_m=round_float(r.end_transition_m),
                    changed=list(r.changed), distance=round_float(r.distance),
                    criterion_value=round_float(r.result.criterion.value), feasible_postures=sorted(r.feasible_postures))
     return out

@@ -76,8 +76,11 @@ def test_without_the_paper_reference_the_first_robot_by_name_is_it():
 def test_the_paper_arms_records_are_unchanged():
     # Each robot's records depend on that robot alone: the paper's two arms, run here at the
     # study's defaults, must give the records the two-robot study gave before (8d62217).
-    expected = json.loads(DATA.read_text())["digests"]
-    s = study.run_study(None, ["puma_like", "ur_like"], jobs=2, relaxed=False)
+    # Case 3 is left out: its default path changed since (issue 27, spec/welding.md
+    # "contour": the end transition of 0.20 m), which is no robot's doing; the other
+    # cases have no contour arc, so their paths and records are those of 8d62217.
+    expected = {k: v for k, v in json.loads(DATA.read_text())["digests"].items() if not k.startswith("case3 ")}
+    s = study.run_study(["case1", "case2", "case4", "case5"], ["puma_like", "ur_like"], jobs=2, relaxed=False)
     key = lambda r: (r["case"], r["robot"])
     got = {}
     for (case, robot), recs in itertools.groupby(sorted(s.records, key=key), key=key):

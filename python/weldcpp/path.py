@@ -170,7 +170,8 @@ def _pieces(seam: Seam, p: WeldParams, windows, ends=(), camera: str = "front") 
     max_rot = math.radians(p.max_rotation_deg)
 
     # Pieces between break points (joints of segments, transition bounds and key
-    # frames) turn the torch at a uniform rate, so an even split of each meets both limits.
+    # frames) turn the torch at a uniform rate, so an even split of each meets both limits;
+    # inside an end transition the rate is not uniform, and its largest is used.
     breaks = set(starts.tolist()) | {total}
     for w0, w1, key_s, _ in windows:
         breaks |= {w0, w1, *key_s.tolist()}
@@ -208,7 +209,8 @@ def _pieces(seam: Seam, p: WeldParams, windows, ends=(), camera: str = "front") 
 
 def sample_count(seam: Seam, params: WeldParams = WeldParams(), camera: str = "front") -> SampleCount:
     """The number of samples of ``sample_path(seam, params, camera)``, rotations included,
-    computed without making any array (issue 16: checked when a case file is loaded)."""
+    computed without making any array of the path's size (issue 16: checked when a case
+    file is loaded; an end transition's rate is measured on a grid of its own window)."""
     if camera not in CAMERAS:
         raise ValueError(f"camera: expected one of {', '.join(CAMERAS)}, got {camera!r}")
     windows = _transition_windows(seam, params, camera)

@@ -81,7 +81,9 @@ def test_the_paper_arms_records_are_unchanged():
     # "Masses", corrected): the torques change, and through the torque rule the intervals,
     # criteria, speeds over the interval and best flags may too. So only the fields no mass can
     # change are compared: which records each run writes (DATA, digests of the 8d62217
-    # records' identity fields, written before the change; not the new code's output).
+    # records' identity fields, written before the change; not the new code's output). Case 3's
+    # end transition (spec/welding.md "contour") changes its path past the first pose only,
+    # where the postures are labelled: its records keep their identity too.
     golden = json.loads(DATA.read_text())
     expected, fields = golden["digests"], golden["fields"]
     s = study.run_study(None, ["puma_like", "ur_like"], jobs=2, relaxed=False)

@@ -47,8 +47,10 @@ def run_task(task: SensitivityTask) -> dict:
     # The relaxed counts only where the comparison uses them (spec/welding.md: case 5), and
     # only the camera kept: the compared value needs no free spin.
     relaxed = load_case_cached(ref).criterion.name in COMPARED_ON
+    # One engine thread: the tasks run side by side in the workers, which share the cores
+    # (with every core each, two workers ran each task 1.46x slower: a 1.39x speed-up).
     study = run_study([ref], [robot.ref], cameras=list(KEPT), jobs=1, relaxed=relaxed,
-                      spin_step_deg=task.spin_step_deg, torque_model=task.torque_model)
+                      spin_step_deg=task.spin_step_deg, torque_model=task.torque_model, threads=1)
     row = study.summary[0]
     return {"value": float(compared_value(row)), "criterion": row["criterion"], "unit": row["unit"]}
 

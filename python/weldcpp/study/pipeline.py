@@ -52,7 +52,7 @@ def _sort_key(r: dict) -> tuple:
 
 def run_study(cases=None, robots=None, bases=None, seams=None, cameras=None, *, jobs: int = 1,
               spin_step_deg: float = 10.0, relaxed: bool = True, progress=None, relaxed_progress=None, pool=None,
-              torque_model: str = "static", reference: str | None = None) -> Study:
+              torque_model: str = "static", reference: str | None = None, threads: int | None = None) -> Study:
     """Plan, run and aggregate a study; see :func:`plan` for the arguments (``robots``: names,
     'all', 'paper' or URDF paths; default the paper's three morphologies). ``reference``: the
     robot the others are compared with (default the PUMA-like arm, as in the paper, when it
@@ -61,12 +61,14 @@ def run_study(cases=None, robots=None, bases=None, seams=None, cameras=None, *, 
     the relaxed counts of criteria 4 and 5 (weldcpp.study.relaxed). The dynamic-minus-static
     torques of each (case, robot)'s best posture go into ``dynamics`` (weldcpp.study.dynamics).
     With ``jobs`` > 1 every stage runs in one pool of worker processes (``pool``, or one
-    made here)."""
+    made here). ``threads``: the engine's threads per evaluation (default every core with
+    ``jobs`` 1, else 1 per worker; a caller that is itself one of many workers, as a
+    sensitivity task, passes 1)."""
     if pool is None and jobs > 1:
         with worker_pool(jobs) as own:
             return run_study(cases, robots, bases, seams, cameras, jobs=jobs, spin_step_deg=spin_step_deg,
                              relaxed=relaxed, progress=progress, relaxed_progress=relaxed_progress, pool=own,
-                             torque_model=torque_model, reference=reference)
+                             torque_model=torque_model, reference=reference, threads=threads)
     # 1. plan, 2. run: the records of every posture and run, in a fixed order.
     specs = plan(cases, robots, bases, seams, cameras, spin_step_deg, torque_model)
     try:
@@ -74,7 +76,7 @@ def run_study(cases=None, robots=None, bases=None, seams=None, cameras=None, *, 
     except ValueError as e:
         raise StudyError(str(e)) from None
     records, runs, profiles = [], [], {}
-    for spec, (recs, run, prof) in zip(specs, execute(specs, jobs, progress, pool)):
+    for spec, (recs, run, prof) in zip(specs, execute(specs, jobs, progress, pool, threads)):
         records += recs
         runs.append(run)
         if prof is not None:
@@ -107,7 +109,7 @@ def run_study(cases=None, robots=None, bases=None, seams=None, cameras=None, *, 
     # the robots ranked per case.
     add_dynamics(study)
     if relaxed:
-        add_relaxed(study, jobs, relaxed_progress, pool)
+        add_relaxed(study, jobs, relaxed_progress, pool, threads)
     study.comparison = compare(study.summary, reference)
     return study
 

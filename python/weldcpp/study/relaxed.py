@@ -63,8 +63,8 @@ def closest_one(target: tuple, threads: int = 0) -> dict:
     return out
 
 
-def _run(tasks: list[tuple], jobs: int, progress, pool=None):
-    fn = closest_one if jobs <= 1 else partial(closest_one, threads=1)
+def _run(tasks: list[tuple], jobs: int, progress, pool=None, threads: int | None = None):
+    fn = partial(closest_one, threads=(0 if jobs <= 1 else 1) if threads is None else threads)
     for x in pool_map(fn, tasks, jobs if len(tasks) > 1 else 1, pool):
         yield x
         if progress:
@@ -89,11 +89,11 @@ def relax_entry(e: dict, found: dict) -> dict:
             "camera": None, "seam": None}
 
 
-def add_relaxed(study: Study, jobs: int = 1, progress=None, pool=None) -> list[dict]:
+def add_relaxed(study: Study, jobs: int = 1, progress=None, pool=None, threads: int | None = None) -> list[dict]:
     """Search the closest parameters for :func:`targets` (into study.closest), add the
     relaxed counts to the base entries and summaries of criteria 4 and 5, and say in each
     summary which counts the morphology comparison uses (``compared_on``)."""
-    found = sorted(_run(targets(study), jobs, progress, pool),
+    found = sorted(_run(targets(study), jobs, progress, pool, threads),
                    key=lambda x: (x["case"], x["robot"], x["base"], x["seam"]))
     study.closest = found
     by_key = {(x["case"], x["robot"], x["base"], x["seam"]): x for x in found}

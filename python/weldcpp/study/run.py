@@ -35,11 +35,13 @@ def pool_map(fn, items: list, jobs: int, pool=None, chunksize: int = 1):
             yield from interrupts.checked(own.map(fn, items, chunksize=chunksize))
 
 
-def execute(specs: list[RunSpec], jobs: int = 1, progress=None, pool=None):
-    """Run the specs (in worker processes when jobs > 1), yielding results in spec order."""
+def execute(specs: list[RunSpec], jobs: int = 1, progress=None, pool=None, threads: int | None = None):
+    """Run the specs (in worker processes when jobs > 1), yielding results in spec order.
+    ``threads``: the engine's threads per evaluation (default: every core in this process,
+    1 in each worker)."""
     # Chunks keep one case per worker for a while (its scene is loaded once per process);
     # each worker evaluates on one thread, the processes share the cores.
-    fn = run_one if jobs <= 1 else partial(run_one, threads=1)
+    fn = partial(run_one, threads=(0 if jobs <= 1 else 1) if threads is None else threads)
     for out in pool_map(fn, specs, jobs, pool, chunksize=max(1, len(specs) // (8 * jobs))):
         yield out
         if progress:

@@ -45,6 +45,22 @@ class Study:
             out["sensitivity"] = self.sensitivity
         return out
 
+    # Issue 28: the tables as pandas DataFrames (weldcpp.frames; pandas is the "frames" extra).
+    TABLES = ("summary", "records", "runs", "bases", "comparison", "closest", "dynamics")
+
+    def to_dataframe(self, table: str = "summary"):
+        """A study.json table as a pandas DataFrame, one row per JSON row, the columns named
+        as its keys (default: the summary, one row per (case, robot); see TABLES)."""
+        from ..frames import frame
+
+        if table not in self.TABLES:
+            raise ValueError(f"table: expected one of {', '.join(self.TABLES)}, got {table!r}")
+        return frame(getattr(self, table))
+
+    def records_frame(self):
+        """The posture records (one row per posture of every run) as a DataFrame."""
+        return self.to_dataframe("records")
+
 
 def _sort_key(r: dict) -> tuple:
     return (r["case"], r["robot"], r["base"], r["seam"], CAMERAS.index(r["camera"]), r.get("posture", ""))

@@ -119,6 +119,12 @@ class EvaluationResult:
     criterion: Criterion
     best: PostureResult | None
 
+    def _repr_html_(self) -> str:
+        # A notebook shows the postures' verdicts and first failures (weldcpp.notebook).
+        from .notebook import result_html
+
+        return result_html(self)
+
 
 def _longest_run(ok: np.ndarray) -> tuple[int, int] | None:
     """The first longest run of True in ``ok``, as (first, last) sample indices. Vectorised

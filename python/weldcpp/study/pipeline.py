@@ -61,6 +61,12 @@ class Study:
         """The posture records (one row per posture of every run) as a DataFrame."""
         return self.to_dataframe("records")
 
+    def _repr_html_(self) -> str:
+        # A notebook shows the verdict: per case the ranking and winner (weldcpp.notebook).
+        from ..notebook import study_html
+
+        return study_html(self)
+
 
 def _sort_key(r: dict) -> tuple:
     return (r["case"], r["robot"], r["base"], r["seam"], CAMERAS.index(r["camera"]), r.get("posture", ""))

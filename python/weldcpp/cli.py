@@ -383,10 +383,11 @@ def cmd_export(args: argparse.Namespace) -> int:
                 raise study.StudyError(f"case {case.id}: unknown {what} {name!r}; {what}s: {', '.join(known)}")
         if args.camera not in study.CAMERAS:
             raise study.StudyError(f"unknown camera {args.camera!r}; cameras: {', '.join(study.CAMERAS)}")
-        if Path(args.out).suffix.lower() not in (".csv", ".json"):
-            raise study.StudyError(f"--out {args.out}: expected a .csv or .json file")
+        fmt = export.output_format(args.out, args.format)  # issue 28: robot programs too
         if Path(args.out).is_dir():
-            raise study.StudyError(f"--out {args.out}: is a folder, expected a .csv or .json file")
+            raise study.StudyError(f"--out {args.out}: is a folder, expected a file")
+        if args.period is not None and fmt != "urscript":
+            raise study.StudyError("--period: only for --format urscript (servoj's period)")
         res = evaluate(case, args.robot, args.base, args.seam, args.camera)
         chosen = res.best if args.posture is None else next((p for p in res.postures if p.label == args.posture), None)
         if chosen is None:
@@ -396,7 +397,13 @@ def cmd_export(args: argparse.Namespace) -> int:
         print(f"weldcpp export: {one_line(e)}", file=sys.stderr)
         return 2
     try:
-        written = [export.write_trajectory(args.out, res, chosen)]
+        if fmt in ("urscript", "rapid"):
+            written = export.write_program(args.out, fmt, res, chosen, args.period)
+        else:
+            written = [export.write_trajectory(args.out, res, chosen)]
+    except ValueError as e:  # no program of this posture (untracked samples, a bad --period)
+        print(f"weldcpp export: {one_line(e)}", file=sys.stderr)
+        return 2
     except OSError as e:
         return write_failure("export", "--out", args.out, e)
     if args.controller_files:
@@ -570,7 +577,14 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("export", help="a posture's joint trajectory (CSV or JSON), and the controller's files")
     _one_run_arguments(p, seam_required=True)
     p.add_argument("--posture", metavar="LABEL", help="the posture to export, e.g. S+E-W+ (default: the best)")
-    p.add_argument("--out", required=True, metavar="FILE", help="the trajectory, .csv or .json")
+    p.add_argument("--out", required=True, metavar="FILE",
+                   help="the trajectory (.csv, .json) or a robot program (.script URScript, .mod RAPID, with the "
+                        "trajectory's .csv beside it)")
+    p.add_argument("--format", choices=("csv", "json", "urscript", "rapid"),
+                   help="what --out holds (default: by its suffix); urscript: servoj at the sample period, "
+                        "rapid: timed MoveAbsJ")
+    p.add_argument("--period", type=_finite, metavar="S",
+                   help="with --format urscript: resample at this period at most (default: the sample period)")
     p.add_argument("--controller-files", metavar="DIR",
                    help="also write robot.urdf, scene.json and path.csv of the run (check_seam replays them)")
     p.set_defaults(func=cmd_export)

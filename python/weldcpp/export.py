@@ -109,5 +109,38 @@ def write_controller_files(folder: str | Path, case: Case, res: EvaluationResult
     return [urdf, scene, write_path(folder / "path.csv", res.path.times, res.path.contact_tips)]
 
 
-__all__ = ["PATH_HEADER", "SCENE_FORMAT", "TOOL", "scene_document", "trajectory_columns", "trajectory_rows",
-           "write_controller_files", "write_path", "write_trajectory"]
+# --- robot programs (issue 28: weldcpp export --format urscript|rapid; weldcpp.programs) ---
+
+# Each format's file suffixes; --out's suffix picks the format when --format is not given.
+SUFFIXES = {"csv": (".csv",), "json": (".json",), "urscript": (".script",), "rapid": (".mod", ".modx")}
+
+
+def output_format(out: str | Path, fmt: str | None = None) -> str:
+    """The format ``out`` is written in: ``fmt``, whose suffix ``out`` must have, or the one
+    its suffix names. ValueError naming --out otherwise."""
+    suffix = Path(out).suffix.lower()
+    if fmt is None:
+        fmt = next((f for f, sx in SUFFIXES.items() if suffix in sx), None)
+        if fmt is None:
+            raise ValueError(f"--out {out}: expected a .csv or .json file, or a robot program (.script URScript, "
+                             ".mod RAPID)")
+    elif fmt not in SUFFIXES:
+        raise ValueError(f"--format {fmt}: expected one of {', '.join(SUFFIXES)}")
+    elif suffix not in SUFFIXES[fmt]:
+        raise ValueError(f"--out {out}: --format {fmt} writes a {' or '.join(SUFFIXES[fmt])} file")
+    return fmt
+
+
+def write_program(file: str | Path, fmt: str, res: EvaluationResult, p: PostureResult,
+                  period: float | None = None) -> list[Path]:
+    """The posture as a robot program (weldcpp.programs) in ``file``, and beside it, with the
+    same name and .csv, the trajectory it was made from (write_trajectory), to check it by."""
+    from .programs import program
+
+    file = Path(file)
+    text = program(fmt, res, p, period)  # raises before anything is written
+    return [write_text(file, text), write_trajectory(file.with_suffix(".csv"), res, p)]
+
+
+__all__ = ["PATH_HEADER", "SCENE_FORMAT", "SUFFIXES", "TOOL", "output_format", "scene_document", "trajectory_columns",
+           "trajectory_rows", "write_controller_files", "write_path", "write_program", "write_trajectory"]

@@ -16,7 +16,7 @@ import math
 import time
 from dataclasses import dataclass
 
-from . import interrupts
+from . import interrupts, main_guard
 
 # Batches per worker when the batch size is left to run_tasks: enough for the load to even
 # out between workers, few enough for Dask's overhead per batch to vanish.
@@ -68,6 +68,10 @@ def client_for(jobs: int = 1, scheduler: str | None = None):
             raise ExecutionError(f"--scheduler {scheduler}: cannot connect ({e})") from None
     if jobs < 1:
         raise ExecutionError(f"--jobs: expected at least 1 worker, got {jobs}")
+    # Dask spawns its workers (unless configured to fork), each importing the main script
+    # again (weldcpp.main_guard).
+    if dask.config.get("distributed.worker.multiprocessing-method", "spawn") != "fork":
+        main_guard.check(f"jobs={jobs} starts {jobs} Dask worker processes", "jobs=0")
     # A SIGINT or SIGTERM while the cluster starts is raised once it has started, and closed
     # (issue 16: interrupted half-way, its workers stayed in "init" and Dask's exit hook
     # printed a traceback after "stopped by SIGTERM").

@@ -15,9 +15,12 @@ from __future__ import annotations
 
 import contextlib
 import ctypes
+import multiprocessing
 import os
 import signal
 from concurrent.futures import ProcessPoolExecutor
+
+from . import main_guard
 
 _PR_SET_PDEATHSIG = 1
 _STOP_TIMEOUT_S = 5.0  # a terminated worker that has not exited by then is killed
@@ -76,6 +79,10 @@ def stop(pool: ProcessPoolExecutor) -> None:
 @contextlib.contextmanager
 def worker_pool(jobs: int):
     """A ProcessPoolExecutor of ``jobs`` workers that stop with the parent (see above)."""
+    # Forked workers do not import the main script; spawned ones (macOS, Python 3.14's
+    # forkserver) do, and would run a script's unguarded study again (weldcpp.main_guard).
+    if multiprocessing.get_start_method() != "fork":
+        main_guard.check(f"jobs={jobs} starts {jobs} worker processes", "jobs=1")
     pool = ProcessPoolExecutor(max_workers=jobs, initializer=_init_worker, initargs=(os.getpid(),))
     try:
         yield pool

@@ -24,7 +24,7 @@ GUARD = 'if __name__ == "__main__":'
 def _run(tmp_path, body: str, timeout: float = 120) -> subprocess.CompletedProcess:
     script = tmp_path / "plain_script.py"
     script.write_text("print('START', flush=True)\n" + textwrap.dedent(body))
-    return subprocess.run([sys.executable, str(script)], cwd=tmp_path, capture_output=True, text=True,
+    return subprocess.run([sys.executable, str(script)], check=False, cwd=tmp_path, capture_output=True, text=True,
                           timeout=timeout, env={**os.environ, "WELDCPP_CACHE": str(tmp_path / "cache")})
 
 

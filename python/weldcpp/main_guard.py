@@ -39,9 +39,9 @@ def _guarded(source: str, line: int) -> bool:
     except (SyntaxError, ValueError):
         return True  # cannot tell: say nothing rather than stop a script that may be right
     for node in ast.walk(tree):
-        if isinstance(node, ast.If) and _is_main_test(node.test) and node.body:
-            if node.body[0].lineno <= line <= (node.body[-1].end_lineno or node.body[-1].lineno):
-                return True
+        if (isinstance(node, ast.If) and _is_main_test(node.test) and node.body
+                and node.body[0].lineno <= line <= (node.body[-1].end_lineno or node.body[-1].lineno)):
+            return True
     return False
 
 

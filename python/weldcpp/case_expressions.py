@@ -1,5 +1,5 @@
 """Case parameters and the arithmetic expressions that use them (spec: the uncertainty of a
-case's reconstructed dimensions; docs/case_files.md "Parameters and expressions").
+case's reconstructed dimensions; docs/file_formats.md "Parameters and expressions").
 
 A case file may declare named dimensions in a ``parameters:`` block, each with a nominal
 value, a range and a one-line reason::

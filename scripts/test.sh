@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# Set up, then run every test: the C++ suite (ctest) and the Python suite (pytest).
+# Set up with the test oracles (setup.sh --test: pyproject's `test` extra, GoogleTest,
+# headless Chromium), then run every test: the C++ suite (ctest) and the Python suite (pytest).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/setup.sh
+bash scripts/setup.sh --test
 
 # C++: the core alone (no Python), its GoogleTest suite, and an installed copy that the
 # example consumer (examples/cpp) is built against by tests/test_cpp_consumer.py.

@@ -1,5 +1,5 @@
 """Headless Chromium for the viewer's tests: Debian's chromium and chromium-driver (scripts/
-setup.sh installs them), driven by selenium with the browser's console log. Tests that need
+setup.sh --test installs them), driven by selenium with the browser's console log. Tests that need
 it skip with a clear message when no browser is installed."""
 
 from __future__ import annotations
@@ -19,7 +19,7 @@ WIDTH, HEIGHT = 1024, 680
 def chromium():
     """A headless Chromium (selenium WebDriver) with a WIDTH x HEIGHT viewport."""
     if not (CHROMIUM and DRIVER):
-        pytest.skip("no headless browser: install Debian's chromium and chromium-driver (scripts/setup.sh does)")
+        pytest.skip("no headless browser: install Debian's chromium and chromium-driver (scripts/setup.sh --test does)")
     from selenium import webdriver
     from selenium.webdriver.chrome.service import Service
 

@@ -41,8 +41,11 @@ def study_dir(tmp_path_factory):
 def test_study_html_holds_the_report(study_dir):
     md = (study_dir / "study.md").read_text()
     p = Page()
-    p.feed((study_dir / "study.html").read_text())
+    page = (study_dir / "study.html").read_text()
+    p.feed(page)
     assert p.scripts == 0
+    # It cites only what a user has (issue 28: it cited a spec/ folder that is not in the project).
+    assert "spec/" not in page and "spec/" not in md
     # The same tables as study.md: as many tables, and as many rows (header + body).
     md_tables = md.count("\n**")  # each Markdown table starts with its bold title
     assert p.tables == md_tables

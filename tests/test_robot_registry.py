@@ -1,8 +1,7 @@
 """The robot registry (weldcpp.robots, issue 26): the bundled robots come from their URDFs'
 <weldcpp> elements, a user's URDF is a robot anywhere a name is, and `weldcpp robots` lists
 them. Oracles: the spec's L_arm values and the reference's DH lengths (|a2| + |a3| for the
-UR-like, |a2| + |d4| for the others) written out here, the URDF files' own text, and the
-C++ default L_arm recomputed from the joint origins with numpy."""
+UR-like, |a2| + |d4| for the others) written out here, and the URDF files' own text."""
 
 from __future__ import annotations
 
@@ -10,7 +9,6 @@ import json
 import re
 import xml.etree.ElementTree as ET
 
-import numpy as np
 import pytest
 from test_cli_hostile import run_cli  # (exit code, stdout, stderr) of weldcpp.cli.main
 from weldcpp import robots
@@ -58,18 +56,9 @@ def test_a_user_urdf_is_a_robot_with_the_default_l_arm(tmp_path):
     info = robots.info(str(path))
     assert (info.name, info.group, info.morphology, info.l_arm) == ("my_arm", "user", "", None)
     assert info.ref == str(path.resolve())
-    # The C++ default: |o3 - o2| + |o5 - o3| between the movable joints' origins at q = 0,
-    # here from the URDF text (every joint origin of ur_like has rpy about x only).
-    origins, T = [], np.eye(4)
-    for j in ET.parse(path).getroot().iter("joint"):
-        if j.get("type") == "fixed":
-            break
-        xyz = [float(x) for x in j.find("origin").get("xyz").split()]
-        roll = float(j.find("origin").get("rpy").split()[0])
-        c, s = np.cos(roll), np.sin(roll)
-        T = T @ np.array([[1, 0, 0, xyz[0]], [0, c, -s, xyz[1]], [0, s, c, xyz[2]], [0, 0, 0, 1]])
-        origins.append(T[:3, 3])
-    expected = np.linalg.norm(origins[2] - origins[1]) + np.linalg.norm(origins[4] - origins[2])
+    # issue 28: upper arm plus forearm, ur_like's a2 + a3 (urdf/make_urdf.py), not the C++
+    # default |o3 - o2| + |o5 - o3| between joint origins (0.7517 m: it counts d4 and d5).
+    expected = 0.38 + 0.355
     assert robots.load(info).l_arm == pytest.approx(expected, abs=1e-12)
 
 
@@ -128,7 +117,7 @@ def test_cli_check_runs_a_user_urdf(tmp_path, capsys):
     assert code == 0, err
     bundled = json.loads(out)[0]
     # The same arm: the same postures and verdicts, named my_arm. Case 1's criterion is a
-    # height in units of L_arm, which is the C++ default here (no <weldcpp> element).
+    # height in units of L_arm, robots.arm_length's here (no <weldcpp> element).
     l_arm = robots.load(str(path)).l_arm
     assert mine["run"]["robot"] == "my_arm"
     assert mine["run"]["value"] * l_arm == pytest.approx(bundled["run"]["value"] * 0.735, abs=1e-5)

@@ -94,7 +94,6 @@ def _payload_gravity(urdf_path, q) -> np.ndarray:
     axes = {j.get("name"): np.array([float(v) for v in (j.find("axis").get("xyz") if j.find("axis") is not None
                                                          else "1 0 0").split()])
             for j in root.iterfind("joint")}
-    g = np.array([0.0, 0.0, -9.81])
     tau = np.zeros(6)
     bodies = set()
     for name in ("torch", "hose_package"):
@@ -104,14 +103,22 @@ def _payload_gravity(urdf_path, q) -> np.ndarray:
     for name in bodies:
         m = float(inertial[name].find("mass").get("value"))
         com = np.array([float(v) for v in inertial[name].find("origin").get("xyz").split()])
-        frame = data.oMf[model.getFrameId(name)]
-        c = frame.rotation @ com + frame.translation
-        # The joints that move this body: those whose subtree holds its parent joint.
-        joint = model.frames[model.getFrameId(name)].parentJoint
-        while joint > 0:
-            o, z = data.oMi[joint].translation, data.oMi[joint].rotation @ axes[model.names[joint]]
-            tau[joint - 1] -= m * np.cross(z, c - o) @ g
-            joint = model.parents[joint]
+        tau += point_mass_gravity(model, data, axes, name, m, com)
+    return tau
+
+
+def point_mass_gravity(model, data, axes: dict, link: str, mass: float, com) -> np.ndarray:
+    """G_j = -m (z_j x (c - o_j)) . g of a point mass at ``com`` in ``link``'s frame, over the
+    joints that move it, on Pinocchio's placed frames (``axes``: joint name -> URDF axis)."""
+    frame = data.oMf[model.getFrameId(link)]
+    c = frame.rotation @ np.asarray(com, dtype=float) + frame.translation
+    tau = np.zeros(6)
+    # The joints that move this body: those whose subtree holds its parent joint.
+    joint = model.frames[model.getFrameId(link)].parentJoint
+    while joint > 0:
+        o, z = data.oMi[joint].translation, data.oMi[joint].rotation @ axes[model.names[joint]]
+        tau[joint - 1] -= mass * np.cross(z, c - o) @ np.array([0.0, 0.0, -9.81])
+        joint = model.parents[joint]
     return tau
 
 

@@ -40,6 +40,7 @@ Vec3 = tuple[Coord, Coord, Coord]
 OptDeg3 = Optional[tuple[Degrees, Degrees, Degrees]]
 OptRad3 = Optional[tuple[Radians, Radians, Radians]]
 OptPair = Optional[tuple[str, str]]
+OptName = Optional[Annotated[str, Field(min_length=1, max_length=4096)]]
 
 
 class _Strict(BaseModel):
@@ -294,6 +295,11 @@ class CaseSpec(_Strict):
     criterion: CriterionSpec
     picture: PictureSpec = PictureSpec()
     parameters: Parameters = {}  # already substituted into scene, bases and seams
+    # The robot and the tool this case is welded with (weldcpp.robot_options): the defaults
+    # of a command's --robot and --tool; a bundled name or a URDF path, and a pose, link
+    # name or tool file (weldcpp.tools), paths relative to the case file.
+    robot: OptName = None
+    tool: OptName = None
 
     @model_validator(mode="after")
     def _references(self):

@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import cases, interrupts, robots
+from . import cases, interrupts, robot_options, robots
 from .messages import one_line, write_failure
 
 
@@ -404,7 +404,8 @@ def cmd_export(args: argparse.Namespace) -> int:
             written += export.write_controller_files(args.controller_files, case, res)
         except OSError as e:
             return write_failure("export", "--controller-files", args.controller_files, e)
-    print(f"{case.id} {args.robot} base {args.base} seam {args.seam} camera {args.camera}: posture {chosen.label} "
+    print(f"{case.id} {robots.info(args.robot).name} base {args.base} seam {args.seam} camera {args.camera}: "
+          f"posture {chosen.label} "
           f"({'FEASIBLE' if chosen.feasible else 'infeasible'}, {100 * chosen.feasible_fraction:.1f} % of "
           f"{len(res.path)} samples); wrote {', '.join(str(p) for p in written)}")
     return 0
@@ -495,8 +496,10 @@ def _placement_client(stack, jobs: int, scheduler: str | None):
 def _one_run_arguments(p: argparse.ArgumentParser, seam_required: bool) -> None:
     """CASE, --robot, --base, --seam, --camera: one (case, robot, base, seam, camera)."""
     p.add_argument("case", metavar="CASE", help="a bundled case id (case1 ... case5) or a case file")
-    p.add_argument("--robot", required=True, metavar="ROBOT",
-                   help=f"a bundled robot ({', '.join(robots.names())}) or a URDF file")
+    p.add_argument("--robot", metavar="ROBOT",
+                   help=f"a bundled robot ({', '.join(robots.names())}), a URDF or xacro file (default: the case "
+                        "file's robot:)")
+    robot_options.add_arguments(p)
     p.add_argument("--base", required=True, metavar="BASE")
     p.add_argument("--seam", required=seam_required, metavar="SEAM",
                    help=None if seam_required else "default: every seam of the case")
@@ -527,7 +530,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("cases", nargs="*", metavar="CASE", help="bundled case ids or case files (default: all five)")
     p.add_argument("--robots", nargs="+", metavar="ROBOT",
                    help=f"robot names ({', '.join(robots.names())}), 'all' (every bundled robot), 'paper' (the "
-                        "paper's three morphologies, the default) or URDF files")
+                        "paper's three morphologies, the default) or URDF or xacro files")
+    robot_options.add_arguments(p, default_robots=[robots.PAPER])
     p.add_argument("--reference", metavar="ROBOT",
                    help="the robot the others are compared with (default: puma_like, as in the paper, when it is "
                         "in the study, else the first by name)")
@@ -618,6 +622,7 @@ def main(argv: list[str] | None = None) -> int:
     interrupts.clear()
     try:
         with interrupts.quiet_lost_raises():
+            robot_options.apply(args)  # --tool, --l-arm, --package-path: the robots rewritten to their copies
             return args.func(args)
     except KeyboardInterrupt as e:
         signum = e.args[0] if e.args and isinstance(e.args[0], int) else signal.SIGINT

@@ -10,6 +10,7 @@ import contextlib
 import sys
 from pathlib import Path
 
+from .. import robot_options
 from ..messages import one_line, write_failure
 
 
@@ -87,6 +88,7 @@ def add_parser(sub) -> None:
     p.add_argument("cases", nargs="*", metavar="CASE", help="bundled case ids or case files (default: all five)")
     p.add_argument("--robots", nargs="+", metavar="ROBOT",
                    help="names, 'all', 'paper' or URDF files (default: puma_like ur_like, the paper's comparison)")
+    robot_options.add_arguments(p, default_robots=["puma_like", "ur_like"])
     p.add_argument("--reference", metavar="ROBOT", help="the robot the others are compared with (default puma_like)")
     p.add_argument("--parameters", nargs="+", metavar="P", help="the parameters to vary (default: all of each case)")
     p.add_argument("--method", choices=METHODS, default="oat", help="oat (default), morris or sobol")

@@ -6,6 +6,7 @@ from __future__ import annotations
 import argparse
 import sys
 
+from .. import robot_options, robots
 from ..messages import one_line, write_failure
 from .run import ViewerError, build_run, load_case
 
@@ -36,7 +37,7 @@ def cmd_view(args: argparse.Namespace) -> int:
             return 2
         except OSError as e:  # named by --export, not by the hidden temporary file
             return write_failure("view", "--export", args.export, e)
-        print(f"wrote {out} ({case.id} {run.robot} base {run.base} seam {run.seam} camera {run.camera}, posture "
+        print(f"wrote {out} ({case.id} {robots.info(run.robot).name} base {run.base} seam {run.seam} camera {run.camera}, posture "
               f"{run.posture.label}); open it in a browser, no server needed")
         return 0
     from .app import serve_forever, start
@@ -44,7 +45,7 @@ def cmd_view(args: argparse.Namespace) -> int:
     viewer, port = start(run, args.host, args.port, placement)
     if args.port and port != args.port:
         print(f"weldcpp view: port {args.port} is busy; serving on port {port} instead", flush=True)
-    print(f"weldcpp view: {case.id} {run.robot} base {run.base} seam {run.seam} at http://{args.host}:{port}/ "
+    print(f"weldcpp view: {case.id} {robots.info(run.robot).name} base {run.base} seam {run.seam} at http://{args.host}:{port}/ "
           "(Ctrl+C stops)", flush=True)
     serve_forever(viewer)
     return 0
@@ -53,7 +54,9 @@ def cmd_view(args: argparse.Namespace) -> int:
 def add_parser(sub) -> None:
     p = sub.add_parser("view", help="the 3D viewer in the browser (viser), or a static HTML page of one run")
     p.add_argument("case", metavar="CASE", help="a bundled case id (case1 ... case5) or a case file")
-    p.add_argument("--robot", default="ur_like", metavar="ROBOT", help="ur_like (default) or puma_like")
+    p.add_argument("--robot", metavar="ROBOT",
+                   help="a bundled robot, a URDF or xacro file (default: the case file's robot:, else ur_like)")
+    robot_options.add_arguments(p, default_robots="ur_like")
     p.add_argument("--base", metavar="BASE", help="default: the case's first base")
     p.add_argument("--seam", metavar="SEAM", help="default: the case's first seam")
     p.add_argument("--camera", default="front", metavar="CAMERA", help="front (default), behind or free")

@@ -396,3 +396,19 @@ def test_a_case_file_names_its_robot_and_tool(tmp_path, capsys):
     # --tool on the command line wins over the case's: a pose 0.1 m further out changes the run.
     moved, _ = _check(capsys, str(case), "--base", "A", "--seam", "1", "--camera", "behind", "--tool=0,0,0.3,0,45,0")
     assert [p["feasible_fraction"] for p in moved["postures"]] != [p["feasible_fraction"] for p in mine["postures"]]
+
+
+def test_the_tool_file_of_the_docs_is_valid_and_means_what_it_says(tmp_path):
+    """docs/robots.md's example: its contact tip and its mass reach the robot."""
+    from pathlib import Path
+
+    text = (Path(__file__).resolve().parents[1] / "docs" / "robots.md").read_text()
+    block = text.split("### The tool (TCP)")[1].split("```yaml\n")[1].split("```")[0]
+    info = tools.with_tool("ur10e", str(_tool_file(tmp_path, block, "docs.yaml")))
+    q = np.array([0.3, -1.0, 1.2, -0.5, 1.1, 0.2])
+    flange = _pin_frame(robots.urdf_path("ur10e"), "flange", q)
+    np.testing.assert_allclose(robots.load(info, tool="contact_tip").fk(q), flange @ _hand_pose(0.04, 0, 0.2, 0, 45, 0),
+                               atol=1e-12)
+    # The same torch as the bundled one (1.5 kg at (0.03, 0, 0.08)): the same static torques.
+    np.testing.assert_allclose(robots.load(info).gravity_torques(q), robots.load("ur10e").gravity_torques(q), atol=1e-9)
+    assert [s["type"] for s in robots.load(info).collision_geometry["camera"]] == ["box"]

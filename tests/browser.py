@@ -16,8 +16,8 @@ DRIVER = shutil.which("chromedriver")
 WIDTH, HEIGHT = 1024, 680
 
 
-def chromium():
-    """A headless Chromium (selenium WebDriver) with a WIDTH x HEIGHT viewport."""
+def chromium(width: int = WIDTH, height: int = HEIGHT):
+    """A headless Chromium (selenium WebDriver) with a ``width`` x ``height`` viewport."""
     if not (CHROMIUM and DRIVER):
         pytest.skip("no headless browser: install Debian's chromium and chromium-driver (scripts/setup.sh --test does)")
     from selenium import webdriver
@@ -26,7 +26,7 @@ def chromium():
     opts = webdriver.ChromeOptions()
     opts.binary_location = CHROMIUM
     for a in ("--headless=new", "--no-sandbox", "--disable-dev-shm-usage", "--use-gl=angle", "--use-angle=swiftshader",
-              "--enable-unsafe-swiftshader", "--ignore-gpu-blocklist", f"--window-size={WIDTH},{HEIGHT}",
+              "--enable-unsafe-swiftshader", "--ignore-gpu-blocklist", f"--window-size={width},{height}",
               "--force-device-scale-factor=1", "--hide-scrollbars"):
         opts.add_argument(a)
     opts.set_capability("goog:loggingPrefs", {"browser": "ALL"})
@@ -34,7 +34,7 @@ def chromium():
     driver.set_page_load_timeout(60)
     # The viewport, not the window, is WIDTH x HEIGHT (headless windows have no chrome, but be sure).
     driver.execute_cdp_cmd("Emulation.setDeviceMetricsOverride",
-                           {"width": WIDTH, "height": HEIGHT, "deviceScaleFactor": 1, "mobile": False})
+                           {"width": width, "height": height, "deviceScaleFactor": 1, "mobile": False})
     return driver
 
 

@@ -51,7 +51,8 @@ def test_study_html_holds_the_report(study_dir):
     assert p.tables == md_tables
     assert p.rows == sum(1 for line in md.splitlines() if line.startswith("| ")) - 0
     pngs = sorted((study_dir / "plots").glob("*.png"))
-    assert pngs and len(p.imgs) == len(pngs) and all(s.startswith("data:image/png;base64,") for s in p.imgs)
+    # Every plot once; the verdict's pictures are some of them again.
+    assert pngs and len(set(p.imgs)) == len(pngs) and all(s.startswith("data:image/png;base64,") for s in p.imgs)
     for h in p.hrefs:
         if h.startswith("#"):
             assert h[1:] in p.ids, f"contents link {h} lands nowhere"
@@ -75,5 +76,29 @@ def test_study_html_opens_in_the_browser(study_dir):
         assert browser.console_errors(d) == []
         shot = browser.screenshot(d)
         assert not browser.blank(shot)
+    finally:
+        d.quit()
+
+
+def test_study_html_opens_with_the_verdict(study_dir):
+    """issue 28: at 1400 x 900 the first screen holds the verdict, the robots ranked per case
+    with the winner and its margin (the values of study.json's comparison), and no table
+    widens the page: the wide ones scroll in their own box."""
+    import json
+
+    from selenium.webdriver.common.by import By
+
+    comparison = json.loads((study_dir / "study.json").read_text())["comparison"]
+    d = browser.chromium(1400, 900)
+    try:
+        d.get((study_dir / "study.html").as_uri())
+        table = d.find_element(By.ID, "verdict-ranking")
+        bottom = d.execute_script("const r = arguments[0].getBoundingClientRect(); return r.bottom;", table)
+        assert 0 < bottom <= 900
+        rows = [[c.text for c in tr.find_elements(By.TAG_NAME, "td")] for tr in table.find_elements(By.TAG_NAME, "tr")[1:]]
+        assert [r[0] for r in rows] == [e["case"] for e in comparison]
+        for r, e in zip(rows, comparison):
+            assert r[5] == (", ".join(e["winners"]) or "–")
+        assert d.execute_script("return document.documentElement.scrollWidth") <= 1400
     finally:
         d.quit()

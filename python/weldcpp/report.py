@@ -204,6 +204,15 @@ def markdown(study: Study, tables: dict[str, list[Table]], plots: list[str]) -> 
              ("Criteria and figures as the README (\"The study\") and docs/feasibility.md define them; percentages of the joint limits; joints "
              "numbered from 1; the first failure is the one that ends the best posture's longest feasible part. "
              "\"camera kept\" is the best of front and behind, \"free\" the best of all three options."), ""]
+    # issue 28: the verdict first (the summary's ranking), then the details.
+    ranking = next((t for t in tables["summary"] if t.name == "ranking"), None)
+    if ranking is not None:
+        from .report_html import verdict_pictures
+
+        lines += ["## Verdict", "", ranking.markdown(), ""]
+        pics = verdict_pictures(data, [Path(p) for p in plots])
+        if pics:
+            lines += ["Pictures (the winner's bases): " + ", ".join(f"[{p.stem}](plots/{p.name})" for p in pics), ""]
     for case, tabs in tables.items():
         if case in ("summary", "placement", "sensitivity"):
             continue

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import base64
 import html
+from dataclasses import replace
 from pathlib import Path
 
 from .plot_comparison import COMPARISON_PLOT
@@ -19,7 +20,20 @@ th,td{border:1px solid #ccc;padding:2px 6px;text-align:right;white-space:nowrap}
 td:first-child,th:first-child{text-align:left}caption{text-align:left;font-weight:bold;padding:4px 0}
 nav ul{margin:4px 0}figure{margin:12px 0}figure img{max-width:min(100%,1100px);border:1px solid #ddd}
 figcaption{font-size:12px;color:#555}.notes{font-size:12px;color:#444;white-space:pre-line}
+.thumbs{display:flex;flex-wrap:wrap;gap:8px}.thumbs figure{margin:0}.thumbs img{max-width:260px}
 """
+
+
+def verdict_pictures(data: dict, plots: list[Path]) -> list[Path]:
+    """Per case, the picture of its winner's bases (the reference's where no robot wins)."""
+    by_name = {p.name: p for p in plots}
+    out = []
+    for e in data.get("comparison", []):
+        robot = (e["winners"] or [e["reference"]])[0]
+        pic = by_name.get(f"{e['case']}_{robot}_bases.png")
+        if pic is not None:
+            out.append(pic)
+    return out
 
 
 def _id(text: str) -> str:
@@ -46,9 +60,9 @@ def table_html(t: Table, links: dict[tuple, str] | None = None, key_of=None) -> 
                                                          if notes else ""))
 
 
-def _image(path: Path) -> str:
+def _image(path: Path, prefix: str = "") -> str:
     data = base64.b64encode(path.read_bytes()).decode("ascii")
-    return (f'<figure id="{_id(path.stem)}"><img alt="{html.escape(path.stem)}" src="data:image/png;base64,{data}">'
+    return (f'<figure id="{prefix}{_id(path.stem)}"><img alt="{html.escape(path.stem)}" src="data:image/png;base64,{data}">'
             f'<figcaption>{html.escape(path.stem)}</figcaption></figure>')
 
 
@@ -62,6 +76,14 @@ def document(data: dict, titles: dict[str, str], tables: dict[str, list[Table]],
              (f"<p>Cases {html.escape(', '.join(s['cases']))}; robots {html.escape(', '.join(s['robots']))}; "
               f"cameras {html.escape(', '.join(s['cameras']))}. Criteria and figures as the README (&quot;The study&quot;) and docs/feasibility.md define "
               "them; percentages of the joint limits; joints numbered from 1.</p>")]
+    # issue 28: the page opens with the verdict, the robots ranked per case with the winner's
+    # margin, and each case's picture; the details follow.
+    ranking = next((t for t in tables["summary"] if t.name == "ranking"), None)
+    if ranking is not None:
+        thumbs = "".join(_image(p, "verdict-") for p in verdict_pictures(data, plots))
+        # A copy under its own id: the summary shows the same table.
+        parts.append('<section id="verdict"><h2>Verdict</h2>' + table_html(replace(ranking, name="verdict-ranking"))
+                     + (f'<div class="thumbs">{thumbs}</div>' if thumbs else "") + "</section>")
     cases = [c for c in tables if c != "summary"]
     parts.append("<nav><h2>Contents</h2><ul>" + "".join(
         f'<li><a href="#{_id(c)}">{html.escape(c)}: {html.escape(titles.get(c, ""))}</a></li>' for c in cases)

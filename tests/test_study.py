@@ -189,3 +189,13 @@ def test_closest_parameters_and_relaxed_counts_where_the_defaults_fail(small, mo
         assert summ["compared_on"] == "defaults"
         assert summ["criterion_value_relaxed"] == max(len(done[summ["robot"], b] | {"1.1"}) for b in "AB")
 
+
+
+def test_progress_reaches_the_number_of_runs():
+    # Issue 28: run_study zips the plan with the results, so a progress call placed after
+    # the yield is never made for the last run and the bar stopped at N-1/N. Case 1 has one
+    # base and one seam: with two cameras, one robot, that is 2 runs.
+    calls = []
+    study.run_study(["case1"], ["ur_like"], cameras=["front", "behind"], spin_step_deg=30.0, relaxed=False,
+                    progress=calls.append)
+    assert sum(calls) == 2

@@ -66,9 +66,11 @@ def closest_one(target: tuple, threads: int = 0) -> dict:
 def _run(tasks: list[tuple], jobs: int, progress, pool=None, threads: int | None = None):
     fn = partial(closest_one, threads=(0 if jobs <= 1 else 1) if threads is None else threads)
     for x in pool_map(fn, tasks, jobs if len(tasks) > 1 else 1, pool):
-        yield x
+        # Counted before the yield, as in study.run.execute: a consumer that stops at
+        # the last result never resumes the generator.
         if progress:
             progress(1)
+        yield x
 
 
 def relax_entry(e: dict, found: dict) -> dict:

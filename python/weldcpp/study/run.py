@@ -43,9 +43,11 @@ def execute(specs: list[RunSpec], jobs: int = 1, progress=None, pool=None, threa
     # each worker evaluates on one thread, the processes share the cores.
     fn = partial(run_one, threads=(0 if jobs <= 1 else 1) if threads is None else threads)
     for out in pool_map(fn, specs, jobs, pool, chunksize=max(1, len(specs) // (8 * jobs))):
-        yield out
+        # Counted before the yield: run_study zips the results with the plan and so never
+        # resumes this generator after the last one (the bar stopped at N-1/N).
         if progress:
             progress(1)
+        yield out
 
 
 __all__ = ["execute", "pool_map", "run_one"]

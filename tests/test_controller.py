@@ -10,6 +10,7 @@ import csv
 import json
 import math
 import re
+import shutil
 import subprocess
 
 import numpy as np
@@ -72,6 +73,28 @@ def test_round_trip_gives_the_same_verdicts_and_trajectory(tmp_path, check_seam,
                if np.allclose(np.nan_to_num(p.q, nan=1e9), np.nan_to_num(cpp_q, nan=1e9), atol=1e-9, rtol=0)]
     assert matches, "the C++ best trajectory is none of Python's postures"
     np.testing.assert_allclose([float(row["t"]) for row in rows], res.path.times, rtol=0, atol=1e-12)
+
+
+def test_exported_folder_is_relocatable(tmp_path, check_seam):
+    # Issue 28: scene.json named the workpiece mesh by its absolute path, so the folder
+    # copied to a controller lost it. Case 4 (a mesh tube) exported from a copy of its
+    # file and mesh; the folder moved, the copy deleted: check_seam on the moved folder
+    # must still see the tube, i.e. give weldcpp.evaluate's verdicts.
+    src = tmp_path / "src"
+    (src / "meshes").mkdir(parents=True)
+    shutil.copy(weldcpp.cases.bundled()[3], src / "case4.yaml")
+    shutil.copy(weldcpp.cases.bundled()[3].parent / "meshes" / "case4_tube.stl", src / "meshes")
+    _, robot, base, seam, camera = RUNS[1]
+    folder = export(tmp_path, str(src / "case4.yaml"), robot, base, seam, camera)
+    moved = shutil.move(folder, tmp_path / "elsewhere")
+    shutil.rmtree(src)
+    meshes = [o for o in json.loads((moved / "scene.json").read_text())["objects"] if o["kind"] == "mesh"]
+    assert meshes and all(not o["path"].startswith("/") and (moved / o["path"]).is_file() for o in meshes)
+    r = replay(check_seam, moved, tmp_path / "best.csv")
+    res = weldcpp.evaluate(*RUNS[1])
+    assert r.returncode == (0 if any(p.feasible for p in res.postures) else 1), r.stderr
+    verdicts = [line.split(" ", 1) for line in r.stdout.splitlines()]
+    assert [(lab, v == "FEASIBLE") for lab, v in verdicts] == [(p.label, p.feasible) for p in res.postures]
 
 
 def test_exported_trajectory_against_the_dh_oracle(tmp_path):

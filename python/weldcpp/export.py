@@ -22,6 +22,7 @@ PATH_HEADER = "t,x,y,z,qx,qy,qz,qw"
 # The tool frame the paths are tracked at (weldcpp.evaluate: the stick-out is a welding
 # parameter, so the contact tip is the robot's fixed tool, spec/robots.md "Torch").
 TOOL = "contact_tip"
+MESH_FOLDER = "meshes"  # the controller folder's copies of the scene's mesh files
 
 
 def _g(x: float) -> str:
@@ -97,16 +98,38 @@ def write_path(file: str | Path, times: np.ndarray, poses: np.ndarray) -> Path:
 
 def write_controller_files(folder: str | Path, case: Case, res: EvaluationResult,
                            spin_step_deg: float = 10.0) -> list[Path]:
-    """robot.urdf (the robot's URDF), scene.json and path.csv (the run's contact-tip poses
-    and times) in ``folder``: ``check_seam robot.urdf scene.json path.csv`` replays the run."""
+    """robot.urdf (the robot's URDF), scene.json, its meshes (in meshes/) and path.csv (the
+    run's contact-tip poses and times) in ``folder``: ``check_seam robot.urdf scene.json
+    path.csv`` replays the run, wherever the folder is moved."""
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     urdf = folder / "robot.urdf"
     with atomic_path(urdf) as tmp:
         shutil.copyfile(robots.urdf_path(res.robot), tmp)
     document = scene_document(case, res.base, res.camera, spin_step_deg)
+    meshes = _copy_meshes(folder, document["objects"])
     scene = write_text(folder / "scene.json", json.dumps(document, indent=1) + "\n")
-    return [urdf, scene, write_path(folder / "path.csv", res.path.times, res.path.contact_tips)]
+    return [urdf, *meshes, scene, write_path(folder / "path.csv", res.path.times, res.path.contact_tips)]
+
+
+def _copy_meshes(folder: Path, objects: list[dict]) -> list[Path]:
+    """Each mesh object's file copied into folder/meshes and its path made relative to the
+    scene file (check_seam reads it so), so that the folder can be moved to a controller
+    whole. Two different files of one name are told apart by their object's index."""
+    copies: dict[str, Path] = {}  # source path -> its copy
+    for i, o in enumerate(objects):
+        if o["kind"] != "mesh":
+            continue
+        source = o["path"]
+        if source not in copies:
+            name = Path(source).name
+            if any(c.name == name for c in copies.values()):
+                name = f"{i}_{name}"
+            copies[source] = folder / MESH_FOLDER / name
+            with atomic_path(copies[source]) as tmp:
+                shutil.copyfile(source, tmp)
+        o["path"] = f"{MESH_FOLDER}/{copies[source].name}"
+    return list(copies.values())
 
 
 __all__ = ["PATH_HEADER", "SCENE_FORMAT", "TOOL", "scene_document", "trajectory_columns", "trajectory_rows",

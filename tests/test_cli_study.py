@@ -239,7 +239,8 @@ def test_check_prints_the_verdict_and_the_first_failure(capsys):
 
 
 def test_check_json_holds_the_records(capsys):
-    assert cli.main(["check", "case1", "--robot", "puma_like", "--base", "A", "--camera", "behind", "--json"]) == 0
+    # Exit 1: no posture of this run is feasible (as check_seam; test_case_checks).
+    assert cli.main(["check", "case1", "--robot", "puma_like", "--base", "A", "--camera", "behind", "--json"]) == 1
     data = json.loads(capsys.readouterr().out)
     assert len(data) == 1 and data[0]["run"]["seam"] == "1"
     res = weldcpp.evaluate("case1", "puma_like", "A", "1", "behind")
@@ -252,3 +253,4 @@ def test_main_sh_runs_the_study():
     script = (Path(__file__).resolve().parents[1] / "scripts" / "main.sh").read_text()
     assert "weldcpp study" in script
     assert os.access(Path(__file__).resolve().parents[1] / "scripts" / "main.sh", os.R_OK)
+

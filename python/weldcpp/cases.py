@@ -26,6 +26,7 @@ import numpy as np
 from pydantic import ValidationError
 from scipy.spatial.transform import Rotation
 
+from .case_checks import check_seams, geometry_warnings
 from .case_expressions import Parameter, substitute, values_of
 from .case_input import (
     MAX_ERROR_LINES,
@@ -153,6 +154,9 @@ class Case:
             except ValueError as e:
                 raise CaseError(f"{file}: seams.{name}.segments: {e}") from None
             self._check_samples(name)
+        check_seams(self)
+        # One line each (a floating base, a scene in mm): the CLI prints them on stderr.
+        self.warnings = tuple(geometry_warnings(self))
 
     def _check_samples(self, name: str) -> None:
         """issue 16: a long seam or a tiny max_step_m must fail here, not ask numpy for

@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from . import cases, interrupts, robots
-from .messages import one_line, write_failure
+from .messages import one_line, print_warnings, write_failure
 
 
 class _Parser(argparse.ArgumentParser):
@@ -223,6 +223,8 @@ def cmd_study(args: argparse.Namespace) -> int:
         except ValueError as e:  # StudyError, a case file that does not validate, a bad --out
             print(f"weldcpp study: {one_line(e)}", file=sys.stderr)
             raise _Exit(2) from None
+        for file in sorted({s.case_file for s in specs}):
+            print_warnings("study", study.load_case_cached(file))
         if note:
             print(f"weldcpp study: {note}", file=sys.stderr)
         # One pool of workers for the evaluations, the plots and the closest-parameter
@@ -342,6 +344,7 @@ def cmd_check(args: argparse.Namespace) -> int:
     except ValueError as e:
         print(f"weldcpp check: {one_line(e)}", file=sys.stderr)
         return 2
+    print_warnings("check", case)
     out = []
     for seam in [args.seam] if args.seam else case.seams:
         robot = robots.info(args.robot)  # results name it; the engine loads it by its ref
@@ -349,9 +352,11 @@ def cmd_check(args: argparse.Namespace) -> int:
                              torque_model=args.torque_model)
         res = evaluate(case, robot.ref, args.base, seam, args.camera, torque_model=args.torque_model)
         out.append((res, study.run_record(spec, res), [study.posture_record(spec, res, p) for p in res.postures]))
+    # As check_seam: exit 1 when a seam checked has no feasible posture.
+    code = 0 if all(any(p.feasible for p in res.postures) for res, _, _ in out) else 1
     if args.json:
         print(json.dumps([{"run": run, "postures": recs} for _, run, recs in out], indent=1, sort_keys=True))
-        return 0
+        return code
     for res, run, recs in out:
         print(f"{case.id} {run['robot']} base {args.base} seam {run['seam']} camera {args.camera}: "
               f"{run['criterion']} = {run['value']:.4g} {run['unit']} (best posture {run['best_posture']}, "
@@ -368,7 +373,7 @@ def cmd_check(args: argparse.Namespace) -> int:
                 reason = _DYNAMIC_TORQUE if f["rule"] == "torque" and args.torque_model == "dynamic" else _REASONS[f["rule"]]
                 line += f"; first failure: {f['rule']} ({f['what']}) at s = {f['s_m']:.3f} m: {reason}"
             print(line)
-    return 0
+    return code
 
 
 def cmd_export(args: argparse.Namespace) -> int:
@@ -387,6 +392,7 @@ def cmd_export(args: argparse.Namespace) -> int:
             raise study.StudyError(f"--out {args.out}: expected a .csv or .json file")
         if Path(args.out).is_dir():
             raise study.StudyError(f"--out {args.out}: is a folder, expected a .csv or .json file")
+        print_warnings("export", case)
         res = evaluate(case, args.robot, args.base, args.seam, args.camera)
         chosen = res.best if args.posture is None else next((p for p in res.postures if p.label == args.posture), None)
         if chosen is None:
@@ -426,6 +432,7 @@ def cmd_place(args: argparse.Namespace) -> int:
         try:
             path = str(study.resolve_case(args.case))
             _check_run_arguments(args, study.load_case_cached(path))
+            print_warnings("place", study.load_case_cached(path))
             swept = _place_robots(args)
             if args.jobs < 0:
                 raise study.StudyError(f"--jobs: expected 0 (in this process) or more workers, got {args.jobs}")

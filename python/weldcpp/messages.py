@@ -23,10 +23,17 @@ def one_line(e: BaseException) -> str:
     return out
 
 
+def print_warnings(command: str, case) -> None:
+    """The case's warnings (Case.warnings: a floating base, a scene in mm), one line each on
+    stderr: the run goes on, but its answer is likely not the one meant."""
+    for line in case.warnings:
+        print(f"weldcpp {command}: warning: {line}", file=sys.stderr)
+
+
 def write_failure(command: str, option: str, target, e: OSError) -> int:
     """Print "weldcpp COMMAND: OPTION TARGET: cannot write (REASON)"; return the exit code."""
     print(f"weldcpp {command}: {option} {target}: cannot write ({e.strerror or e})", file=sys.stderr)
     return 1 if e.errno in WRITE_FAULTS else 2
 
 
-__all__ = ["WRITE_FAULTS", "one_line", "write_failure"]
+__all__ = ["WRITE_FAULTS", "one_line", "print_warnings", "write_failure"]

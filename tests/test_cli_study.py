@@ -254,3 +254,13 @@ def test_main_sh_runs_the_study():
     assert "weldcpp study" in script
     assert os.access(Path(__file__).resolve().parents[1] / "scripts" / "main.sh", os.R_OK)
 
+
+def test_one_robot_says_there_is_nothing_to_compare(tmp_path, capsys):
+    # Issue 28: `study --robots ur_like` printed a relative table of ur_like against itself
+    # (+0.0 %) and said nothing.
+    assert cli.main(["study", "case1", "--robots", "ur_like", "--cameras", "front", "--no-plots", "--no-relaxed",
+                     "--quiet", "--out", str(tmp_path / "out")]) == 0
+    out = capsys.readouterr().out
+    assert "Relative performance" not in out
+    assert (f"one robot (ur_like): no relative performance to show (compare two or more with --robots); its "
+            f"criterion values are in {tmp_path / 'out'}/study.md") in out.splitlines()

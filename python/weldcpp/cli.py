@@ -302,7 +302,11 @@ def cmd_study(args: argparse.Namespace) -> int:
                   disable=args.quiet or not n_plots) as bar:
             written = report.write_report(result, out_dir, jobs=jobs, plots=drawn, progress=bar.update,
                                           links_3d=links_3d, extra_plots=sensitivity_plots)
-    print(report.relative_text(result))
+    if len(result.settings["robots"]) > 1:
+        print(report.relative_text(result))
+    else:  # one robot against itself is +0.0 % everywhere
+        print(f"one robot ({result.settings['robots'][0]}): no relative performance to show (compare two or more "
+              f"with --robots); its criterion values are in {args.out}/study.md")
     print(f"{len(specs)} runs, {len(result.records)} posture records; {len(written)} files in {args.out}/ "
           f"(study.json, study.md, study.html, tables/, plots/{', 3d/' if args.export_3d else ''})")
     print(f"total time {time.perf_counter() - t0:.1f} s (--jobs {jobs})")

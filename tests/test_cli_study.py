@@ -239,7 +239,8 @@ def test_check_prints_the_verdict_and_the_first_failure(capsys):
 
 
 def test_check_json_holds_the_records(capsys):
-    assert cli.main(["check", "case1", "--robot", "puma_like", "--base", "A", "--camera", "behind", "--json"]) == 0
+    # Exit 1: no posture of this run is feasible (as check_seam; test_case_checks).
+    assert cli.main(["check", "case1", "--robot", "puma_like", "--base", "A", "--camera", "behind", "--json"]) == 1
     data = json.loads(capsys.readouterr().out)
     assert len(data) == 1 and data[0]["run"]["seam"] == "1"
     res = weldcpp.evaluate("case1", "puma_like", "A", "1", "behind")
@@ -252,3 +253,14 @@ def test_main_sh_runs_the_study():
     script = (Path(__file__).resolve().parents[1] / "scripts" / "main.sh").read_text()
     assert "weldcpp study" in script
     assert os.access(Path(__file__).resolve().parents[1] / "scripts" / "main.sh", os.R_OK)
+
+
+def test_one_robot_says_there_is_nothing_to_compare(tmp_path, capsys):
+    # Issue 28: `study --robots ur_like` printed a relative table of ur_like against itself
+    # (+0.0 %) and said nothing.
+    assert cli.main(["study", "case1", "--robots", "ur_like", "--cameras", "front", "--no-plots", "--no-relaxed",
+                     "--quiet", "--out", str(tmp_path / "out")]) == 0
+    out = capsys.readouterr().out
+    assert "Relative performance" not in out
+    assert (f"one robot (ur_like): no relative performance to show (compare two or more with --robots); its "
+            f"criterion values are in {tmp_path / 'out'}/study.md") in out.splitlines()

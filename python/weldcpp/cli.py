@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from . import cases, interrupts, robot_options, robots
-from .messages import one_line, write_failure
+from .messages import one_line, print_warnings, write_failure
 
 
 class _Parser(argparse.ArgumentParser):
@@ -223,6 +223,8 @@ def cmd_study(args: argparse.Namespace) -> int:
         except ValueError as e:  # StudyError, a case file that does not validate, a bad --out
             print(f"weldcpp study: {one_line(e)}", file=sys.stderr)
             raise _Exit(2) from None
+        for file in sorted({s.case_file for s in specs}):
+            print_warnings("study", study.load_case_cached(file))
         if note:
             print(f"weldcpp study: {note}", file=sys.stderr)
         # One pool of workers for the evaluations, the plots and the closest-parameter
@@ -300,7 +302,11 @@ def cmd_study(args: argparse.Namespace) -> int:
                   disable=args.quiet or not n_plots) as bar:
             written = report.write_report(result, out_dir, jobs=jobs, plots=drawn, progress=bar.update,
                                           links_3d=links_3d, extra_plots=sensitivity_plots)
-    print(report.relative_text(result))
+    if len(result.settings["robots"]) > 1:
+        print(report.relative_text(result))
+    else:  # one robot against itself is +0.0 % everywhere
+        print(f"one robot ({result.settings['robots'][0]}): no relative performance to show (compare two or more "
+              f"with --robots); its criterion values are in {args.out}/study.md")
     print(f"{len(specs)} runs, {len(result.records)} posture records; {len(written)} files in {args.out}/ "
           f"(study.json, study.md, study.html, tables/, plots/{', 3d/' if args.export_3d else ''})")
     print(f"total time {time.perf_counter() - t0:.1f} s (--jobs {jobs})")
@@ -342,6 +348,7 @@ def cmd_check(args: argparse.Namespace) -> int:
     except ValueError as e:
         print(f"weldcpp check: {one_line(e)}", file=sys.stderr)
         return 2
+    print_warnings("check", case)
     out = []
     for seam in [args.seam] if args.seam else case.seams:
         robot = robots.info(args.robot)  # results name it; the engine loads it by its ref
@@ -349,9 +356,11 @@ def cmd_check(args: argparse.Namespace) -> int:
                              torque_model=args.torque_model)
         res = evaluate(case, robot.ref, args.base, seam, args.camera, torque_model=args.torque_model)
         out.append((res, study.run_record(spec, res), [study.posture_record(spec, res, p) for p in res.postures]))
+    # As check_seam: exit 1 when a seam checked has no feasible posture.
+    code = 0 if all(any(p.feasible for p in res.postures) for res, _, _ in out) else 1
     if args.json:
         print(json.dumps([{"run": run, "postures": recs} for _, run, recs in out], indent=1, sort_keys=True))
-        return 0
+        return code
     for res, run, recs in out:
         print(f"{case.id} {run['robot']} base {args.base} seam {run['seam']} camera {args.camera}: "
               f"{run['criterion']} = {run['value']:.4g} {run['unit']} (best posture {run['best_posture']}, "
@@ -368,7 +377,7 @@ def cmd_check(args: argparse.Namespace) -> int:
                 reason = _DYNAMIC_TORQUE if f["rule"] == "torque" and args.torque_model == "dynamic" else _REASONS[f["rule"]]
                 line += f"; first failure: {f['rule']} ({f['what']}) at s = {f['s_m']:.3f} m: {reason}"
             print(line)
-    return 0
+    return code
 
 
 def cmd_export(args: argparse.Namespace) -> int:
@@ -388,6 +397,7 @@ def cmd_export(args: argparse.Namespace) -> int:
             raise study.StudyError(f"--out {args.out}: is a folder, expected a file")
         if args.period is not None and fmt != "urscript":
             raise study.StudyError("--period: only for --format urscript (servoj's period)")
+        print_warnings("export", case)
         res = evaluate(case, args.robot, args.base, args.seam, args.camera)
         chosen = res.best if args.posture is None else next((p for p in res.postures if p.label == args.posture), None)
         if chosen is None:
@@ -434,6 +444,7 @@ def cmd_place(args: argparse.Namespace) -> int:
         try:
             path = str(study.resolve_case(args.case))
             _check_run_arguments(args, study.load_case_cached(path))
+            print_warnings("place", study.load_case_cached(path))
             swept = _place_robots(args)
             if args.jobs < 0:
                 raise study.StudyError(f"--jobs: expected 0 (in this process) or more workers, got {args.jobs}")

@@ -51,7 +51,9 @@ SECTIONS = ("id", "title", "scene", "bases", "seams", "welding", "criterion", "p
 # A section's errors may name another that refers to it: a renamed scene object breaks the
 # bases mounted on it and the seams' surfaces; welding.max_step_m caps each seam's samples
 # (the error is at the seam, naming max_step_m).
-REFERRERS = {"scene": ("bases", "seams"), "welding": ("seams",)}
+# A section and those whose errors may name it instead: a changed parameter (issue 27) is
+# found where an expression uses it, in the scene, the bases or the seams.
+REFERRERS = {"scene": ("bases", "seams"), "welding": ("seams",), "parameters": ("scene", "bases", "seams")}
 
 
 def _paths(node, prefix=()):

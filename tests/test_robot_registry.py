@@ -110,12 +110,14 @@ def test_cli_robots_takes_a_urdf_path_and_refuses_an_unknown_name(tmp_path, caps
 def test_cli_check_runs_a_user_urdf(tmp_path, capsys):
     path = _user_urdf(tmp_path)
     argv = ["case1", "--base", "A", "--seam", "1", "--camera", "front", "--json"]
+    # check exits 1 where no posture welds the whole seam (case 1's seam 1 is longer than
+    # the arm's reach: criterion 1 measures its longest feasible part), as check_seam does.
     code, out, err = run_cli(["check", *argv, "--robot", str(path)], capsys)
-    assert code == 0, err
     mine = json.loads(out)[0]
+    assert code == (0 if mine["run"]["feasible_postures"] else 1), err
     code, out, err = run_cli(["check", *argv, "--robot", "ur_like"], capsys)
-    assert code == 0, err
     bundled = json.loads(out)[0]
+    assert code == (0 if bundled["run"]["feasible_postures"] else 1), err
     # The same arm: the same postures and verdicts, named my_arm. Case 1's criterion is a
     # height in units of L_arm, robots.arm_length's here (no <weldcpp> element).
     l_arm = robots.load(str(path)).l_arm

@@ -224,8 +224,8 @@ def test_l_arm_given_scales_the_height_criterion(tmp_path, capsys):
     for l_arm in (None, 1.0):
         code = main(argv + ([] if l_arm is None else ["--l-arm", str(l_arm)]))
         out, err = capsys.readouterr()
-        assert code == 0, err
         runs[l_arm] = json.loads(out)[0]["run"]
+        assert code == exit_code(runs[l_arm]), err
     # criterion 1 is a height over L_arm: the default's 0.735 m (ur_like's a2 + a3), then 1 m.
     assert runs[1.0]["value"] * 1.0 == pytest.approx(runs[None]["value"] * 0.735, abs=2e-6)  # records: 6 digits
     assert runs[1.0]["value"] > 0
@@ -305,7 +305,8 @@ def test_cli_package_path_resolves_and_a_missing_package_is_one_line(tmp_path, c
     assert code == 2 and err.count("\n") == 1 and URI in err, err
     code = main(argv + ["--package-path", str(tmp_path / "ws")])
     out, err = capsys.readouterr()
-    assert code == 0, err
+    # Exit 1: no posture welds case 1's whole seam 1 (longer than the arm's reach), as check_seam.
+    assert code == 1 and " 0 of 8 postures feasible" in out.splitlines()[0], err
     assert out.startswith("case1 my_arm base A seam 1 camera front: max_weldable_height")
 
 
@@ -359,11 +360,18 @@ camera:
 """
 
 
+def exit_code(run: dict) -> int:
+    """`weldcpp check`'s exit code for a run: 1 when no posture welds the whole seam (as
+    check_seam), else 0."""
+    return 0 if run["feasible_postures"] else 1
+
+
 def _check(capsys, *argv):
     code = main(["check", *argv, "--json"])
     out, err = capsys.readouterr()
-    assert code == 0, err
-    return json.loads(out)[0], err
+    result = json.loads(out)[0]
+    assert code == exit_code(result["run"]), err
+    return result, err
 
 
 def test_cli_check_with_a_tool_file_on_a_user_urdf(tmp_path, capsys):

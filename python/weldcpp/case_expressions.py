@@ -34,12 +34,12 @@ import math
 import operator
 import re
 from collections.abc import Mapping
-from dataclasses import dataclass
 from fractions import Fraction
 
 import simpleeval
 
 from .case_input import CaseError, short_repr
+from .parameter import Parameter
 
 MAX_EXPRESSION_CHARS = 400  # the bundled cases' longest is ~40; a formula, not a program
 MAX_PARAMETERS = 100  # a case with more is a different tool's job
@@ -53,17 +53,6 @@ CONSTANTS = {"pi": math.pi, "e": math.e}
 FUNCTIONS = {f.__name__: f for f in (math.sqrt, math.sin, math.cos, math.tan, math.asin, math.acos, math.atan,
                                      math.atan2, math.radians, math.degrees, math.hypot)}
 FUNCTIONS.update(abs=abs, min=min, max=max)
-
-
-@dataclass(frozen=True)
-class Parameter:
-    """A declared case parameter: its nominal value, its range [low, high] and why."""
-
-    name: str
-    nominal: float
-    low: float
-    high: float
-    reason: str
 
 
 def _number(x) -> Fraction:

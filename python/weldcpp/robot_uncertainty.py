@@ -27,7 +27,6 @@ import hashlib
 import json
 import math
 import xml.etree.ElementTree as ET
-from dataclasses import dataclass
 from functools import cache
 from pathlib import Path
 
@@ -36,6 +35,7 @@ import yaml
 from . import robots
 from .atomic import write_text
 from .cache import cache_root
+from .parameter import Parameter
 
 _DATA = Path(robots.__file__).resolve().parent / "urdf" / "uncertainty.yaml"
 NAMES = ("link_radius_scale", "torch_radius_scale", "camera_offset_m", "payload_mass_scale")
@@ -46,17 +46,6 @@ PAYLOAD_LINKS = ("torch", "hose_package")
 
 class UncertaintyError(ValueError):
     """An unknown robot parameter or a value outside its range; one line."""
-
-
-@dataclass(frozen=True)
-class Parameter:
-    """An uncertain parameter: its nominal value, its range [low, high] and why it is uncertain."""
-
-    name: str
-    nominal: float
-    low: float
-    high: float
-    reason: str
 
 
 @cache

@@ -135,7 +135,6 @@ def test_payload_mass_scale_changes_static_torques_by_the_payloads_share(name, r
 
 
 def test_camera_offset_moves_the_camera_along_the_torch_axis():
-    text = robots.urdf_path("puma_like").read_text()
     base = robots.load("puma_like")
     moved = robots.load(ru.variant("puma_like", {"camera_offset_m": -0.02}))
     (cam0,), (cam1,) = base.collision_geometry["camera"], moved.collision_geometry["camera"]
@@ -145,7 +144,7 @@ def test_camera_offset_moves_the_camera_along_the_torch_axis():
     torch = base.link_poses(q)["torch"]
     np.testing.assert_allclose(T1[:3, 3] - T0[:3, 3], -0.02 * torch[:3, 2], atol=1e-12)
     np.testing.assert_allclose(T1[:3, :3], T0[:3, :3], atol=1e-12)
-    assert np.array_equal(cam0["origin"], cam1["origin"]) and "camera" in text
+    assert np.array_equal(cam0["origin"], cam1["origin"])  # the box keeps its place on the camera link
 
 
 def test_nominal_values_are_the_robot_itself_and_bad_values_are_refused():

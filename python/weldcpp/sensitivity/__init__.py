@@ -89,7 +89,7 @@ def plan(cases=None, robots=None, parameters=None, method: str = "oat", samples:
     for name in cases or list(case_ids()):
         file = str(resolve_case(name))
         case = load_case_cached(file)
-        factors = box(case, refs, None)
+        factors = box(case, refs)
         known |= {f.name for f in factors}
         if parameters:
             factors = [f for f in factors if f.name in parameters]

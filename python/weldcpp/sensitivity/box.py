@@ -49,18 +49,17 @@ def robot_factors(robot_refs: list[str]) -> list[Factor]:
 def case_factors(case) -> list[Factor]:
     """The case file's declared parameters (none for a case without a parameters block)."""
     return [Factor(p.name, "case", p.nominal, p.low, p.high, p.reason)
-            for p in getattr(case, "parameters", {}).values()]
+            for p in case.parameters.values()]
 
 
-def box(case, robot_refs: list[str], selected: list[str] | None = None) -> list[Factor]:
-    """The factors of one case: the robot's then the case's, or only the ``selected`` names."""
+def box(case, robot_refs: list[str]) -> list[Factor]:
+    """The factors of one case: the robot's then the case's (weldcpp.sensitivity.plan keeps
+    the ones asked for, each known to some case)."""
     factors = robot_factors(robot_refs) + case_factors(case)
     names = [f.name for f in factors]
     if len(set(names)) != len(names):
         raise SensitivityError(f"case {case.id}: a case parameter has the name of a robot parameter "
                                f"({', '.join(sorted({n for n in names if names.count(n) > 1}))}); rename it")
-    if selected:  # weldcpp.sensitivity checks that each name is known to some case
-        factors = [f for f in factors if f.name in selected]
     return factors
 
 

@@ -1,7 +1,7 @@
-"""Robot.dh() on the UR5e and UR10e against UR's published standard-DH tables (UR's
-default_kinematics.yaml; urdf/real_robots.py cites them): the plain product of the
-read-back rows gives the URDF's flange at random postures; UR's own numbers are issue
-28's open item (xfail, strict: it fails loudly once dh() is fixed)."""
+"""Robot.dh() reads back standard DH in the convention robot makers publish (issue 28):
+on the UR5e and UR10e it gives UR's published tables (UR's default_kinematics.yaml;
+urdf/real_robots.py cites them) with DH frame 0 = base_link_inertia, and on every bundled
+robot dh_frame0() @ the rows' product @ dh_frame6_to_tool() is the URDF's tool pose (KDL)."""
 
 from __future__ import annotations
 
@@ -19,6 +19,7 @@ PUBLISHED = {
     "ur10e": [(0.1807, 0, math.pi / 2), (0, -0.6127, 0), (0, -0.57155, 0), (0.17415, 0, math.pi / 2),
               (0.11985, 0, -math.pi / 2), (0.11655, 0, 0)],
 }
+TURNED = np.diag([-1.0, -1.0, 1.0, 1.0])  # base_link -> base_link_inertia
 
 
 def dh_product(rows, q) -> np.ndarray:
@@ -33,22 +34,28 @@ def dh_product(rows, q) -> np.ndarray:
 
 
 @pytest.mark.parametrize("name", sorted(PUBLISHED))
-def test_the_published_table_and_the_read_back_give_the_urdf_flange(name):
+def test_the_published_table_gives_the_urdf_flange(name):
+    """The oracle itself: UR's table, from base_link_inertia, is our URDF's flange."""
     robot = weldcpp.robots.load(name)
-    rows = robot.dh()
     published = [(d, a, alpha, 0.0) for d, a, alpha in PUBLISHED[name]]
-    turned = np.diag([-1.0, -1.0, 1.0, 1.0])  # base_link -> base_link_inertia
     for q in np.random.default_rng(28).uniform(-math.pi, math.pi, (20, 6)):
-        flange = robot.link_poses(q)["flange"]
-        np.testing.assert_allclose(turned @ dh_product(published, q), flange, rtol=0, atol=1e-9)  # the oracle holds
-        # The read-back rows: DH frame 0 is base_link itself (UR's URDF has 2e-11 m offsets UR's table rounds).
-        np.testing.assert_allclose(dh_product(rows, q), flange, rtol=0, atol=1e-9)
+        np.testing.assert_allclose(TURNED @ dh_product(published, q), robot.link_poses(q)["flange"], rtol=0,
+                                   atol=1e-9)
 
 
-@pytest.mark.xfail(strict=True, reason="issue 28: dh() takes DH frame 0's x from base_link, not from joint 1's "
-                                       "parent link (base_link_inertia), and keeps a_i >= 0: alpha1, a2, a3, "
-                                       "alpha4, alpha5 come out with the other sign and offset6 = -pi")
 @pytest.mark.parametrize("name", sorted(PUBLISHED))
 def test_dh_reads_back_the_published_table(name):
-    rows = weldcpp.robots.load(name).dh()
-    np.testing.assert_allclose(rows, [(d, a, alpha, 0.0) for d, a, alpha in PUBLISHED[name]], atol=1e-9)
+    robot = weldcpp.robots.load(name)
+    # UR's URDF has 2e-11 m offsets that UR's table rounds.
+    np.testing.assert_allclose(robot.dh(), [(d, a, alpha, 0.0) for d, a, alpha in PUBLISHED[name]], rtol=0,
+                               atol=1e-9)
+    np.testing.assert_allclose(robot.dh_frame0(), TURNED, rtol=0, atol=1e-12)
+
+
+@pytest.mark.parametrize("name", weldcpp.robots.names())
+def test_the_read_back_chain_is_the_urdf_tool_pose(name):
+    robot = weldcpp.robots.load(name)
+    rows, frame0, tool = robot.dh(), robot.dh_frame0(), robot.dh_frame6_to_tool()
+    assert np.all(np.abs(rows[:, 3]) <= math.pi / 2 + 1e-9), rows  # the convention: offsets within +-pi/2
+    for q in np.random.default_rng(2028).uniform(-math.pi, math.pi, (50, 6)):
+        np.testing.assert_allclose(frame0 @ dh_product(rows, q) @ tool, robot.fk(q), rtol=0, atol=1e-9)

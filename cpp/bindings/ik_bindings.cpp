@@ -84,7 +84,7 @@ void bind_ik(py::module_& m) {
       .def(
           "dh",
           [](RobotHandle& r) {
-            const DhModel& dh = extract_dh(*r.model);
+            const DhModel dh = published_dh(*r.model);
             py::array_t<double> out({6, 4});
             for (int i = 0; i < kDof; ++i) {
               out.mutable_at(i, 0) = dh.rows[i].d;
@@ -95,13 +95,33 @@ void bind_ik(py::module_& m) {
             return out;
           },
           R"doc(
-Standard-DH parameters read from the URDF's joint axes.
+Standard-DH parameters read from the URDF's joint axes, in the convention robot makers
+publish: DH frame 0 is joint 1's parent link when its z lies along axis 1 (UR's
+base_link_inertia), and each x_i is chosen so that |offset| <= pi/2 (so a_i may be negative,
+as in UR's tables). Frame 6 is the link "flange" when it lies on axis 6.
 
 Returns
 -------
 ndarray, shape (6, 4)
-    Rows i = 1..6 of (d, a, alpha, offset), with theta_i = q_i + offset.
+    Rows i = 1..6 of (d, a, alpha, offset), with theta_i = q_i + offset. The tool pose is
+    dh_frame0() @ prod_i Rz(theta_i) Tz(d_i) Tx(a_i) Rx(alpha_i) @ dh_frame6_to_tool().
 )doc")
+      .def(
+          "dh_frame0",
+          [](RobotHandle& r) {
+            py::array_t<double> out({4, 4});
+            write_pose(published_dh(*r.model).base_to_frame0, out.mutable_data());
+            return out;
+          },
+          "DH frame 0 of dh()'s rows in the URDF base frame, shape (4, 4).")
+      .def(
+          "dh_frame6_to_tool",
+          [](RobotHandle& r) {
+            py::array_t<double> out({4, 4});
+            write_pose(published_dh(*r.model).frame6_to_tool, out.mutable_data());
+            return out;
+          },
+          "The tool frame in DH frame 6 of dh()'s rows, shape (4, 4).")
       .def(
           "ik",
           [](RobotHandle& r, const ArrayLike& pose) {

@@ -23,15 +23,30 @@ Eigen::Vector3d any_perpendicular(const Eigen::Vector3d& z) {
   return (t - t.dot(z) * z).normalized();
 }
 
+double wrap(double angle) {
+  const double w = std::remainder(angle, 2 * M_PI);
+  return w <= -M_PI ? w + 2 * M_PI : w;
+}
+
+Pose to_pose(const KDL::Frame& f) {
+  Pose p = Pose::Identity();
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) p.linear()(r, c) = f.M(r, c);
+    p.translation()(r) = f.p(r);
+  }
+  return p;
+}
+
 // Joint axes at q = 0 in the base frame, walked along the KDL chain (a workspace's copy:
-// Segment::pose writes KDL::Joint's cache).
-std::array<Line, kDof> joint_axes(const KDL::Chain& chain) {
+// Segment::pose writes KDL::Joint's cache); `parent1` gets joint 1's parent link frame.
+std::array<Line, kDof> joint_axes(const KDL::Chain& chain, Pose* parent1 = nullptr) {
   std::array<Line, kDof> axes;
   KDL::Frame f = KDL::Frame::Identity();
   int j = 0;
   for (unsigned s = 0; s < chain.getNrOfSegments(); ++s) {
     const KDL::Segment& seg = chain.getSegment(s);
     if (seg.getJoint().getType() != KDL::Joint::Fixed) {
+      if (j == 0 && parent1) *parent1 = to_pose(f);
       const KDL::Vector p = f * seg.getJoint().JointOrigin();
       const KDL::Vector u = f.M * seg.getJoint().JointAxis();
       axes[j].p = Eigen::Vector3d(p.x(), p.y(), p.z());
@@ -119,6 +134,46 @@ DhModel extract_dh(const Robot& robot) {
   frame6.linear() << x6, z.cross(x6), z;
   frame6.translation() = o6;
   dh.frame6_to_tool = frame6.inverse() * tool;
+  return dh;
+}
+
+DhModel published_dh(const Robot& robot) {
+  DhModel dh = extract_dh(robot);
+  Pose parent = Pose::Identity();
+  {
+    RobotData data(robot);
+    joint_axes(data.chain, &parent);
+  }
+  // Frame 0: joint 1's parent link when its z lies along axis 1 (UR's base_link_inertia),
+  // slid along the axis to its origin and turned about it to its x:
+  // frame0' = frame0 Rz(phi) Tz(h), so row 1 loses phi from its offset and h from its d.
+  const Eigen::Vector3d z0 = dh.base_to_frame0.linear().col(2), x0 = dh.base_to_frame0.linear().col(0);
+  if (parent.linear().col(2).dot(z0) > 1 - 1e-9) {
+    const double phi = signed_angle(x0, parent.linear().col(0), z0);
+    const double h = (parent.translation() - dh.base_to_frame0.translation()).dot(z0);
+    dh.base_to_frame0 = dh.base_to_frame0 * Eigen::AngleAxisd(phi, Eigen::Vector3d::UnitZ()) * Eigen::Translation3d(0, 0, h);
+    dh.rows[0].offset = wrap(dh.rows[0].offset - phi);
+    dh.rows[0].d -= h;
+  }
+  // x_1..x_5 turned by pi where that brings the offset within +-pi/2: frame i' = frame i Rz(pi)
+  // negates a_i and alpha_i, adds pi to offset_i and takes pi from offset_i+1. Frame 6 stays
+  // the flange (or the tool's foot) that extract_dh chose.
+  for (int i = 0; i + 1 < kDof; ++i) {
+    DhRow& row = dh.rows[size_t(i)];
+    row.offset = wrap(row.offset);
+    if (std::abs(row.offset) > M_PI / 2 + kEps) {
+      row.a = -row.a;
+      row.alpha = -row.alpha;
+      row.offset = wrap(row.offset + M_PI);
+      dh.rows[size_t(i) + 1].offset -= M_PI;
+    }
+  }
+  dh.rows[kDof - 1].offset = wrap(dh.rows[kDof - 1].offset);
+  for (DhRow& row : dh.rows) {
+    row.alpha = wrap(row.alpha);
+    if (std::abs(row.offset) < 1e-12) row.offset = 0.0;
+    row.a += 0.0, row.alpha += 0.0, row.offset += 0.0;  // -0 (from the negations) reads 0
+  }
   return dh;
 }
 

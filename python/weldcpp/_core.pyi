@@ -38,12 +38,24 @@ class Robot:
         """
     def dh(self) -> numpy.typing.NDArray[numpy.float64]:
         """
-        Standard-DH parameters read from the URDF's joint axes.
+        Standard-DH parameters read from the URDF's joint axes, in the convention robot makers
+        publish: DH frame 0 is joint 1's parent link when its z lies along axis 1 (UR's
+        base_link_inertia), and each x_i is chosen so that |offset| <= pi/2 (so a_i may be negative,
+        as in UR's tables). Frame 6 is the link "flange" when it lies on axis 6.
         
         Returns
         -------
         ndarray, shape (6, 4)
-            Rows i = 1..6 of (d, a, alpha, offset), with theta_i = q_i + offset.
+            Rows i = 1..6 of (d, a, alpha, offset), with theta_i = q_i + offset. The tool pose is
+            dh_frame0() @ prod_i Rz(theta_i) Tz(d_i) Tx(a_i) Rx(alpha_i) @ dh_frame6_to_tool().
+        """
+    def dh_frame0(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        DH frame 0 of dh()'s rows in the URDF base frame, shape (4, 4).
+        """
+    def dh_frame6_to_tool(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        The tool frame in DH frame 6 of dh()'s rows, shape (4, 4).
         """
     def fk(self, q: numpy.typing.ArrayLike, base_pose: numpy.typing.ArrayLike = None) -> numpy.typing.NDArray[numpy.float64]:
         """

@@ -29,6 +29,13 @@ struct DhModel {
 // of the tool frame's origin on axis 6, with a_6 = alpha_6 = 0.
 DhModel extract_dh(const Robot& robot);
 
+// The same chain in the convention robot makers publish (UR's tables, for example), for
+// Robot.dh() and the robot listing (issue 28): DH frame 0 is joint 1's parent link when its
+// z lies along axis 1 (else extract_dh's frame 0), and x_1..x_5 are turned so that every
+// offset lies within +-pi/2, so a_i may be negative. Frame 6 is extract_dh's. The IK keeps
+// extract_dh's frames (a_i >= 0), on which its posture labels are defined.
+DhModel published_dh(const Robot& robot);
+
 // The DH chain's pose of frame k (0..6) at q, in DH frame 0.
 Pose dh_frame(const DhModel& dh, const Vector6d& q, int k);
 

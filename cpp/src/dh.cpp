@@ -28,15 +28,6 @@ double wrap(double angle) {
   return w <= -M_PI ? w + 2 * M_PI : w;
 }
 
-Pose to_pose(const KDL::Frame& f) {
-  Pose p = Pose::Identity();
-  for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) p.linear()(r, c) = f.M(r, c);
-    p.translation()(r) = f.p(r);
-  }
-  return p;
-}
-
 // Joint axes at q = 0 in the base frame, walked along the KDL chain (a workspace's copy:
 // Segment::pose writes KDL::Joint's cache); `parent1` gets joint 1's parent link frame.
 std::array<Line, kDof> joint_axes(const KDL::Chain& chain, Pose* parent1 = nullptr) {

@@ -56,9 +56,21 @@ def _limits_line(robot) -> str:
                      for a, b in zip(lo, hi)) + " deg"
 
 
+def _load_listed(r: robots.RobotInfo):
+    """(robot, tool frame) for `weldcpp robots`: at its weld tip, or, for a URDF with no torch
+    yet (a maker's URDF before --tool, issue 28), at its flange."""
+    try:
+        return robots.load(r), "weld_tip"
+    except ValueError as e:
+        if "unknown tool frame 'weld_tip'" not in str(e) or "flange" not in str(e):
+            raise
+        return robots.load(r, tool="flange"), "flange"
+
+
 def _listing(r: robots.RobotInfo) -> str:
     """One robot of `weldcpp robots`: what it is, its IK and limits, where its numbers come from."""
-    robot = robots.load(r)
+    robot, frame = _load_listed(r)
+    torch = "" if frame == "weld_tip" else "\n  no torch (no 'weld_tip' link): give one with --tool (docs/robots.md)"
     speeds = " ".join(f"{v:.3g}" for v in robot.speed_limits)
     torques = " ".join(f"{t:.3g}" for t in robot.torque_limits)
     return "\n".join([
@@ -67,11 +79,11 @@ def _listing(r: robots.RobotInfo) -> str:
          f"(up to {robot.ik_max_solutions} solutions); L_arm {robot.l_arm:.4g} m"),
         f"  position limits {_limits_line(robot)}",
         f"  speed limits {speeds} rad/s; torque limits {torques} N·m",
-        f"  source: {r.source or 'not stated'}  (URDF {r.path})"])
+        f"  source: {r.source or 'not stated'}  (URDF {r.path})"]) + torch
 
 
 def _summary(r: robots.RobotInfo) -> str:
-    robot = robots.load(r)
+    robot, frame = _load_listed(r)
     lines = [_listing(r), f"  IK method: {robot.ik_method_reason}", "  standard DH, read from the URDF:",
              "   i     d [m]     a [m]  alpha [rad]  offset [rad]"]
     for i, (d, a, alpha, offset) in enumerate(robot.dh(), start=1):
@@ -83,7 +95,9 @@ def _summary(r: robots.RobotInfo) -> str:
     T = robot.fk(q)
     tau = robot.gravity_torques(q)
     lines.append(f"  at q = {np.array2string(q, precision=3)} rad, floor-mounted:")
-    lines.append(f"    weld tip at {np.array2string(T[:3, 3], precision=4)} m, wire along {np.array2string(T[:3, 2], precision=3)}")
+    lines.append(f"    weld tip at {np.array2string(T[:3, 3], precision=4)} m, wire along {np.array2string(T[:3, 2], precision=3)}"
+                 if frame == "weld_tip" else
+                 f"    flange at {np.array2string(T[:3, 3], precision=4)} m, its z along {np.array2string(T[:3, 2], precision=3)}")
     lines.append(f"    holding torques {np.array2string(tau, precision=2)} N·m")
     return "\n".join(lines)
 
@@ -537,6 +551,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("robots", nargs="*", metavar="ROBOT",
                    help=f"names ({', '.join(robots.names())}), 'all', 'paper' or URDF paths; with names, each one's "
                         "DH table and a sample posture (default: a list of every bundled robot)")
+    robot_options.add_arguments(p)  # a maker's URDF with your torch: --tool, as in every command
     p.set_defaults(func=cmd_robots)
     p = sub.add_parser("show", help="draw a case: workpiece, seams, bases (PNG)")
     p.add_argument("case", metavar="CASE", help="a bundled case id (case1 ... case5) or a case file")
@@ -607,13 +622,13 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("place", help="base placements along a base's mount: neighbourhood, optimum, heat map")
     _one_run_arguments(p, seam_required=False)
     p.add_argument("--span-m", type=_finite, default=0.2, metavar="M",
-                   help="the neighbourhood: +-M around the paper's base (0.2; on a tube along it, +-30 deg around)")
+                   help="the neighbourhood: +-M around the case's base (0.2; on a tube along it, +-30 deg around)")
     p.add_argument("--grid-step", type=_finite, default=0.05, metavar="M", help="grid step (0.05)")
     p.add_argument("--optimise", action="store_true",
                    help="also the optimum on the whole mount face (CMA-ES; with --compare, of both robots)")
     p.add_argument("--compare", metavar="ROBOT",
                    help="also sweep this robot (a bundled name or a URDF file) and compare --robot with it: win, "
-                        "tie or loss at the paper's base, over the neighbourhood and at the optima")
+                        "tie or loss at the case's base, over the neighbourhood and at the optima")
     p.add_argument("--out", default="placement", metavar="DIR",
                    help="table, heat map, JSON and the resumable result store (default: placement)")
     where = p.add_mutually_exclusive_group()

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import json
 import shutil
+import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import numpy as np
@@ -103,33 +104,62 @@ def write_controller_files(folder: str | Path, case: Case, res: EvaluationResult
     path.csv`` replays the run, wherever the folder is moved."""
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
-    urdf = folder / "robot.urdf"
-    with atomic_path(urdf) as tmp:
-        shutil.copyfile(robots.urdf_path(res.robot), tmp)
     document = scene_document(case, res.base, res.camera, spin_step_deg)
-    meshes = _copy_meshes(folder, document["objects"])
+    copies: dict[str, Path] = {}  # source file -> its copy in folder/meshes
+    urdf, robot_meshes = _write_robot(folder, robots.urdf_path(res.robot), copies)
+    meshes = _copy_meshes(folder, document["objects"], copies)
     scene = write_text(folder / "scene.json", json.dumps(document, indent=1) + "\n")
-    return [urdf, *meshes, scene, write_path(folder / "path.csv", res.path.times, res.path.contact_tips)]
+    return [urdf, *robot_meshes, *meshes, scene, write_path(folder / "path.csv", res.path.times, res.path.contact_tips)]
 
 
-def _copy_meshes(folder: Path, objects: list[dict]) -> list[Path]:
+def _write_robot(folder: Path, source: Path, copies: dict[str, Path]) -> tuple[Path, list[Path]]:
+    """folder/robot.urdf: the robot's URDF with its collision meshes copied into
+    folder/meshes and named relative to it (issue 28: a maker's URDF with meshes, whose
+    cache copy names them by absolute paths, stays relocatable). Visual meshes, which
+    check_seam never reads, are left as written."""
+    root = ET.parse(source).getroot()
+    written = []
+    for mesh in (m for c in root.iter("collision") for m in c.iter("mesh")):
+        name = mesh.get("filename", "")
+        path = Path(name.removeprefix("file://"))
+        path = path if path.is_absolute() else source.parent / path
+        if str(path) not in copies:
+            written += _copy_mesh_file(folder, path, copies)
+        mesh.set("filename", f"{MESH_FOLDER}/{copies[str(path)].name}")
+    urdf = write_text(folder / "robot.urdf", ET.tostring(root, encoding="unicode") + "\n")
+    return urdf, written
+
+
+def _copy_mesh_file(folder: Path, source: Path, copies: dict[str, Path]) -> list[Path]:
+    """One mesh file into folder/meshes under a name no other copy has, with the files an OBJ
+    or glTF reads beside it (its .mtl, .bin) when they exist; the copies written."""
+    name, n = source.name, 1
+    while any(c.name == name for c in copies.values()):
+        name, n = f"{n}_{source.name}", n + 1
+    copies[str(source)] = folder / MESH_FOLDER / name
+    written = []
+    for companion in [source] + [source.with_suffix(x) for x in (".mtl", ".bin")]:
+        if companion.is_file() and (companion == source or source.suffix.lower() in (".obj", ".gltf")):
+            target = copies[str(source)].with_suffix(companion.suffix) if companion != source else copies[str(source)]
+            with atomic_path(target) as tmp:
+                shutil.copyfile(companion, tmp)
+            written.append(target)
+    return written
+
+
+def _copy_meshes(folder: Path, objects: list[dict], copies: dict[str, Path]) -> list[Path]:
     """Each mesh object's file copied into folder/meshes and its path made relative to the
     scene file (check_seam reads it so), so that the folder can be moved to a controller
-    whole. Two different files of one name are told apart by their object's index."""
-    copies: dict[str, Path] = {}  # source path -> its copy
-    for i, o in enumerate(objects):
+    whole. Two different files of one name are told apart by a prefix."""
+    written = []
+    for o in objects:
         if o["kind"] != "mesh":
             continue
-        source = o["path"]
-        if source not in copies:
-            name = Path(source).name
-            if any(c.name == name for c in copies.values()):
-                name = f"{i}_{name}"
-            copies[source] = folder / MESH_FOLDER / name
-            with atomic_path(copies[source]) as tmp:
-                shutil.copyfile(source, tmp)
-        o["path"] = f"{MESH_FOLDER}/{copies[source].name}"
-    return list(copies.values())
+        source = Path(o["path"])
+        if str(source) not in copies:
+            written += _copy_mesh_file(folder, source, copies)
+        o["path"] = f"{MESH_FOLDER}/{copies[str(source)].name}"
+    return written
 
 
 # --- robot programs (issue 28: weldcpp export --format urscript|rapid; weldcpp.programs) ---

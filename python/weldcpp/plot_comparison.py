@@ -46,7 +46,7 @@ def draw_comparison(rankings: list[dict], out: str | Path, optimum: dict | None 
         ax.set_title(f"{e['case']}: {e['criterion']}", fontsize=9)
         ax.set_ylabel(e["unit"] or "criterion", fontsize=8)
         ax.tick_params(axis="y", labelsize=8)
-    note = "bars: the compared values at the paper's bases, the winner outlined" + (
+    note = "bars: the compared values at the case file's bases, the winner outlined" + (
         "; hatched: at each robot's optimal placement (the defaults, camera kept)" if optimum else "")
     fig.suptitle(f"Criteria per case and robot; {note}", fontsize=10)
     fig.tight_layout()

@@ -131,9 +131,12 @@ def postures_table(data: dict, case: str) -> Table:
             notes.append(f"- {s['robot']}, {mode}: "
                          + (f"fewest bases that do seams {', '.join(seams)}: {', '.join(few)}" if few
                             else f"no combination of bases does seams {', '.join(seams)}"))
+    # issue 28: a user's case reads no "paper" nor "case 5"; which counts compare is the criterion's rule.
+    relaxed = any(s.get("compared_on") == "relaxed" for s in data["summary"] if s["case"] == case)
     notes.append("- kept / free: the defaults, camera kept / any spin; relaxed: each seam the defaults do not weld "
-                 "with the camera kept at its closest feasible parameters (table closest), as the paper counts; "
-                 "the comparison of this case uses the relaxed counts.")
+                 "with the camera kept, counted at its closest feasible parameters (table closest); "
+                 + ("the robots are compared on the relaxed counts (criterion postures_per_seam)." if relaxed
+                    else "the robots are compared on the kept counts."))
     return Table(f"{case}_postures", f"{case}: feasible postures per seam per base",
                  ["robot", "base", "counted"] + [f"seam_{s}" for s in seams] + ["does_all"], rows, notes)
 
@@ -164,8 +167,9 @@ def relative_table(data: dict) -> Table:
                   "relative_pct_free", "value_relaxed", "relative_pct_relaxed"],
                  rows,
                  [(f"- value and relative_pct: on the values the case is compared on, \"defaults\" (camera kept, "
-                   f"front or behind) or \"relaxed\" (case 5: each seam at its closest feasible parameters, "
-                   f"table closest); *_free: any spin, defaults; *_relaxed: cases 4 and 5. rank: 1 is the best "
+                   f"front or behind) or \"relaxed\" (criterion postures_per_seam: each seam at its closest "
+                   f"feasible parameters, table closest); *_free: any spin, defaults; *_relaxed: the counting "
+                   f"criteria (feasible_quarters, postures_per_seam). rank: 1 is the best "
                    f"(equal values share a rank). – where {reference}'s value is 0 (no ratio).")])
 
 
@@ -188,8 +192,8 @@ def dynamics_table(data: dict) -> Table:
     from .study.dynamics import COLUMNS  # here: the other tables need neither the study nor the engine
 
     rows = [[x.get(c) for c in COLUMNS] for x in data.get("dynamics", [])]
-    return Table("dynamics", "Dynamic minus static torques of the best postures (what the paper's static rule "
-                 "neglects)", list(COLUMNS), rows,
+    return Table("dynamics", "Dynamic minus static torques of the best postures (what the static torque "
+                 "rule neglects)", list(COLUMNS), rows,
                  [("- at default: the case's speed, over the posture's longest feasible interval (as tau_max_pct); "
                    "at v_max: criterion 3's largest speed, over the whole seam (where no base welds the criterion "
                    "seam, the fastest of the case's other seams). tau_diff_max_nm / _pct: the largest "

@@ -18,6 +18,7 @@ import math
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 from functools import cache
+from pathlib import Path
 
 import numpy as np
 
@@ -39,15 +40,52 @@ MARGIN_M = 0.01
 
 @cache
 def footprint_radius(robot: str) -> float:
-    """The radius of the base's footprint: the largest collision cylinder of the URDF's root
-    link (0.055 m for both bundled robots), read from the URDF file itself."""
-    root = ET.parse(robots.urdf_path(robot)).getroot()
+    """The radius of the base's footprint, read from the URDF file itself: the largest
+    collision cylinder of the URDF's root link (0.055 m for both bundled robots); a root link
+    without cylinders (a maker's URDF with a mesh, issue 28) takes the farthest point of its
+    collision boxes, spheres and meshes from the base's z axis."""
+    urdf = robots.urdf_path(robot)
+    root = ET.parse(urdf).getroot()
     base = _core_robot(robot).base_link
     link = next(x for x in root.iter("link") if x.get("name") == base)
     radii = [float(c.get("radius")) for c in link.iter("cylinder")]
-    if not radii:
-        raise ValueError(f"{robots.urdf_path(robot)}: link {base!r} has no collision cylinder (the base footprint)")
-    return max(radii)
+    if radii:
+        return max(radii)
+    reach = [_farthest_from_axis(c, Path(urdf).parent) for c in link.iter("collision")]
+    if not reach:
+        raise ValueError(f"{urdf}: link {base!r} has no collision shape (the base footprint)")
+    return max(reach)
+
+
+def _farthest_from_axis(collision: ET.Element, folder: Path) -> float:
+    """The largest distance from the link's z axis of one <collision>'s points (its box's
+    corners, its sphere's rim, its mesh's vertices)."""
+    origin = collision.find("origin")
+    T = np.eye(4)
+    if origin is not None:
+        xyz = [float(v) for v in origin.get("xyz", "0 0 0").split()]
+        r, p, y = (float(v) for v in origin.get("rpy", "0 0 0").split())
+        T[:3, :3] = _rotation_about(np.array([0, 0, 1.0]), y) @ _rotation_about(np.array([0, 1.0, 0]), p) \
+            @ _rotation_about(np.array([1.0, 0, 0]), r)
+        T[:3, 3] = xyz
+    geometry = collision.find("geometry")
+    shape = geometry[0] if geometry is not None and len(geometry) else None
+    if shape is None:
+        return 0.0
+    if shape.tag == "box":
+        half = np.array([float(v) for v in shape.get("size").split()]) / 2
+        points = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)]) * half
+    elif shape.tag == "sphere":
+        return float(np.hypot(*T[:2, 3])) + float(shape.get("radius"))
+    elif shape.tag == "mesh":
+        name = shape.get("filename", "")
+        path = Path(name.removeprefix("file://"))
+        scale = [float(v) for v in shape.get("scale", "1 1 1").split()]
+        points = _core.load_mesh(str(path if path.is_absolute() else folder / path))[0] * scale
+    else:
+        return 0.0
+    world = points @ T[:3, :3].T + T[:3, 3]
+    return float(np.max(np.hypot(world[:, 0], world[:, 1])))
 
 
 @cache

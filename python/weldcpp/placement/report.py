@@ -54,7 +54,7 @@ def record(s: PlacementSweep) -> dict:
 
 def table(s: PlacementSweep, robot: str) -> str:
     """One robot's grid as Markdown: rows u, columns v; "base" marks infeasible placements,
-    * fragile cells, [ ] the paper's base."""
+    * fragile cells, [ ] the case's base."""
     du, dv = s.mount.units
     rp = s.robots[robot]
     frag = fragile_cells(rp.values)
@@ -74,7 +74,7 @@ def summary_lines(s: PlacementSweep) -> list[str]:
     lines = []
     for name, rp in s.robots.items():
         f = rp.figures
-        line = (f"{s.case} base {s.base} {name}: {s.criterion} at the paper's base {f['at_base']:.4g} {s.unit}"
+        line = (f"{s.case} base {s.base} {name}: {s.criterion} at the case's base {f['at_base']:.4g} {s.unit}"
                 f"{' (fragile)' if f['fragile'] else ''}; neighbourhood median {f['median']:.4g} "
                 f"(10-90 %: {f['p10']:.4g}-{f['p90']:.4g})")
         if rp.optimum is not None:
@@ -85,7 +85,7 @@ def summary_lines(s: PlacementSweep) -> list[str]:
         lines.append(line)
     for name, v in s.verdicts.items():
         sh = s.share[name]
-        lines.append(f"{name} vs {s.reference}: at the paper's base {v['at_base']}, neighbourhood "
+        lines.append(f"{name} vs {s.reference}: at the case's base {v['at_base']}, neighbourhood "
                      f"{v['neighbourhood']} ({name} wins {100 * sh['win']:.0f} %, ties {100 * sh['tie']:.0f} %, "
                      f"loses {100 * sh['loss']:.0f} % of the placements)"
                      + (f", optimum {v['optimum']}" if "optimum" in v else "")
@@ -135,7 +135,7 @@ def heat_map(s: PlacementSweep, out: str | Path) -> Path:
             ax.add_patch(Rectangle((s.u[i] - hu, s.v[j] - hv), 2 * hu, 2 * hv, fill=False, hatch="///",
                                    edgecolor="white", linewidth=0))
         ax.plot([0], [0], marker="*", markersize=15, color="red", markeredgecolor="black", linestyle="none",
-                label="paper's base", zorder=4)  # above the optimum where they coincide
+                label="case's base", zorder=4)  # above the optimum where they coincide
         title = f"{name}: median {rp.figures['median']:.3g}"
         if rp.optimum is not None:
             o = rp.optimum

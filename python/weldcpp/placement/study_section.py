@@ -167,7 +167,7 @@ def placement_tables(data: dict) -> list[Table]:
     t1 = Table("placement", "Robustness and best placement: per case and robot", cols,
                [[r[c] for c in cols] for r in p["cases"]],
                [("at_base: the criterion at the paper's best base; median, p10, p90: over the +-0.2 m neighbourhood "
-                "of the base with the best median; fragile: one grid step from a paper's base changes the criterion "
+                "of the base with the best median; fragile: one grid step from a case's base changes the criterion "
                 "by more than 25 %; optimum: CMA-ES on the whole mount face, re-checked (offsets along the mount: "
                 "m, or m along and deg around a tube). Camera kept (front or behind).")])
     return [t1, verdict_table(p["verdicts"]), ranking_table(p.get("ranking", []))]
@@ -181,7 +181,7 @@ def verdict_table(verdicts: list[dict]) -> Table:
                  [[v[c] for c in cols] for v in verdicts],
                  [("win / tie / loss: the robot against the reference (ties within 1e-9); shares over the "
                    "neighbourhood of share_base, on the same placements; fragile: a single grid step of one base "
-                   "flips the verdict at the paper's bases.")])
+                   "flips the verdict at the case's bases.")])
 
 
 def ranking_table(ranking: list[dict]) -> Table:
@@ -198,7 +198,7 @@ def ranking_table(ranking: list[dict]) -> Table:
             row += [st["values"].get(r) for r in robots]
             row += [ranking_text(st), ", ".join(st["winners"]) or None]
         rows.append(row)
-    return Table("placement_ranking", "Robustness and best placement: the robots ranked at the paper's bases and at "
+    return Table("placement_ranking", "Robustness and best placement: the robots ranked at the case's bases and at "
                  "their optima", cols, rows,
                  [("ROBOT_at_base: the criterion at the paper's best base; ROBOT_optimum: at the robot's own optimum "
                    "(CMA-ES on the whole mount face, re-checked). ranking: best first, '=' a tie; no winner where no "

@@ -11,6 +11,15 @@ ROOT = Path(__file__).resolve().parents[1]
 ROBOTS = ["puma_like", "ur_like"]
 
 
+@pytest.fixture(autouse=True)
+def meshes_anywhere(monkeypatch):
+    """Issue 30 refuses a case file's mesh outside the case file's folder unless the user
+    allows it. The suite's mutated case files live in temporary folders and point at the
+    bundled meshes (or at FIFOs and /proc files, to test those checks): allowed here;
+    tests/test_case_limits.py unsets it to test the rule itself."""
+    monkeypatch.setenv("WELDCPP_ALLOW_OUTSIDE_MESHES", "1")
+
+
 @pytest.fixture(params=ROBOTS)
 def robot_name(request):
     return request.param

@@ -225,7 +225,7 @@ def test_a_case_file_too_large(tmp_path):
 def test_a_tiny_max_step_is_refused_at_load(tmp_path, good):
     good["welding"]["max_step_m"] = 1e-9
     msg = case_error(write(tmp_path, good))
-    assert "welding.max_step_m = 1e-09 m needs more than 2000000 path samples (the cap)" in msg
+    assert "welding.max_step_m = 1e-09 m needs more than 200000 path samples (the cap; " in msg
     assert "seams.1.1:" in msg  # the first seam, with its length
     length = weldcpp.load_case(CASE4).seam("1.1").length
     assert f"seams.1.1: {length:.6g} m" in msg
@@ -251,7 +251,8 @@ def test_a_tiny_max_rotation_is_refused_at_load(tmp_path, good):
     file = write(tmp_path, good)
     assert case_error(file) == (f"{file}: seams.1.1: 9000002 path samples ({0.15 * math.pi / 2:.6g} m at "
                                 "welding.max_step_m = 0.002 m, 90 deg of torch rotation at welding.max_rotation_deg "
-                                "= 1e-05) exceed the cap of 2000000; raise welding.max_rotation_deg or split the seam")
+                                "= 1e-05) exceed the cap of 200000 (about 42 GB to evaluate, 4.7 kB a sample); raise "
+                                "welding.max_rotation_deg or split the seam")
     good["welding"]["max_rotation_deg"] = 1e-3  # 90,002 samples: under the cap, and that many
     case = weldcpp.load_case(write(tmp_path, good))
     assert len(case.path("1.1")) == 90_002
@@ -261,7 +262,8 @@ def test_a_path_override_of_max_rotation_names_it():
     case = weldcpp.load_case(CASE4)
     with pytest.raises(PathTooLongError, match=r"^seam 1.1: 9000002 path samples \(0.235619 m at max_step_m = 0.002 m, "
                                                r"90 deg of torch rotation at max_rotation_deg = 1e-05\) exceed the cap "
-                                               r"of 2000000; raise max_rotation_deg or split the seam$"):
+                                               r"of 200000 \(about 42 GB to evaluate, 4.7 kB a sample\); raise max_rotation_deg or "
+                                               r"split the seam$"):
         case.path("1.1", max_rotation_deg=1e-5)
 
 
@@ -282,7 +284,8 @@ def test_the_exact_sample_count_is_checked_before_allocating():
 
 def test_a_path_override_of_max_step_is_capped():
     case = weldcpp.load_case(CASE1)
-    with pytest.raises(PathTooLongError, match="exceed the cap of 2000000; raise max_step_m"):
+    with pytest.raises(PathTooLongError, match=r"exceed the cap of 200000 \(about 5,640 GB to evaluate, "
+                                               r"4.7 kB a sample\); raise max_step_m"):
         case.path(case.seams[0], max_step_m=1e-9)
 
 

@@ -173,11 +173,11 @@ def test_an_interrupted_place_leaves_out_as_it_was_and_its_store_resumable(tmp_p
     before = earlier_place(out)
     real, calls = report.write_text, []
 
-    def interrupted(path, text):
+    def interrupted(path, text, *root):
         calls.append(path)
         if len(calls) == 2:  # the .png and the .md are written, then Ctrl-C
             raise KeyboardInterrupt
-        return real(path, text)
+        return real(path, text, *root)
     monkeypatch.setattr(report, "write_text", interrupted)
     code, _, err = place_main([*CHEAP_PLACE, "--out", str(out)], capsys)
     assert code == 130 and err == "weldcpp place: stopped by SIGINT; nothing was left half-written\n", err

@@ -12,6 +12,11 @@ allocated or anything can block.
   and its error message must not expand it.
 - A mesh path must name a regular file (not a FIFO, a device, a folder, or a file of
   /proc, /sys or /dev) of at most ``MAX_MESH_BYTES``.
+- A mesh path is resolved against the case file's folder and must stay in it or below
+  (issue 30: a shared case file could otherwise read any file the user can, and copy it
+  into the controller files or a 3D page), unless the user allows it: the commands'
+  ``--allow-outside-meshes``, which sets ``WELDCPP_ALLOW_OUTSIDE_MESHES=1`` (the variable
+  is the switch, so that worker processes see it too).
 """
 
 from __future__ import annotations
@@ -29,7 +34,8 @@ MAX_MESH_BYTES = 256 * 1024 * 1024  # a detailed workpiece mesh is a few MB
 MAX_MESSAGE_CHARS = 4000  # a whole error message (at most MAX_ERROR_LINES lines of a few fields)
 MAX_ERROR_LINES = 20
 MAX_VALUE_CHARS = 80  # one value quoted in a message
-_SPECIAL_TREES = ("/proc", "/sys", "/dev")  # pseudo-files: sizes that lie, reads that block
+_SPECIAL_TREES = ("/proc", "/sys", "/dev")
+ALLOW_OUTSIDE_MESHES = "WELDCPP_ALLOW_OUTSIDE_MESHES"  # "1": a case's meshes may lie anywhere  # pseudo-files: sizes that lie, reads that block
 
 _BOMS = {b"\xff\xfe\x00\x00": "UTF-32", b"\x00\x00\xfe\xff": "UTF-32", b"\xff\xfe": "UTF-16",
          b"\xfe\xff": "UTF-16"}
@@ -153,14 +159,26 @@ def read_case_data(file: Path):
         raise CaseError(bounded(f"{file}: not valid YAML: {type(e).__name__}: {e}")) from None
 
 
+def outside_meshes_allowed() -> bool:
+    """Whether the user allowed case files' meshes outside their folder (module docstring)."""
+    return os.environ.get(ALLOW_OUTSIDE_MESHES, "") == "1"
+
+
 def check_mesh_file(case_file: Path, field: str, raw: str) -> Path:
-    """The resolved mesh path of ``raw`` (relative to the case file), checked to be a
-    regular file of a sane size; the error names the case file and ``field``."""
+    """The resolved mesh path of ``raw`` (relative to the case file), checked to lie in the
+    case file's folder (unless allowed) and to be a regular file of a sane size; the error
+    names the case file and ``field``."""
     where = f"{case_file}: {field}"
     if "\0" in raw or not raw.strip():
         raise CaseError(f"{where}: expected a mesh file path, got {short_repr(raw)}")
     try:
         path = (case_file.parent / raw).resolve()
+        folder = case_file.parent.resolve()
+        # Before stat: a refused path tells nothing of the files outside the folder.
+        if not path.is_relative_to(folder) and not outside_meshes_allowed():
+            raise CaseError(f"{where}: mesh file {short_repr(raw)} ({short_repr(str(path))}) is outside the case "
+                            f"file's folder {short_repr(str(folder))}; put it there or below, or allow it with "
+                            f"--allow-outside-meshes ({ALLOW_OUTSIDE_MESHES}=1)")
         st = path.stat()
     except FileNotFoundError:
         raise CaseError(f"{where}: mesh file {short_repr(raw)} does not exist ({short_repr(str(path))})") from None

@@ -39,7 +39,8 @@ from .case_input import (
 )
 from .case_meshes import extrusion, mesh_file
 from .case_schema import BoxSpec, CaseSpec, CylinderSpec, ExtrusionSpec, MeshSpec, ParametersSpec, PoseSpec
-from .path import MAX_PATH_SAMPLES, WeldParams, sample_count, sample_path
+from .file_names import NameClash, check_distinct
+from .path import MAX_PATH_SAMPLES, WeldParams, memory_estimate, sample_count, sample_path
 from .path import Path as TorchPath
 from .seams import Seam
 from .torch import CAMERAS
@@ -145,6 +146,11 @@ class Case:
         self.id, self.title, self.criterion, self.welding = spec.id, spec.title, spec.criterion, spec.welding
         self.bases = {n: Base(n, _pose(b), b.mounted_on) for n, b in spec.bases.items()}
         self.seams = tuple(spec.seams)
+        for what, names in (("bases", self.bases), ("seams", self.seams)):  # issue 30: they become file names
+            try:
+                check_distinct(names, what, f"{file}: ")
+            except NameClash as e:
+                raise CaseError(str(e)) from None
         self.scene_objects = {n: self._object(n, o) for n, o in spec.scene.items()}
         self._paths: OrderedDict = OrderedDict()  # see path()
         self._seams = {}
@@ -165,8 +171,8 @@ class Case:
         length, step = self._seams[name].length, self.welding.max_step_m
         if length / step + 1 > MAX_PATH_SAMPLES:  # no ceil: the ratio may be infinite
             raise CaseError(f"{self.file}: seams.{name}: {length:.6g} m at welding.max_step_m = {step:g} m needs "
-                            f"more than {MAX_PATH_SAMPLES} path samples (the cap); raise welding.max_step_m "
-                            f"or split the seam")
+                            f"more than {MAX_PATH_SAMPLES} path samples (the cap; {memory_estimate(length / step)}); "
+                            f"raise welding.max_step_m or split the seam")
         # The exact count, the torch's rotation included (audit gap 7: max_rotation_deg =
         # 1e-9 passed here and failed at evaluate, naming neither the file nor the field).
         # One camera stands for all: "behind" is "front" turned half round the tool axis,
@@ -176,7 +182,8 @@ class Case:
             shown = str(n.samples) if n.samples <= 10**15 else "over 1e+15"
             raise CaseError(f"{self.file}: seams.{name}: {shown} path samples ({length:.6g} m at welding.max_step_m = "
                             f"{step:g} m, {n.turned_deg:.6g} deg of torch rotation at welding.max_rotation_deg = "
-                            f"{self.welding.max_rotation_deg:g}) exceed the cap of {MAX_PATH_SAMPLES}; raise "
+                            f"{self.welding.max_rotation_deg:g}) exceed the cap of {MAX_PATH_SAMPLES} "
+                            f"({memory_estimate(n.samples)}); raise "
                             f"welding.{'max_rotation_deg' if n.by_rotation else 'max_step_m'} or split the seam")
 
     def _object(self, name: str, o) -> SceneObject:

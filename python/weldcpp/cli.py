@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 import signal
 import sys
 from pathlib import Path
@@ -17,6 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from . import cases, interrupts, robot_options, robots
+from .case_input import ALLOW_OUTSIDE_MESHES
 from .messages import one_line, print_warnings, write_failure
 
 
@@ -138,6 +140,9 @@ def _picture_path(out: str | None, case_id: str) -> Path:
     CASE_ID.png; default CASE_ID.png here (issue 16: "--out sub" wrote sub.png)."""
     from matplotlib.figure import Figure
 
+    from .file_names import safe_name
+
+    case_id = safe_name(case_id)  # issue 30: names are not paths
     if out is None:
         return Path(f"{case_id}.png")
     if not out.strip():
@@ -397,6 +402,8 @@ def cmd_export(args: argparse.Namespace) -> int:
             raise study.StudyError(f"--out {args.out}: is a folder, expected a file")
         if args.period is not None and fmt != "urscript":
             raise study.StudyError("--period: only for --format urscript (servoj's period)")
+        if args.controller_files:
+            export.check_apart(args.out, args.controller_files, fmt)
         print_warnings("export", case)
         res = evaluate(case, args.robot, args.base, args.seam, args.camera)
         chosen = res.best if args.posture is None else next((p for p in res.postures if p.label == args.posture), None)
@@ -631,7 +638,15 @@ def build_parser() -> argparse.ArgumentParser:
 
     add_view_parser(sub)
     add_sensitivity_parser(sub)
+    for name in CASE_COMMANDS:  # issue 30: the commands that read case files
+        sub.choices[name].add_argument(
+            "--allow-outside-meshes", action="store_true",
+            help="let the case files' meshes lie outside their folder (refused by default: docs/file_formats.md)")
     return parser
+
+
+# The commands that load case files: each takes --allow-outside-meshes.
+CASE_COMMANDS = ("show", "study", "check", "export", "place", "view", "sensitivity")
 
 
 def _terminate(signum, frame):
@@ -645,6 +660,11 @@ def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     previous = {sig: signal.signal(sig, _terminate) for sig in (signal.SIGTERM, signal.SIGINT)}
     interrupts.clear()
+    # issue 30: the switch is an environment variable, so that the worker processes (forked,
+    # spawned by Dask) that load the case files see it too; set for this command only.
+    allow_before = os.environ.get(ALLOW_OUTSIDE_MESHES)
+    if getattr(args, "allow_outside_meshes", False):
+        os.environ[ALLOW_OUTSIDE_MESHES] = "1"
     try:
         with interrupts.quiet_lost_raises():
             robot_options.apply(args)  # --tool, --l-arm, --package-path: the robots rewritten to their copies
@@ -662,6 +682,10 @@ def main(argv: list[str] | None = None) -> int:
         print(f"weldcpp {args.command}: {what}{e.strerror or e}", file=sys.stderr)
         return 1
     finally:
+        if allow_before is None:
+            os.environ.pop(ALLOW_OUTSIDE_MESHES, None)
+        else:
+            os.environ[ALLOW_OUTSIDE_MESHES] = allow_before
         interrupts.clear()
         for sig, handler in previous.items():
             signal.signal(sig, handler)

@@ -16,6 +16,7 @@ from . import robots
 from .atomic import atomic_path, write_text
 from .cases import Case
 from .evaluation import SPIN_OBJECTIVE, EvaluationResult, PostureResult
+from .file_names import safe_name
 
 SCENE_FORMAT = "weldcpp-scene/1"
 PATH_HEADER = "t,x,y,z,qx,qy,qz,qw"
@@ -89,11 +90,11 @@ def scene_document(case: Case, base: str, camera: str = "front", spin_step_deg: 
                       "spin_objective": SPIN_OBJECTIVE.get(case.criterion.name, "longest_run"), "threads": threads}}
 
 
-def write_path(file: str | Path, times: np.ndarray, poses: np.ndarray) -> Path:
-    """A path file: times (N,) and tool poses (N, 4, 4) in the world."""
+def write_path(file: str | Path, times: np.ndarray, poses: np.ndarray, root: str | Path | None = None) -> Path:
+    """A path file: times (N,) and tool poses (N, 4, 4) in the world (under ``root``, if given)."""
     quat = Rotation.from_matrix(poses[:, :3, :3]).as_quat()
     lines = [PATH_HEADER] + [",".join(_g(v) for v in (t, *poses[i, :3, 3], *quat[i])) for i, t in enumerate(times)]
-    return write_text(file, "\n".join(lines) + "\n")
+    return write_text(file, "\n".join(lines) + "\n", root)
 
 
 def write_controller_files(folder: str | Path, case: Case, res: EvaluationResult,
@@ -104,12 +105,12 @@ def write_controller_files(folder: str | Path, case: Case, res: EvaluationResult
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     urdf = folder / "robot.urdf"
-    with atomic_path(urdf) as tmp:
+    with atomic_path(urdf, folder) as tmp:
         shutil.copyfile(robots.urdf_path(res.robot), tmp)
     document = scene_document(case, res.base, res.camera, spin_step_deg)
     meshes = _copy_meshes(folder, document["objects"])
-    scene = write_text(folder / "scene.json", json.dumps(document, indent=1) + "\n")
-    return [urdf, *meshes, scene, write_path(folder / "path.csv", res.path.times, res.path.contact_tips)]
+    scene = write_text(folder / "scene.json", json.dumps(document, indent=1) + "\n", folder)
+    return [urdf, *meshes, scene, write_path(folder / "path.csv", res.path.times, res.path.contact_tips, folder)]
 
 
 def _copy_meshes(folder: Path, objects: list[dict]) -> list[Path]:
@@ -122,11 +123,11 @@ def _copy_meshes(folder: Path, objects: list[dict]) -> list[Path]:
             continue
         source = o["path"]
         if source not in copies:
-            name = Path(source).name
+            name = safe_name(Path(source).name)
             if any(c.name == name for c in copies.values()):
                 name = f"{i}_{name}"
             copies[source] = folder / MESH_FOLDER / name
-            with atomic_path(copies[source]) as tmp:
+            with atomic_path(copies[source], folder) as tmp:
                 shutil.copyfile(source, tmp)
         o["path"] = f"{MESH_FOLDER}/{copies[source].name}"
     return list(copies.values())
@@ -154,6 +155,24 @@ def output_format(out: str | Path, fmt: str | None = None) -> str:
     return fmt
 
 
+def check_apart(out: str | Path, folder: str | Path, fmt: str) -> None:
+    """issue 30: ``export --out`` (and a program's .csv beside it) and ``--controller-files``
+    may not be one file or one inside the other: the controller files (robot.urdf,
+    scene.json, path.csv, meshes/) would overwrite --out, or --out the folder. ValueError."""
+    outs = [Path(out)] + ([Path(out).with_suffix(".csv")] if fmt in ("urscript", "rapid") else [])
+    try:
+        top = Path(folder).resolve()
+        for o in outs:
+            r = o.resolve()
+            where = ("is the folder itself" if r == top else "is inside the folder" if r.is_relative_to(top)
+                     else "holds the folder" if top.is_relative_to(r) else None)
+            if where:
+                raise ValueError(f"--out {out} and --controller-files {folder}: {o} {where} the controller files "
+                                 f"are written to (robot.urdf, scene.json, path.csv, meshes/); name a file outside it")
+    except (OSError, RuntimeError) as e:  # a symlink loop
+        raise ValueError(f"--out {out} and --controller-files {folder}: not usable names ({e})") from None
+
+
 def write_program(file: str | Path, fmt: str, res: EvaluationResult, p: PostureResult,
                   period: float | None = None) -> list[Path]:
     """The posture as a robot program (weldcpp.programs) in ``file``, and beside it, with the
@@ -165,5 +184,5 @@ def write_program(file: str | Path, fmt: str, res: EvaluationResult, p: PostureR
     return [write_text(file, text), write_trajectory(file.with_suffix(".csv"), res, p)]
 
 
-__all__ = ["PATH_HEADER", "SCENE_FORMAT", "SUFFIXES", "TOOL", "output_format", "scene_document", "trajectory_columns",
+__all__ = ["PATH_HEADER", "SCENE_FORMAT", "SUFFIXES", "TOOL", "check_apart", "output_format", "scene_document", "trajectory_columns",
            "trajectory_rows", "write_controller_files", "write_path", "write_program", "write_trajectory"]

@@ -20,9 +20,21 @@ _CORNER_TOL = 1e-9
 _SAFE = 1.0 + 1e-9
 _SAME_S = 1e-12  # metres
 # issue 16: the most samples one seam's path may have, checked before any array is made.
-# 2 million samples are 4 km of seam at the 2 mm step, and about 1 GB of poses, joints and
-# link poses in the engine; a longer seam is a case file error, not a numpy MemoryError.
-MAX_PATH_SAMPLES = 2_000_000
+# issue 30: 2 million let a seam at max_step_m = 1e-6 (1.2 M samples) through, which took
+# 80 s and 5.6 GB to evaluate. One evaluation (every posture, one camera) holds about
+# BYTES_PER_SAMPLE per sample: measured with weldcpp check (peak RSS 237 MB at 20,000
+# samples, 609 MB at 100,000: 4.65 kB each, 2026-12-22), and the issue's 5.6 GB / 1.2 M.
+# 200,000 samples are 400 m of seam at the 2 mm step (the bundled seams have at most 1502)
+# and about 0.9 GB in each worker of a study.
+MAX_PATH_SAMPLES = 200_000
+BYTES_PER_SAMPLE = 4_700
+
+
+def memory_estimate(samples: int) -> str:
+    """What an evaluation of ``samples`` samples would take, for the cap's messages."""
+    gb = samples * BYTES_PER_SAMPLE / 1e9
+    shown = f"{gb:,.0f}" if gb >= 10 else f"{gb:.2g}"
+    return f"about {shown} GB to evaluate, {BYTES_PER_SAMPLE / 1e3:g} kB a sample"
 
 
 class PathTooLongError(ValueError):
@@ -230,7 +242,8 @@ def sample_path(seam: Seam, params: WeldParams = WeldParams(), camera: str = "fr
         shown = str(count.samples) if count.samples <= _HUGE else f"over {_HUGE:.0e}"
         raise PathTooLongError(f"seam {seam.name}: {shown} path samples ({total:.6g} m at max_step_m = "
                                f"{p.max_step_m:g} m, {count.turned_deg:.6g} deg of torch rotation at "
-                               f"max_rotation_deg = {p.max_rotation_deg:g}) exceed the cap of {MAX_PATH_SAMPLES}; "
+                               f"max_rotation_deg = {p.max_rotation_deg:g}) exceed the cap of {MAX_PATH_SAMPLES} "
+                               f"({memory_estimate(count.samples)}); "
                                f"raise {'max_rotation_deg' if count.by_rotation else 'max_step_m'} or split the seam")
     s = np.concatenate([np.linspace(u0, u1, n + 1)[:-1] for u0, u1, n in pieces] + [[total]])
 

@@ -15,6 +15,7 @@ from pathlib import Path
 
 from . import interrupts
 from .atomic import atomic_path, write_text
+from .file_names import joined, run_stem, safe_name
 from .plot_comparison import COMPARISON_PLOT
 from .study import CAMERAS, KEPT, Study
 from .study.plan import load_case_cached
@@ -66,8 +67,8 @@ class PlotTask:
 def _plot_profile(args) -> list[Path]:
     from .profiles import draw_profiles
 
-    out, profile, title, margin = args
-    with atomic_path(out) as tmp:
+    out, profile, title, margin, root = args
+    with atomic_path(out, root) as tmp:
         draw_profiles(profile, title, tmp, speed_margin_pct=margin)
     return [Path(out)]
 
@@ -78,10 +79,10 @@ def _plot_case(args) -> list[Path]:
 
     from .plot import CasePicture, draw_case_pictures
 
-    case_file, pictures = args
+    case_file, pictures, root = args
     cmap = matplotlib.colormaps["RdYlGn"]
     with contextlib.ExitStack() as files:
-        tmps = [files.enter_context(atomic_path(out)) for out, *_ in pictures]
+        tmps = [files.enter_context(atomic_path(out, root)) for out, *_ in pictures]
         draw_case_pictures(load_case_cached(case_file), [
             CasePicture(tmp, {b: cmap(0.05 + 0.9 * v) for b, v in colours_values.items()}, notes, title)
             for tmp, (_, colours_values, notes, title) in zip(tmps, pictures)])
@@ -98,8 +99,8 @@ def plot_tasks(study: Study, out_dir: str | Path) -> list[PlotTask]:
         crit = next(r["criterion"] for r in study.runs if r["case"] == case)
         margin = SPEED_MARGIN_PCT if crit == "max_cartesian_speed" else None
         title = f"{case}, {robot}, base {base}, seam {seam}, camera {key[4]}: best posture {p['label']}"
-        out = out_dir / "plots" / f"{case}_{robot}_{base}_seam{seam}.png"
-        tasks.append(PlotTask(_plot_profile, (out, p, title, margin), (out,)))
+        out = out_dir / "plots" / f"{run_stem(case, robot, base, seam)}.png"  # issue 30: names are not paths
+        tasks.append(PlotTask(_plot_profile, (out, p, title, margin, out_dir), (out,)))
     # Case pictures: one per (case, robot); a base's colour is its criterion value (camera
     # kept) over the best of both robots' bases in that case (red 0, green the best).
     for case in paths:
@@ -112,16 +113,16 @@ def plot_tasks(study: Study, out_dir: str | Path) -> list[PlotTask]:
             unit = next(s["unit"] for s in study.summary if s["case"] == case)
             notes = {e["base"]: f"{e['kept']['value']:.3g}" for e in mine}
             title = f"{robot}: bases coloured by the criterion, camera kept ({unit}; red 0, green the best)"
-            pictures.append((out_dir / "plots" / f"{case}_{robot}_bases.png", values, notes, title))
+            pictures.append((out_dir / "plots" / f"{joined(case, robot)}_bases.png", values, notes, title))
         if pictures:
-            tasks.append(PlotTask(_plot_case, (paths[case], pictures), tuple(p[0] for p in pictures)))
+            tasks.append(PlotTask(_plot_case, (paths[case], pictures, out_dir), tuple(p[0] for p in pictures)))
     return tasks
 
 
-def _plot_comparison(study: Study, out: Path) -> Path:
+def _plot_comparison(study: Study, out: Path, root: Path) -> Path:
     from .plot_comparison import draw_comparison, optimum_values
 
-    with atomic_path(out) as tmp:
+    with atomic_path(out, root) as tmp:
         draw_comparison(study.comparison, tmp, optimum_values(study.placement))
     return out
 
@@ -222,7 +223,7 @@ def markdown(study: Study, tables: dict[str, list[Table]], plots: list[str]) -> 
         lines += [f"## {case}: {title}", "", f"Criterion: `{crit}`, judged on seams {', '.join(seams)}.", ""]
         for t in tabs:
             lines += [t.markdown(), ""]
-        pics = [p for p in plots if Path(p).name.startswith(case + "_")]
+        pics = [p for p in plots if Path(p).name.startswith(safe_name(case) + "_")]
         if pics:
             lines += ["Plots: " + ", ".join(f"[{Path(p).stem}](plots/{Path(p).name})" for p in pics), ""]
     lines += ["## Summary", ""]
@@ -234,7 +235,7 @@ def markdown(study: Study, tables: dict[str, list[Table]], plots: list[str]) -> 
         lines += ["## Robustness and best placement", ""]
         for t in tables["placement"]:
             lines += [t.markdown(), ""]
-        maps = [f"placement_{w['case']}_{w['base']}" for w in data["placement"]["sweeps"]]
+        maps = [f"placement_{joined(w['case'], w['base'])}" for w in data["placement"]["sweeps"]]
         lines += ["Heat maps (every robot, camera kept): " + ", ".join(f"[{m}](plots/{m}.png)" for m in maps), ""]
     if "sensitivity" in tables:  # weldcpp study --sensitivity (docs/sensitivity.md)
         lines += ["## What each verdict depends on", ""]
@@ -262,20 +263,21 @@ def write_report(study: Study, out_dir: str | Path, *, jobs: int = 1, plots: boo
     if plots is not False and study.comparison:
         # The robots' criteria per case: drawn last, as it needs the comparison, which needs
         # the relaxed counts and, with --placement, the optima.
-        written.append(_plot_comparison(study, out_dir / "plots" / COMPARISON_PLOT))
+        written.append(_plot_comparison(study, out_dir / "plots" / COMPARISON_PLOT, out_dir))
     written += [Path(p) for p in extra_plots]
     tables = study_tables(study.to_json())
     for tabs in tables.values():
         for t in tabs:
-            written.append(write_text(out_dir / "tables" / f"{t.name}.csv", t.csv()))
+            written.append(write_text(out_dir / "tables" / f"{t.name}.csv", t.csv(), out_dir))
     pngs = [p for p in written if p.suffix == ".png"]
-    written.append(write_text(out_dir / "study.md", markdown(study, tables, [str(p) for p in pngs])))
+    written.append(write_text(out_dir / "study.md", markdown(study, tables, [str(p) for p in pngs]), out_dir))
     from .report_html import document  # issue 13: the same report as one self-contained page
 
     titles = {c: load_case_cached(f).title for c, f in study.case_paths.items()}
     titles.update(placement="Robustness and best placement", sensitivity="What each verdict depends on")
-    written.append(write_text(out_dir / "study.html", document(study.to_json(), titles, tables, pngs, links_3d)))
-    written.append(write_text(out_dir / "study.json", dumps(study.to_json())))
+    written.append(write_text(out_dir / "study.html", document(study.to_json(), titles, tables, pngs, links_3d),
+                              out_dir))
+    written.append(write_text(out_dir / "study.json", dumps(study.to_json()), out_dir))
     return written
 
 

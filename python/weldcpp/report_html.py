@@ -10,6 +10,7 @@ import html
 from dataclasses import replace
 from pathlib import Path
 
+from .file_names import joined, safe_name
 from .plot_comparison import COMPARISON_PLOT
 from .tables import Table, format_cell
 
@@ -30,7 +31,7 @@ def verdict_pictures(data: dict, plots: list[Path]) -> list[Path]:
     out = []
     for e in data.get("comparison", []):
         robot = (e["winners"] or [e["reference"]])[0]
-        pic = by_name.get(f"{e['case']}_{robot}_bases.png")
+        pic = by_name.get(f"{joined(e['case'], robot)}_bases.png")
         if pic is not None:
             out.append(pic)
     return out
@@ -90,13 +91,13 @@ def document(data: dict, titles: dict[str, str], tables: dict[str, list[Table]],
         + '<li><a href="#summary-section">Summary</a></li></ul></nav>')
     runs = {(r["case"], r["robot"], r["base"]) for r in data["runs"]}
     for case in cases:
-        mine = [p for p in plots if p.name.startswith(case + "_")]
+        mine = [p for p in plots if p.name.startswith(safe_name(case) + "_")]
         toc = [f'<li><a href="#{_id(t.name)}">{html.escape(t.title)}</a></li>' for t in tables[case]]
         toc += [f'<li><a href="#{_id(p.stem)}">plot {html.escape(p.stem)}</a></li>' for p in mine]
         parts.append(f'<section id="{_id(case)}"><h2>{html.escape(case)}: {html.escape(titles.get(case, ""))}</h2>'
                      f"<ul>{''.join(toc)}</ul>")
         for t in tables[case]:
-            key = next(((c, r, b) for (c, r, b) in runs if t.name == f"{c}_{r}_{b}"), None)
+            key = next(((c, r, b) for (c, r, b) in runs if t.name == joined(c, r, b)), None)
             key_of = (lambda row, k=key: (*k, row[0], row[1])) if key else None  # (seam, camera) lead each row
             parts.append(table_html(t, links, key_of))
         parts += [_image(p) for p in mine]

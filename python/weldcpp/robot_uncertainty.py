@@ -35,6 +35,7 @@ import yaml
 from . import robots
 from .atomic import write_text
 from .cache import cache_root
+from .file_names import safe_name
 from .parameter import Parameter
 
 _DATA = Path(robots.__file__).resolve().parent / "urdf" / "uncertainty.yaml"
@@ -152,9 +153,10 @@ def variant(robot, values: dict) -> robots.RobotInfo:
         return info
     text = info.path.read_text()
     digest = hashlib.sha256(json.dumps([text, sorted(values.items())]).encode()).hexdigest()[:20]
-    path = cache_dir() / digest / f"{info.name}.urdf"
+    # issue 30: the robot's name (<robot name=...>, anything) is not a path
+    path = cache_dir() / digest / f"{safe_name(info.name)}.urdf"
     if not path.is_file():  # written once, atomically: workers of one sweep may race here
-        write_text(path, varied_urdf(text, values))
+        write_text(path, varied_urdf(text, values), cache_dir())
     return robots.info(str(path))
 
 

@@ -9,6 +9,7 @@ import csv
 import io
 from dataclasses import dataclass, field
 
+from .file_names import joined, safe_name
 from .study.compare import ranking_text
 
 CAMERA_ORDER = ("front", "behind", "free")
@@ -82,7 +83,7 @@ def base_tables(data: dict, case: str) -> list[Table]:
                              b.get("qd_max_joint"), b.get("tau_mean_pct"), b.get("tau_max_pct"),
                              b.get("tau_max_joint"), _failure(b.get("first_failure"))])
             unit = mine[0]["unit"] if mine else ""
-            tables.append(Table(f"{case}_{robot}_{base}", f"{case}, {robot}, base {base} (criterion in {unit})",
+            tables.append(Table(joined(case, robot, base), f"{case}, {robot}, base {base} (criterion in {unit})",
                                 list(RUN_COLUMNS), rows))
     return tables
 
@@ -97,7 +98,7 @@ def quarter_table(data: dict, case: str) -> Table:
     rows = [[e["robot"], e["base"], int(e["kept"]["value"]), e["kept"]["seams_done"], int(e["free"]["value"]),
              e["free"]["seams_done"], _int(_relaxed(e).get("value")), _relaxed(e).get("seams_done")]
             for e in data["bases"] if e["case"] == case]
-    return Table(f"{case}_quarters", f"{case}: quarters feasible from one base (defaults; relaxed)",
+    return Table(f"{safe_name(case)}_quarters", f"{case}: quarters feasible from one base (defaults; relaxed)",
                  ["robot", "base", "quarters_camera_kept", "kept_done", "quarters_free", "free_done",
                   "quarters_relaxed", "relaxed_done"], rows,
                  [("- relaxed: each quarter that the defaults do not weld with the camera kept, at its closest "
@@ -134,7 +135,7 @@ def postures_table(data: dict, case: str) -> Table:
     notes.append("- kept / free: the defaults, camera kept / any spin; relaxed: each seam the defaults do not weld "
                  "with the camera kept at its closest feasible parameters (table closest), as the paper counts; "
                  "the comparison of this case uses the relaxed counts.")
-    return Table(f"{case}_postures", f"{case}: feasible postures per seam per base",
+    return Table(f"{safe_name(case)}_postures", f"{case}: feasible postures per seam per base",
                  ["robot", "base", "counted"] + [f"seam_{s}" for s in seams] + ["does_all"], rows, notes)
 
 

@@ -17,6 +17,7 @@ from pathlib import Path
 
 from .atomic import write_text
 from .cache import cache_root
+from .file_names import safe_name
 
 XACRO_SUFFIXES = (".xacro",)  # arm.xacro and arm.urdf.xacro
 PACKAGE = "package://"
@@ -135,9 +136,9 @@ def write_copy(root: ET.Element, what: str, name: str, key) -> Path:
     text and ``key``) as NAME.urdf; its path."""
     text = ET.tostring(root, encoding="unicode")
     digest = hashlib.sha256(json.dumps([text, key], default=str).encode()).hexdigest()[:20]
-    path = cache_root() / what / digest / f"{name}.urdf"
+    path = cache_root() / what / digest / f"{safe_name(name)}.urdf"  # issue 30: a robot's name is not a path
     if not path.is_file():  # atomically: workers of one run may race here
-        write_text(path, text)
+        write_text(path, text, cache_root())
     return path
 
 

@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from ..atomic import atomic_path, write_text
+from ..file_names import joined
 from ..rounding import round_float
 from .neighbourhood import fragile_cells
 from .sweep import PlacementSweep
@@ -108,8 +109,9 @@ def verdict_table(s: PlacementSweep) -> str:
     return "\n".join(rows)
 
 
-def heat_map(s: PlacementSweep, out: str | Path) -> Path:
-    """Every robot side by side, one colour scale (0 to the largest value of any)."""
+def heat_map(s: PlacementSweep, out: str | Path, root: str | Path | None = None) -> Path:
+    """Every robot side by side, one colour scale (0 to the largest value of any); written
+    under ``root``, if given (weldcpp.atomic)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -153,7 +155,7 @@ def heat_map(s: PlacementSweep, out: str | Path) -> Path:
     fig.colorbar(image, ax=list(axes[0]), label=f"{s.criterion} [{s.unit}]")
     fig.suptitle(f"{s.case} base {s.base} on {s.mount.object}: hatched = fragile (one step changes it > 25 %), "
                  "grey = base off the face or overlapping", fontsize=9)
-    with atomic_path(out) as tmp:
+    with atomic_path(out, root) as tmp:
         fig.savefig(tmp, dpi=110)
     plt.close(fig)
     return Path(out)
@@ -162,16 +164,21 @@ def heat_map(s: PlacementSweep, out: str | Path) -> Path:
 def write_outputs(s: PlacementSweep, out_dir: str | Path) -> list[Path]:
     """placement_CASE_BASE.{md,json,png} in ``out_dir``."""
     out_dir = Path(out_dir)
-    stem = f"placement_{s.case}_{s.base}"
+    stem = placement_stem(s.case, s.base)
     md = [f"# {s.case} base {s.base}: placements on {s.mount.object} ({s.mount.kind})", "",
           *summary_lines(s), ""]
     if s.verdicts:
         md += [verdict_table(s), ""]
     for name in s.robots:
         md += [f"## {name}", "", table(s, name), ""]
-    png = heat_map(s, out_dir / f"{stem}.png")
-    return [write_text(out_dir / f"{stem}.md", "\n".join(md)),
-            write_text(out_dir / f"{stem}.json", json.dumps(record(s), sort_keys=True, indent=1) + "\n"), png]
+    png = heat_map(s, out_dir / f"{stem}.png", out_dir)
+    return [write_text(out_dir / f"{stem}.md", "\n".join(md), out_dir),
+            write_text(out_dir / f"{stem}.json", json.dumps(record(s), sort_keys=True, indent=1) + "\n", out_dir), png]
 
 
-__all__ = ["OUTPUTS", "heat_map", "record", "summary_lines", "table", "verdict_table", "write_outputs"]
+def placement_stem(case: str, base: str) -> str:
+    """The stem of a (case, base)'s placement files (issue 30: names are not paths)."""
+    return f"placement_{joined(case, base)}"
+
+
+__all__ = ["OUTPUTS", "heat_map", "placement_stem", "record", "summary_lines", "table", "verdict_table", "write_outputs"]

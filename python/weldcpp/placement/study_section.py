@@ -26,7 +26,7 @@ from ..study.compare import ranking_text, ranks, relative_pct
 from ..study.plan import KEPT
 from ..tables import Table
 from . import neighbourhood as nb
-from .report import heat_map, record
+from .report import heat_map, placement_stem, record
 from .sweep import sweep
 
 # The case figures of each robot, from the best base for each (a case's criterion is judged
@@ -148,7 +148,7 @@ def add_placement(study, *, jobs: int = 1, scheduler=None, store=None, progress=
                 mine.append(s)
                 sweeps.append(record(s))
                 if out_dir is not None:
-                    heat_map(s, Path(out_dir) / "plots" / f"placement_{s.case}_{s.base}.png")
+                    heat_map(s, Path(out_dir) / "plots" / f"{placement_stem(s.case, s.base)}.png", Path(out_dir))
             r, v, k = case_rows(case, mine, reference)
             rows += r
             verdicts += v

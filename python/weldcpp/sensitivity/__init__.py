@@ -18,6 +18,7 @@ from dataclasses import dataclass, field
 
 from .. import robots as registry
 from ..execution import RunStats, run_tasks
+from ..file_names import NameClash, check_distinct
 from .analyse import analyse
 from .box import Factor, SensitivityError, box
 from .design import METHODS, nominal_point, points
@@ -85,6 +86,10 @@ def plan(cases=None, robots=None, parameters=None, method: str = "oat", samples:
                 "parameters": sorted(parameters) if parameters else "all", "spin_step_deg": spin_step_deg,
                 "torque_model": torque_model}
     refs = [r.ref for r in chosen]
+    try:  # issue 30: a case's plot is named by its id
+        check_distinct([load_case_cached(str(resolve_case(n))).id for n in cases or list(case_ids())], "cases")
+    except NameClash as e:
+        raise SensitivityError(str(e)) from None
     out, tasks, known = [], {}, set()
     for name in cases or list(case_ids()):
         file = str(resolve_case(name))

@@ -10,6 +10,7 @@ import json
 from pathlib import Path
 
 from ..atomic import atomic_path, write_text
+from ..file_names import safe_name
 
 JSON, MARKDOWN = "sensitivity.json", "sensitivity.md"
 STORE = "sensitivity_results.sqlite"
@@ -80,10 +81,10 @@ def _oat_swing(row: dict, key: str, nominal_value: float) -> list[float]:
     return [100 * y / nominal_value if nominal_value else 0.0 for y in ys]
 
 
-def draw_case(entry: dict, out: Path) -> None:
+def draw_case(entry: dict, out: Path, root: Path | None = None) -> None:
     """The case's plot (:func:`_series`): the swing per parameter over its values
     (one-at-a-time: a tornado, the widest on top, the nominal marked), or its Morris mu* or
-    Sobol total order."""
+    Sobol total order; written under ``root``, if given (weldcpp.atomic)."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
@@ -111,24 +112,23 @@ def draw_case(entry: dict, out: Path) -> None:
         ax.set_yticks(range(len(names)), names)
         ax.set_title(f"{entry['case']}: {entry['criterion']}")
     fig.tight_layout()
-    with atomic_path(out) as tmp:
+    with atomic_path(out, root) as tmp:
         fig.savefig(tmp, dpi=90)
 
 
 def plot_name(case: str) -> str:
-    return f"sensitivity_{case}.png"
+    return f"sensitivity_{safe_name(case)}.png"  # issue 30: names are not paths
 
 
 def write_outputs(data: dict, out_dir: Path, plots: bool = True) -> list[Path]:
     """sensitivity.json, sensitivity.md and the plots into ``out_dir``; the paths written."""
     out_dir = Path(out_dir)
-    written = [write_text(out_dir / JSON, json.dumps(data, indent=1, sort_keys=True) + "\n"),
-               write_text(out_dir / MARKDOWN, markdown(data) + "\n")]
+    written = [write_text(out_dir / JSON, json.dumps(data, indent=1, sort_keys=True) + "\n", out_dir),
+               write_text(out_dir / MARKDOWN, markdown(data) + "\n", out_dir)]
     if plots:
         for e in data["cases"]:
             path = out_dir / "plots" / plot_name(e["case"])
-            path.parent.mkdir(parents=True, exist_ok=True)
-            draw_case(e, path)
+            draw_case(e, path, out_dir)
             written.append(path)
     return written
 

@@ -39,8 +39,7 @@ def add_sensitivity(study, s: Sensitivity, out_dir=None) -> list[Path]:
     if out_dir is not None:
         for e in s.cases:
             path = Path(out_dir) / "plots" / plot_name(e["case"])
-            path.parent.mkdir(parents=True, exist_ok=True)
-            draw_case(e, path)
+            draw_case(e, path, Path(out_dir))
             drawn.append(path)
     return drawn
 

@@ -25,6 +25,7 @@ import numpy as np
 from .. import robots as registry
 from ..cases import Case, bundled, load_case
 from ..evaluation import TORQUE_MODELS
+from ..file_names import NameClash, check_stems, joined, run_stem, safe_name
 
 CAMERAS = ("front", "behind", "free")
 KEPT = ("front", "behind")
@@ -167,7 +168,37 @@ def plan(cases=None, robots=None, bases=None, seams=None, cameras=None, spin_ste
                 continue
             specs.append(RunSpec(str(f), c.id, r.name, b, s, cam, spin_step_deg, torque_model,
                                  "" if r.bundled else r.ref))
+    check_file_names(specs)
     return specs
+
+
+def check_file_names(specs: list[RunSpec]) -> None:
+    """issue 30: names become file names (weldcpp.file_names); two cases, robots or runs
+    whose files would share a name are refused before any work, naming both. Checked per
+    folder of the outputs: plots/ (a run's profile, a case's pictures per robot, the
+    placement heat maps), tables/ (a base's table, case 4's and 5's), 3d/ (a run's pages,
+    one per camera, follow its plot's stem)."""
+    cases = {}
+    for s in specs:
+        if cases.setdefault(s.case, s.case_file) != s.case_file:
+            raise StudyError(f"two case files with id {s.case!r}: {cases[s.case]} and {s.case_file}; "
+                             f"results are keyed by the id: change one")
+    plots, tables = {}, {}
+    for s in specs:
+        plots[("case", s.case, "robot", s.robot, "base", s.base, "seam", s.seam)] = run_stem(
+            s.case, s.robot, s.base, s.seam)
+        plots[("case", s.case, "robot", s.robot)] = f"{joined(s.case, s.robot)}_bases"
+        plots[("case", s.case, "base", s.base)] = f"placement_{joined(s.case, s.base)}"
+        tables[("case", s.case, "robot", s.robot, "base", s.base)] = joined(s.case, s.robot, s.base)
+        for what in ("quarters", "postures"):
+            tables[("case", s.case, what)] = f"{safe_name(s.case)}_{what}"
+    try:
+        check_stems({("robot", s.robot): safe_name(s.robot) for s in specs}, "")
+        check_stems({("case", s.case): safe_name(s.case) for s in specs}, "")
+        check_stems(tables, "")
+        check_stems(plots, "")
+    except NameClash as e:
+        raise StudyError(str(e)) from None
 
 
 __all__ = ["CAMERAS", "KEPT", "SINGLE_SEAM", "SPIN_STEP_RANGE_DEG", "RunSpec", "StudyError", "case_ids", "case_ref",

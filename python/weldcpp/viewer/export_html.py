@@ -13,6 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from ..atomic import write_text
+from ..file_names import run_stem, safe_name
 from . import colours, placement_layer
 from .camera import camera_view
 from .run import ViewRun
@@ -71,20 +72,20 @@ def page(run: ViewRun, placement: list[dict] | None = None) -> str:
     return text[:end] + _overlay(run, note) + text[end:]
 
 
-def export(run: ViewRun, out: str | Path, placement: list[dict] | None = None) -> Path:
-    """Write the page to ``out`` (atomically: no half-written file)."""
+def export(run: ViewRun, out: str | Path, placement: list[dict] | None = None, root: str | Path | None = None) -> Path:
+    """Write the page to ``out`` (atomically: no half-written file; under ``root``, if given)."""
     out = Path(out)
     if out.suffix.lower() not in (".html", ".htm"):
         raise ValueError(f"--export {out}: expected an .html file")
     if out.is_dir():
         raise ValueError(f"--export {out}: is a folder, expected an .html file")
-    return write_text(out, page(run, placement))
+    return write_text(out, page(run, placement), root)
 
 
 def page_name(key: tuple) -> str:
     """The 3D page of a run key (case, robot, base, seam, camera) in a study's 3d/ folder."""
     case, robot, base, seam, camera = key
-    return f"{case}_{robot}_{base}_seam{seam}_{camera}.html"
+    return f"{run_stem(case, robot, base, seam)}_{safe_name(camera)}.html"  # issue 30: names are not paths
 
 
 def export_study(study, out_dir: str | Path, progress=None) -> dict[tuple, str]:
@@ -100,7 +101,7 @@ def export_study(study, out_dir: str | Path, progress=None) -> dict[tuple, str]:
         if not r["postures"]:
             continue  # the first pose has no IK solution: nothing to show
         run = build_run(load_case_cached(study.case_paths[r["case"]]), *key[1:], torque_model=torque_model)
-        export(run, Path(out_dir) / "3d" / page_name(key))
+        export(run, Path(out_dir) / "3d" / page_name(key), root=out_dir)
         links[key] = f"3d/{page_name(key)}"
         if progress:
             progress(1)

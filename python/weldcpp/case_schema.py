@@ -25,6 +25,16 @@ MAX_COORD_M = 1000.0  # |coordinate| and sizes, metres: far beyond any welding c
 MAX_SCALE = 1000.0  # mesh scale: a file in km read as m is already absurd
 MAX_SPEED_CM_MIN = 10000.0  # 100 m/min, ten times the fastest robot welding
 MAX_CONTOUR_FACTOR = 10.0
+# issue 30: what the torch frame can be built from (weldcpp.torch). Drag: tool x is the
+# travel projected normal to the wire, of length cos(drag); at 90 deg the wire runs along
+# the travel and the frame is arbitrary (drag 90 passed and gave a frame of rounding
+# noise). Beyond 80 deg the wire is within 10 deg of the travel. Tilt: at 0 the wire lies
+# in surface 1; below 5 deg it grazes it.
+DRAG_LIMIT_DEG = 80.0
+TILT_MIN_DEG = 5.0
+# issue 30: the smallest arc radius: below a millimetre (less than the wire's diameter)
+# the torch turns round its tip almost in place (an arc of 1e-9 m passed the schema).
+MIN_ARC_RADIUS_M = 0.001
 # spec/welding.md "Criteria of the application cases": the criterion of each number.
 CRITERIA = {1: "max_weldable_height", 2: "max_weldable_length", 3: "max_cartesian_speed",
             4: "feasible_quarters", 5: "postures_per_seam"}
@@ -165,6 +175,14 @@ class ArcSpec(_SegmentSpec):
     start_m: Vec3
     sweep_deg: Degrees  # at most one full turn (a closed circle)
 
+    @model_validator(mode="after")
+    def _radius(self):
+        r = math.dist(self.start_m, self.center_m)
+        if not r >= MIN_ARC_RADIUS_M:
+            raise ValueError(f"arc radius |start_m - center_m| = {r:.6g} m: expected at least {MIN_ARC_RADIUS_M:g} m "
+                             f"(the torch would turn round its tip in place)")
+        return self
+
     def build(self) -> Arc:
         return Arc(self.center_m, self.axis, self.start_m, math.radians(self.sweep_deg), self.n1, self.n2,
                    self.contour)
@@ -194,12 +212,13 @@ class Range(_Strict):
         return self
 
 
-def _within(lo: float, hi: float, lo_open: bool = False):
+def _within(lo: float, hi: float, lo_open: bool = False, why: str = ""):
     """A validator keeping a Range inside the physically meaningful interval."""
 
     def check(r: Range) -> Range:
         if (r.min <= lo if lo_open else r.min < lo) or r.max > hi:
-            raise ValueError(f"range [{r.min}, {r.max}] must lie in {'(' if lo_open else '['}{lo}, {hi}]")
+            raise ValueError(f"range [{r.min}, {r.max}] must lie in {'(' if lo_open else '['}{lo:g}, {hi:g}]"
+                             + (f" ({why})" if why else ""))
         return r
 
     return check
@@ -208,8 +227,11 @@ def _within(lo: float, hi: float, lo_open: bool = False):
 class WeldingSpec(_Strict):
     """Welding parameters (spec/welding.md defaults and the paper's usual ranges)."""
 
-    tilt_deg: Annotated[Range, AfterValidator(_within(0, 90, lo_open=True))] = Range(default=45, min=40, max=50)
-    drag_deg: Annotated[Range, AfterValidator(_within(-90, 90))] = Range(default=7, min=-10, max=15)
+    tilt_deg: Annotated[Range, AfterValidator(_within(TILT_MIN_DEG, 90, why=(
+        f"below {TILT_MIN_DEG:g} deg the wire grazes surface 1")))] = Range(default=45, min=40, max=50)
+    drag_deg: Annotated[Range, AfterValidator(_within(-DRAG_LIMIT_DEG, DRAG_LIMIT_DEG, why=(
+        f"beyond {DRAG_LIMIT_DEG:g} deg the wire runs along the travel and the torch frame is undefined")))] = Range(
+        default=7, min=-10, max=15)
     stick_out_m: Annotated[Range, AfterValidator(_within(0, 1))] = Range(default=0.015, min=0.010, max=0.020)
     speed_cm_min: Annotated[Range, AfterValidator(_within(0, MAX_SPEED_CM_MIN, lo_open=True))] = Range(
         default=90, min=15, max=90)

@@ -72,7 +72,7 @@ def test_default_outside_its_range(tmp_path, good):
 
 def test_range_outside_the_physical_one(tmp_path, good):
     good["welding"]["tilt_deg"] = {"default": 45, "min": 40, "max": 95}
-    assert "welding.tilt_deg: range [40.0, 95.0] must lie in (0, 90]" in error(tmp_path, good)
+    assert "welding.tilt_deg: range [40.0, 95.0] must lie in [5, 90] (below 5 deg the wire grazes surface 1)" in error(tmp_path, good)
     good["welding"]["tilt_deg"] = {"default": 45, "min": 40, "max": 50}
     good["welding"]["corner_transition_m"] = {"default": 0.3, "min": 0.01, "max": 0.3}
     assert "welding.corner_transition_m: range [0.01, 0.3] must lie in [0.02, 0.2]" in error(tmp_path, good)

@@ -320,3 +320,13 @@ def test_inverse_dynamics_rates_out_of_range():
     qd[0] = 1e300
     with pytest.raises(ValueError, match=r"^qd: expected a joint rate \(rad/s, rad/s\^2\) in \[-1e\+06, 1e\+06\], got 1e\+300"):
         robot.inverse_dynamics(Q, qd, np.zeros(6))
+
+
+def test_a_mount_without_a_scene_is_refused():
+    # issue 30: a mount name with no scene to name it in was ignored without a word.
+    r = weldcpp.robots.load("ur_like")
+    q = np.array([0.1, -1.0, 1.2, -0.4, 1.1, 0.2])
+    poses = np.stack([r.fk(q)] * 2)
+    with pytest.raises(ValueError, match=r"^mount: 'table' names a scene object, but no scene was given$"):
+        _core.evaluate_path(r, poses, np.array([0.0, 0.1]), np.eye(4), None, mount="table")
+    assert len(_core.evaluate_path(r, poses, np.array([0.0, 0.1]), np.eye(4), None)) > 0

@@ -168,6 +168,10 @@ void bind_evaluation(py::module_& m) {
         request.verdicts_only = verdicts_only;
         request.jump_tol_rad = jump_tol_deg * M_PI / 180.0;
         request.check_collisions = scene != nullptr;
+        // issue 30: a mount names an object of the scene; without a scene there is none to name,
+        // and a mount given then was ignored without a word.
+        if (scene == nullptr && mount && !mount->empty())
+          throw py::value_error("mount: '" + *mount + "' names a scene object, but no scene was given");
         // A signed count, so that -1 is this ValueError rather than pybind11's TypeError
         // quoting the whole signature (issue 16, audit gap 8).
         if (threads < 0 || threads > static_cast<long long>(kMaxThreads))

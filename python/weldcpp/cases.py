@@ -48,10 +48,19 @@ from .torch import CAMERAS
 _PACKAGE_CASES = Path(__file__).resolve().parent / "data" / "cases"  # installed by pyproject.toml
 _SOURCE_CASES = Path(__file__).resolve().parents[2] / "cases"  # a source checkout
 
+
+def _path_bytes(path: TorchPath) -> int:
+    return sum(a.nbytes for a in (path.poses, path.contact_tips, path.times, path.s, path.segment, path.speeds))
+
+
 # Welding parameters a path may override, checked against the case's ranges.
 _RANGED = ("tilt_deg", "drag_deg", "stick_out_m", "speed_cm_min", "corner_transition_m", "end_transition_m")
 _BOUNDED = {"max_step_m": 0.002, "max_rotation_deg": 0.5}  # spec/welding.md: finer only
-_PATHS_KEPT = 16  # Case.path: sampled paths kept per case (a study asks a few per seam)
+# Case.path: sampled paths kept per case, up to this many bytes of arrays. A closest-parameter
+# search asks ~200 paths of one seam for each (robot, base), the same ones each time: its
+# Python sampling took more time than the engine (case 3: 1.2 s of 2.2 s per search).
+# 48 MB holds case 3's whole search (0.27 MB a path).
+_PATHS_BYTES = 48 << 20
 _PATHS_LOCK = threading.Lock()  # issue 16: Python threads evaluate one case at once
 
 
@@ -238,7 +247,7 @@ class Case:
             raise ValueError(f"camera: expected one of {', '.join(CAMERAS)}, got {camera!r}")
         params = self.params(**overrides)
         # The path is on the workpiece, whatever the base: a placement sweep asks the same
-        # one for every placement (issue 12). Kept per case for the last _PATHS_KEPT
+        # one for every placement (issue 12). Kept per case for the last _PATHS_BYTES
         # (seam, camera, parameters), its arrays read-only since every caller shares them.
         key = (seam, camera, params)
         with _PATHS_LOCK:
@@ -251,8 +260,9 @@ class Case:
             a.setflags(write=False)
         with _PATHS_LOCK:
             self._paths[key] = path
-            while len(self._paths) > _PATHS_KEPT:
-                self._paths.popitem(last=False)
+            kept = sum(_path_bytes(p) for p in self._paths.values())
+            while len(self._paths) > 1 and kept > _PATHS_BYTES:
+                kept -= _path_bytes(self._paths.popitem(last=False)[1])
         return path
 
     def scene(self):

@@ -115,6 +115,20 @@ def closest_feasible(case, robot: str = "ur_like", base: str = "A", seam: str = 
           "spin_objective": "lowest_speed_ratio"}
 
     tried: dict = {}
+    # The first sample's pose, and so starts_feasible, does not depend on the end transition
+    # when no end transition reaches it: windows are centred on their contour arc's middle
+    # and grow with end_transition_m, so the longest allowed one decides for all of them.
+    # Then the candidates that differ only in it share one first-sample check (case 3's
+    # search tried each of 5 end transitions on the same first pose).
+    first_apart = not contour_arcs(c.seam(seam)) or all(
+        w0 > 0 for w0, _ in c.path(seam, camera=camera, end_transition_m=w.end_transition_m.max).end_transitions)
+    starts: dict = {}
+
+    def starts_ok(cam, overrides) -> bool:
+        key = (cam, *(v for k, v in overrides.items() if not (first_apart and k == "end_transition_m")))
+        if key not in starts:
+            starts[key] = starts_feasible(c, robot, base, seam, cam, **overrides, **kw)
+        return starts[key]
 
     def attempt(candidate) -> ClosestParameters | None:
         if candidate not in tried:
@@ -128,7 +142,7 @@ def closest_feasible(case, robot: str = "ur_like", base: str = "A", seam: str = 
         # where a posture welds the whole seam. Before the screen, its first sample alone
         # (starts_feasible, a necessary condition): most candidates fail there.
         overrides = {"tilt_deg": tilt, "drag_deg": drag, "corner_transition_m": trans, "end_transition_m": end}
-        if not starts_feasible(c, robot, base, seam, cam, **overrides, **kw):
+        if not starts_ok(cam, overrides):
             return None
         res = evaluate(c, robot, base, seam, cam, whole_seam=True, verdicts_only=True, **overrides, **kw)
         if not any(not (p.rules & others).any() for p in res.postures):

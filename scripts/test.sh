@@ -16,5 +16,6 @@ cmake --install build/cpp --component dev >/dev/null
 bash scripts/asan.sh
 
 export WELDCPP_INSTALL_PREFIX="$PWD/build/install"
-# -rs: a skipped test (e.g. the browser tests on a machine without Chromium) says why in the output.
-.venv/bin/python -m pytest -q -rs "$@"
+# -rs: a skipped test (e.g. the browser tests on a machine without Chromium) says why in the output;
+# --durations: the 20 slowest, to keep CI under its 30 minutes.
+.venv/bin/python -m pytest -q -rs --durations=20 "$@"

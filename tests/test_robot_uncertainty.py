@@ -164,3 +164,21 @@ def test_a_variant_keeps_the_robots_name_and_metadata_but_loads_its_own_file():
     assert ru.variant("crx10ia_l", {"link_radius_scale": 0.85}).path == v.path
     # Every group declares the same names (spec/uncertainty.md: the same names for every robot).
     assert all(tuple(ru.parameters(n)) == ru.NAMES for n in ALL_ROBOTS)
+
+
+def test_a_variant_of_a_urdf_with_relative_meshes_loads(tmp_path):
+    # Was: the varied copy, written into the cache, kept "meshes/base.stl" relative to the
+    # user's URDF, and the engine could not find it there.
+    from newcomer_files import write_cell
+
+    cell = write_cell(tmp_path / "my_cell")
+    info = weldcpp.robot_uncertainty.variant(str(cell / "my_arm.urdf"), {"link_radius_scale": 0.9})
+    assert info.path != cell / "my_arm.urdf"
+    robot = weldcpp.robots.load(info, tool="flange")
+    nominal = weldcpp.robots.load(str(cell / "my_arm.urdf"), tool="flange")
+    # The copy names the user's own mesh; the arm's capsules shrank by the scale.
+    [base] = robot.collision_geometry["base_link"]
+    assert base["type"] == "mesh" and base["mesh_path"] == str(cell / "meshes" / "base.stl")
+    varied = [g["size"][0] for g in robot.collision_geometry["forearm_link"] if g["type"] == "cylinder"]
+    plain = [g["size"][0] for g in nominal.collision_geometry["forearm_link"] if g["type"] == "cylinder"]
+    np.testing.assert_allclose(varied, np.multiply(plain, 0.9), rtol=1e-12)

@@ -37,6 +37,7 @@ from .atomic import write_text
 from .cache import cache_root
 from .file_names import safe_name
 from .parameter import Parameter
+from .urdf_sources import absolute_meshes
 
 _DATA = Path(robots.__file__).resolve().parent / "urdf" / "uncertainty.yaml"
 NAMES = ("link_radius_scale", "torch_radius_scale", "camera_offset_m", "payload_mass_scale")
@@ -156,7 +157,11 @@ def variant(robot, values: dict) -> robots.RobotInfo:
     # issue 30: the robot's name (<robot name=...>, anything) is not a path
     path = cache_dir() / digest / f"{safe_name(info.name)}.urdf"
     if not path.is_file():  # written once, atomically: workers of one sweep may race here
-        write_text(path, varied_urdf(text, values), cache_dir())
+        # The copy lives in the cache: a mesh named relative to the user's URDF is named by
+        # its absolute path there (a maker's URDF has its meshes beside it).
+        root = ET.fromstring(varied_urdf(text, values))
+        absolute_meshes(root, info.path.parent, [], str(info.path))
+        write_text(path, ET.tostring(root, encoding="unicode"), cache_dir())
     return robots.info(str(path))
 
 

@@ -127,7 +127,7 @@ The robot's environment: named CAD meshes and primitives, each placed in the wor
 (metres, z up). Build it once; check any number of joint configurations and base
 placements against it (meshes are loaded and their hierarchies built once).
 
-Collisions are checked with a margin (default 0.01 m, spec/robots.md) between every body
+Collisions are checked with a margin (default 0.01 m, docs/feasibility.md) between every body
 of the robot (links, torch, camera) and the scene, and between the robot's own bodies,
 except the allowed pairs: adjacent links (links joined by fixed joints are one body), the
 base against the object named by ``mount``, and the nozzle against ``workpiece`` objects.
@@ -232,7 +232,7 @@ q : array_like, shape (6,)
 base_pose : array_like, shape (4, 4), optional
     The base placement in the world; default the identity.
 margin : float
-    Metres (spec/robots.md: 0.01). A pair closer than this is a collision.
+    Metres (docs/feasibility.md: 0.01). A pair closer than this is a collision.
 mount : str, optional
     The scene object the base is mounted on: the base may touch it.
 report : {'first', 'all'}

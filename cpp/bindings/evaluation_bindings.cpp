@@ -209,7 +209,7 @@ void bind_evaluation(py::module_& m) {
       py::arg("jump_tol_deg") = 10.0, py::arg("threads") = 0, py::arg("torque_model") = "static",
       py::arg("reference_collisions") = false, py::arg("verdicts_only") = false, R"doc(
 Track every IK posture of the first pose along a sampled path and check each sample
-(spec/robots.md rule 0: joint position limits; spec/welding.md: reach, collision,
+(docs/feasibility.md: rule 0, joint position limits; then reach, collision,
 singularity, joint speed, torque).
 
 Parameters
@@ -226,7 +226,7 @@ scene : Scene, optional
 mount : str, optional
     The scene object the base is mounted on (allowed to touch the base).
 margin, singularity_margin_deg : float
-    spec/robots.md: 0.01 m and 6 degrees.
+    docs/feasibility.md: 0.01 m and 6 degrees.
 free_spin : bool
     Choose the spin about the wire per sample (camera not kept): candidates every
     spin_step_deg plus the exact front and behind spins.

@@ -134,7 +134,7 @@ shape's pose in the link frame. Links without collision geometry map to [].
           "position_lower", [](const RobotHandle& r) { return vector_out(r.model->position_lower()); },
           R"doc(
 Joint position lower limits in rad, (6,): a revolute joint's <limit lower=>, -inf for a
-continuous joint (spec/robots.md, Joint position limits; rule 0 of feasibility).
+continuous joint (docs/feasibility.md: rule 0 of feasibility).
 )doc")
       .def_property_readonly(
           "position_upper", [](const RobotHandle& r) { return vector_out(r.model->position_upper()); },
@@ -145,7 +145,7 @@ continuous joint.
       .def_property(
           "l_arm", [](const RobotHandle& r) { return r.model->l_arm(); },
           [](RobotHandle& r, double v) { r.model->set_l_arm(v); },
-          "The arm length L_arm in metres that normalises the criteria (spec/robots.md). A general arm's "
+          "The arm length L_arm in metres that normalises the criteria (docs/robots.md). A general arm's "
           "singularity measure scales the Jacobian by the L_arm it had when the IK was first used.")
       .def(
           "fk",
@@ -249,7 +249,7 @@ ndarray, shape (6, 6) or (N, 6, 6)
           },
           py::arg("q"), py::arg("base_pose") = py::none(), R"doc(
 Static holding torques in N·m: the torque each motor applies to hold the arm still under
-gravity (0, 0, -9.81) m/s^2 in the world (spec/robots.md).
+gravity (0, 0, -9.81) m/s^2 in the world (docs/robots.md).
 
 Parameters
 ----------

@@ -258,7 +258,7 @@ Robot UrdfConverter::convert(const urdf::ModelInterface& model, const std::strin
   for (int i = 0; i < kDof; ++i) {
     const auto j = model.getJoint(movable[i]);
     if (!j->limits || !(j->limits->velocity > 0.0) || !(j->limits->effort > 0.0))
-      fail("joint '" + j->name + "' needs <limit velocity= effort=> with positive values (spec/robots.md, Limits)");
+      fail("joint '" + j->name + "' needs <limit velocity= effort=> with positive values (docs/robots.md, Your own robot)");
     r.speed_limits_[i] = j->limits->velocity;
     r.torque_limits_[i] = j->limits->effort;
     // spec/robots.md "Joint position limits": a revolute joint's lower and upper bound its

@@ -74,7 +74,7 @@ class Robot:
     def gravity_torques(self, q: numpy.typing.ArrayLike, base_pose: numpy.typing.ArrayLike = None) -> numpy.typing.NDArray[numpy.float64]:
         """
         Static holding torques in N·m: the torque each motor applies to hold the arm still under
-        gravity (0, 0, -9.81) m/s^2 in the world (spec/robots.md).
+        gravity (0, 0, -9.81) m/s^2 in the world (docs/robots.md).
         
         Parameters
         ----------
@@ -248,7 +248,7 @@ class Robot:
     @property
     def l_arm(self) -> float:
         """
-        The arm length L_arm in metres that normalises the criteria (spec/robots.md). A general arm's singularity measure scales the Jacobian by the L_arm it had when the IK was first used.
+        The arm length L_arm in metres that normalises the criteria (docs/robots.md). A general arm's singularity measure scales the Jacobian by the L_arm it had when the IK was first used.
         """
     @l_arm.setter
     def l_arm(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -265,7 +265,7 @@ class Robot:
     def position_lower(self) -> numpy.typing.NDArray[numpy.float64]:
         """
         Joint position lower limits in rad, (6,): a revolute joint's <limit lower=>, -inf for a
-        continuous joint (spec/robots.md, Joint position limits; rule 0 of feasibility).
+        continuous joint (docs/feasibility.md: rule 0 of feasibility).
         """
     @property
     def position_upper(self) -> numpy.typing.NDArray[numpy.float64]:
@@ -363,7 +363,7 @@ class Scene:
     (metres, z up). Build it once; check any number of joint configurations and base
     placements against it (meshes are loaded and their hierarchies built once).
     
-    Collisions are checked with a margin (default 0.01 m, spec/robots.md) between every body
+    Collisions are checked with a margin (default 0.01 m, docs/feasibility.md) between every body
     of the robot (links, torch, camera) and the scene, and between the robot's own bodies,
     except the allowed pairs: adjacent links (links joined by fixed joints are one body), the
     base against the object named by ``mount``, and the nozzle against ``workpiece`` objects.
@@ -421,7 +421,7 @@ class Scene:
         base_pose : array_like, shape (4, 4), optional
             The base placement in the world; default the identity.
         margin : float
-            Metres (spec/robots.md: 0.01). A pair closer than this is a collision.
+            Metres (docs/feasibility.md: 0.01). A pair closer than this is a collision.
         mount : str, optional
             The scene object the base is mounted on: the base may touch it.
         report : {'first', 'all'}
@@ -462,7 +462,7 @@ class Scene:
 def evaluate_path(robot: Robot, poses: numpy.typing.ArrayLike, times: numpy.typing.ArrayLike, base_pose: numpy.typing.ArrayLike, scene: Scene = None, *, mount: str | None = None, margin: typing.SupportsFloat | typing.SupportsIndex = 0.01, singularity_margin_deg: typing.SupportsFloat | typing.SupportsIndex = 6.0, free_spin: bool = False, spin_step_deg: typing.SupportsFloat | typing.SupportsIndex = 10.0, spin_objective: str = 'longest_run', all_rules: bool = True, whole_seam: bool = False, jump_tol_deg: typing.SupportsFloat | typing.SupportsIndex = 10.0, threads: typing.SupportsInt | typing.SupportsIndex = 0, torque_model: str = 'static', reference_collisions: bool = False, verdicts_only: bool = False) -> list:
     """
     Track every IK posture of the first pose along a sampled path and check each sample
-    (spec/robots.md rule 0: joint position limits; spec/welding.md: reach, collision,
+    (docs/feasibility.md: rule 0, joint position limits; then reach, collision,
     singularity, joint speed, torque).
     
     Parameters
@@ -479,7 +479,7 @@ def evaluate_path(robot: Robot, poses: numpy.typing.ArrayLike, times: numpy.typi
     mount : str, optional
         The scene object the base is mounted on (allowed to touch the base).
     margin, singularity_margin_deg : float
-        spec/robots.md: 0.01 m and 6 degrees.
+        docs/feasibility.md: 0.01 m and 6 degrees.
     free_spin : bool
         Choose the spin about the wire per sample (camera not kept): candidates every
         spin_step_deg plus the exact front and behind spins.

@@ -261,7 +261,7 @@ class CriterionSpec(_Strict):
     def _name_of_number(self):
         if CRITERIA[self.number] != self.name:
             raise ValueError(f"criterion {self.number} is {CRITERIA[self.number]!r}, not {self.name!r} "
-                             f"(spec/welding.md)")
+                             f"(docs/welding.md, the criteria)")
         return self
 
 

@@ -590,7 +590,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.add_argument("--placement", action="store_true",
-                   help="add the robustness and best placement section (spec/placement.md; on Dask, resumable)")
+                   help="add the robustness and best placement section (docs/placement.md; on Dask, resumable)")
     p.add_argument("--sensitivity", choices=("oat", "morris", "sobol"),
                    help="also what each verdict depends on: the criteria over the uncertain parameters "
                         "(docs/sensitivity.md; weldcpp sensitivity runs it alone)")

@@ -95,7 +95,7 @@ def _vertical(seam: Seam, k: int) -> np.ndarray:
     if np.linalg.norm(np.cross(n1, arc.axis)) > _PARALLEL_TOL:
         raise SeamError(f"seam {seam.name!r}: segment {k} is a contour arc whose n1 {n1.tolist()} is not along its "
                         f"axis {arc.axis.tolist()}: an end transition turns about the floor's normal "
-                        f"(spec/welding.md, contour)")
+                        f"(docs/welding.md, the end transition)")
     return arc.axis * np.sign(float(n1 @ arc.axis))
 
 

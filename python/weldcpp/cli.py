@@ -88,8 +88,9 @@ def _summary(r: robots.RobotInfo) -> str:
     robot, frame = _load_listed(r)
     lines = [_listing(r), f"  IK method: {robot.ik_method_reason}", "  standard DH, read from the URDF:",
              "   i     d [m]     a [m]  alpha [rad]  offset [rad]"]
-    for i, (d, a, alpha, offset) in enumerate(robot.dh(), start=1):
-        lines.append(f"  {i:>2} {d + 0:9.4f} {a + 0:9.4f} {alpha + 0:12.4f} {offset + 0:13.4f}")
+    # Rounded before printing, so that a URDF's 1e-11 m residue does not print as -0.0000.
+    for i, (d, a, alpha, offset) in enumerate(np.round(robot.dh(), 9) + 0.0, start=1):
+        lines.append(f"  {i:>2} {d:9.4f} {a:9.4f} {alpha:12.4f} {offset:13.4f}")
     lines.append("  joint   speed limit         torque limit")
     for j, (v, t) in enumerate(zip(robot.speed_limits, robot.torque_limits), start=1):
         lines.append(f"  {j}       {v:.4f} rad/s ({v * 60 / (2 * np.pi):.0f} rpm)  {t:.0f} N·m")

@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import cases, interrupts, robot_options, robots
+from . import cases, interrupts, robot_options, robots, scheduler
 from .messages import one_line, print_warnings, write_failure
 
 
@@ -218,8 +218,9 @@ def cmd_study(args: argparse.Namespace) -> int:
             # A --scheduler is reached before any work: unreachable, it is one line now, not
             # after minutes of evaluation below a progress bar. A LocalCluster is started
             # later, for the placement section only.
-            remote = (args.placement or args.sensitivity) and args.scheduler
-            client = _placement_client(stack, jobs, args.scheduler) if remote else None
+            timeout = scheduler.timeout_of(args)
+            remote = (args.placement or args.sensitivity) and args.scheduler is not None
+            client = _placement_client(stack, jobs, args.scheduler, timeout) if remote else None
         except ValueError as e:  # StudyError, a case file that does not validate, a bad --out
             print(f"weldcpp study: {one_line(e)}", file=sys.stderr)
             raise _Exit(2) from None
@@ -462,7 +463,7 @@ def cmd_place(args: argparse.Namespace) -> int:
                 print(f"weldcpp place: {note}", file=sys.stderr)
             # Before the progress bar and the store: an unreachable --scheduler is one line,
             # and leaves no store behind.
-            client = _placement_client(stack, jobs, args.scheduler)
+            client = _placement_client(stack, jobs, args.scheduler, scheduler.timeout_of(args))
             store = stack.enter_context(ResultStore(Path(args.out) / FILENAME, fresh=args.fresh))
         except ValueError as e:  # StudyError, CaseError, ResultsDirError, StoreError, a bad grid, ExecutionError
             print(f"weldcpp place: {one_line(e)}", file=sys.stderr)
@@ -499,14 +500,15 @@ def _place_robots(args: argparse.Namespace) -> list[str]:
     return [args.robot, args.compare]
 
 
-def _placement_client(stack, jobs: int, scheduler: str | None):
+def _placement_client(stack, jobs: int, address: str | None, timeout: float = scheduler.DEFAULT_TIMEOUT_S):
     """The Dask client of the placement tasks (None: --jobs 0, in this process), closed
-    with ``stack``; ExecutionError (one line) for an unreachable --scheduler."""
+    with ``stack``; SchedulerError or ExecutionError (one line) for a --scheduler that is
+    unreachable, silent past ``timeout`` or not a Dask scheduler (issue 30)."""
     from .execution import client_for, close_client
 
-    if not (jobs > 0 or scheduler):
+    if not (jobs > 0 or address is not None):
         return None
-    client = client_for(jobs, scheduler)
+    client = client_for(jobs, address, timeout)
     stack.callback(close_client, client)
     return client
 
@@ -575,9 +577,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--samples", type=int, metavar="N", help="with --sensitivity morris or sobol: the sample count")
     p.add_argument("--fresh", action="store_true",
                    help="with --placement or --sensitivity: discard the stored results")
-    p.add_argument("--scheduler", metavar="tcp://HOST:PORT",
-                   help="with --placement or --sensitivity: run their tasks on this Dask scheduler (default: --jobs "
-                        "workers)")
+    scheduler.add_arguments(p, help_scheduler="with --placement or --sensitivity: run their tasks on this Dask "
+                                              "scheduler (default: --jobs workers)")
     p.add_argument("--export-3d", action="store_true",
                    help="also write one self-contained 3D page per run (3d/*.html), linked from study.html")
     _torque_model_argument(p)
@@ -620,7 +621,7 @@ def build_parser() -> argparse.ArgumentParser:
     where.add_argument("--jobs", type=int, default=1, metavar="N",
                        help="Dask LocalCluster of N worker processes (default 1; 0: in this process; at most the "
                             "cores available)")
-    where.add_argument("--scheduler", metavar="tcp://HOST:PORT", help="a running Dask scheduler instead")
+    scheduler.add_arguments(p, where)
     p.add_argument("--force-jobs", action="store_true", help="allow --jobs above the cores available")
     p.add_argument("--fresh", action="store_true", help="discard the stored results and start over")
     p.add_argument("--quiet", action="store_true", help="no progress bar")

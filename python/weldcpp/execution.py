@@ -17,6 +17,7 @@ import time
 from dataclasses import dataclass
 
 from . import interrupts, main_guard
+from . import scheduler as scheduler_check
 
 # Batches per worker when the batch size is left to run_tasks: enough for the load to even
 # out between workers, few enough for Dask's overhead per batch to vanish.
@@ -51,16 +52,20 @@ def _batches(items: list, size: int) -> list[list]:
     return [items[i:i + size] for i in range(0, len(items), size)]
 
 
-def client_for(jobs: int = 1, scheduler: str | None = None):
+def client_for(jobs: int = 1, scheduler: str | None = None, timeout: float = scheduler_check.DEFAULT_TIMEOUT_S):
     """A dask.distributed Client: of ``scheduler`` (tcp://HOST:PORT) when given, else of a new
-    LocalCluster of ``jobs`` single-threaded worker processes (closed with the client)."""
+    LocalCluster of ``jobs`` single-threaded worker processes (closed with the client).
+    ``timeout``: seconds for the scheduler to connect and answer (weldcpp.scheduler)."""
     import dask
     from dask.distributed import Client, LocalCluster
 
-    if scheduler:
+    if scheduler is not None:
+        # issue 30: probed first, within the timeout and interruptible; the Client's own
+        # handshake is not bounded, and runs where a stop request is deferred (see below).
+        scheduler_check.probe(scheduler, timeout)
         try:
             with interrupts.deferred():  # see below
-                client = Client(scheduler, timeout=10)
+                client = Client(scheduler.strip(), timeout=timeout)
                 if interrupts.requested() is not None:
                     client.close()
             return client
@@ -132,7 +137,7 @@ def run_tasks(tasks: dict, run_batch, *, store=None, jobs: int = 1, scheduler: s
         if progress:
             progress(len(out))
 
-    if missing and jobs == 0 and client is None and not scheduler:
+    if missing and jobs == 0 and client is None and scheduler is None:
         stats.workers = 1
         for batch in _batches(missing, batch_size or 1):
             done(run_batch(batch))

@@ -138,7 +138,7 @@ def add_placement(study, *, jobs: int = 1, scheduler=None, store=None, progress=
     sweeps, rows, verdicts, ranking = [], [], [], []
     own = client is None
     if own:
-        client = client_for(jobs, scheduler) if jobs > 0 or scheduler else None  # one cluster for every sweep
+        client = client_for(jobs, scheduler) if jobs > 0 or scheduler is not None else None  # one cluster for every sweep
     try:
         for case, case_file in study.case_paths.items():
             mine = []

@@ -95,7 +95,7 @@ class _Runner:
         self.case_file, self.base, self.seams, self.cameras = case_file, base, seams, cameras
         self.store, self.progress, self.torque_model = store, progress, torque_model
         self.jobs, self.scheduler = jobs, scheduler
-        self.own = client is None and (jobs > 0 or bool(scheduler))
+        self.own = client is None and (jobs > 0 or scheduler is not None)
         self.client = client_for(jobs, scheduler) if self.own else client
         self.stats = []
         self.criterion = load_case_cached(case_file).criterion.name

@@ -10,7 +10,7 @@ import contextlib
 import sys
 from pathlib import Path
 
-from .. import robot_options
+from .. import robot_options, scheduler
 from ..messages import one_line, write_failure
 
 
@@ -56,8 +56,9 @@ def _sensitivity(args: argparse.Namespace) -> int:
             if note:
                 print(f"weldcpp sensitivity: {note}", file=sys.stderr)
             client = None
-            if jobs > 0 or args.scheduler:
-                client = client_for(jobs, args.scheduler)
+            timeout = scheduler.timeout_of(args)
+            if jobs > 0 or args.scheduler is not None:
+                client = client_for(jobs, args.scheduler, timeout)
                 stack.callback(close_client, client)
             # In --out itself, written as tasks finish: a killed run resumes (the swap keeps it).
             store = stack.enter_context(ResultStore(Path(args.out) / report.STORE, fresh=args.fresh))
@@ -98,7 +99,7 @@ def add_parser(sub) -> None:
     where = p.add_mutually_exclusive_group()
     where.add_argument("--jobs", type=int, default=1, metavar="N",
                        help="Dask LocalCluster of N worker processes (default 1; 0: in this process)")
-    where.add_argument("--scheduler", metavar="tcp://HOST:PORT", help="a running Dask scheduler instead")
+    scheduler.add_arguments(p, where)
     p.add_argument("--force-jobs", action="store_true", help="allow --jobs above the cores available")
     p.add_argument("--out", default="sensitivity", metavar="DIR",
                    help="sensitivity.json, .md, plots and the resumable store (default: sensitivity)")

@@ -271,6 +271,7 @@ def cmd_study(args: argparse.Namespace) -> int:
             with tqdm(desc="placements", unit="task", file=sys.stderr, disable=args.quiet) as bar:
                 add_placement(result, jobs=jobs, scheduler=args.scheduler, store=store, progress=bar.update,
                               out_dir=None if args.no_plots else out_dir, client=client)
+            _store_notes("study", store)
         sensitivity_plots = []
         if args.sensitivity:
             from .sensitivity import run as run_sensitivity
@@ -290,6 +291,7 @@ def cmd_study(args: argparse.Namespace) -> int:
             with tqdm(total=len(sp.tasks), desc=f"sensitivity {args.sensitivity}", unit="run", file=sys.stderr,
                       disable=args.quiet) as bar:
                 s = run_sensitivity(sp, client=client, store=store, progress=bar.update)
+            _store_notes("study", store)
             sensitivity_plots = add_sensitivity(result, s, out_dir=None if args.no_plots else out_dir)
         links_3d = None
         if args.export_3d:  # issue 13: one 3D page per run, linked from study.html
@@ -474,9 +476,10 @@ def cmd_place(args: argparse.Namespace) -> int:
                           cameras=[args.camera], span_m=args.span_m, step_m=args.grid_step,
                           optimise=swept if args.optimise else [], store=store, jobs=jobs,
                           client=client, progress=bar.update)
-        except ValueError as e:  # a case error only the sweep finds
+        except ValueError as e:  # a case error only the sweep finds, a store that cannot be written
             print(f"weldcpp place: {one_line(e)}", file=sys.stderr)
             raise _Exit(2) from None
+        _store_notes("place", store)
         try:
             written = [Path(args.out) / p.name for p in report.write_outputs(s, out_dir)]
         except OSError as e:  # a full disk: nothing of this run reaches --out
@@ -488,6 +491,12 @@ def cmd_place(args: argparse.Namespace) -> int:
     print(f"{s.evaluated} tasks evaluated, {s.from_store} from the store ({store.path}); wrote "
           f"{', '.join(str(p) for p in written)}")
     return 0
+
+
+def _store_notes(command: str, store) -> None:
+    """The store's rows that failed their checksum and were evaluated again (issue 30), on stderr."""
+    for line in store.notes():
+        print(f"weldcpp {command}: {line}", file=sys.stderr)
 
 
 def _place_robots(args: argparse.Namespace) -> list[str]:

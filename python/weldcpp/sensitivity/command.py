@@ -69,6 +69,8 @@ def _sensitivity(args: argparse.Namespace) -> int:
         with tqdm(total=len(p.tasks), desc=f"sensitivity {p.settings['method']} ({cases})", unit="run",
                   file=sys.stderr, disable=args.quiet) as bar:
             s = run(p, client=client, store=store, progress=bar.update)
+        for line in store.notes():  # rows that failed their checksum, evaluated again (issue 30)
+            print(f"weldcpp sensitivity: {line}", file=sys.stderr)
         try:
             written = report.write_outputs(s.to_json(), out_dir, plots=not args.no_plots)
         except OSError as e:

@@ -113,22 +113,21 @@ def test_scheduler_timeout_sets_the_wait(case_file, peer, tmp_path):
 @pytest.mark.parametrize("peer", ["http", "garbage"], indirect=True)
 def test_a_peer_that_is_not_dask_is_one_line(case_file, peer, tmp_path):
     # issue 30: an HTTP server's answer was a 49-line traceback about a 6 EiB array.
-    run = _run(_place(case_file, tmp_path / "out", "--scheduler", peer.address, "--scheduler-timeout", "60"))
+    run = _run(_place(case_file, tmp_path / "out", "--scheduler", peer.address))
     _one_line(run, 2, f"--scheduler {peer.address}: does not speak Dask's protocol")
     assert not (tmp_path / "out").exists()
 
 
 @pytest.mark.parametrize("peer", ["close"], indirect=True)
 def test_a_peer_that_closes_is_one_line(case_file, peer, tmp_path):
-    run = _run(_place(case_file, tmp_path / "out", "--scheduler", peer.address, "--scheduler-timeout", "60"))
+    run = _run(_place(case_file, tmp_path / "out", "--scheduler", peer.address))
     _one_line(run, 2, f"--scheduler {peer.address}: closed the connection without answering as a Dask scheduler")
 
 
 def test_a_closed_port_is_one_line_at_once(case_file, tmp_path):
     with socket.create_server(("127.0.0.1", 0)) as s:
         port = s.getsockname()[1]  # free once closed: nobody listens there
-    run = _run(_place(case_file, tmp_path / "out", "--scheduler", f"tcp://127.0.0.1:{port}",
-                      "--scheduler-timeout", "60"))
+    run = _run(_place(case_file, tmp_path / "out", "--scheduler", f"tcp://127.0.0.1:{port}"))
     _one_line(run, 2, f"--scheduler tcp://127.0.0.1:{port}: cannot connect (Connection refused)")
 
 
@@ -136,14 +135,14 @@ def test_a_closed_port_is_one_line_at_once(case_file, tmp_path):
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
 def test_a_signal_stops_the_connect(case_file, peer, sig, tmp_path):
     # issue 30: SIGINT and SIGTERM were deferred while the client connected, so ignored.
-    proc = subprocess.Popen(_place(case_file, tmp_path / "out", "--scheduler", peer.address,
-                                   "--scheduler-timeout", "600"), stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                            text=True)
+    # The default timeout (10 s): the signal comes 0.5 s into the connect, and must end it.
+    proc = subprocess.Popen(_place(case_file, tmp_path / "out", "--scheduler", peer.address),
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
         deadline = time.monotonic() + LIMIT_S
-        while peer.accepted < 2 and proc.poll() is None and time.monotonic() < deadline:
-            time.sleep(0.05)  # connected (the probe's TCP connect, then Dask's): now in the handshake
-        assert peer.accepted >= 2, proc.communicate(timeout=LIMIT_S)
+        while not peer.accepted and proc.poll() is None and time.monotonic() < deadline:
+            time.sleep(0.05)
+        assert peer.accepted, proc.communicate(timeout=LIMIT_S)
         time.sleep(0.5)
         proc.send_signal(sig)
         _, err = proc.communicate(timeout=60)

@@ -226,7 +226,7 @@ def test_place_jobs_are_capped_at_the_cores(tmp_path, capsys, monkeypatch, force
 
     started = []
 
-    def record(jobs, scheduler):
+    def record(jobs, scheduler, timeout=None):  # execution.client_for's signature (issue 30: the timeout)
         started.append(jobs)
         raise execution.ExecutionError("no cluster in this test")
     monkeypatch.setattr(execution, "client_for", record)

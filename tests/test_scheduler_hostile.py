@@ -191,3 +191,11 @@ def test_a_bad_timeout_is_one_line(case_file, value, tmp_path):
 def test_a_timeout_without_a_scheduler_is_an_error(case_file, tmp_path):
     run = _run(_place(case_file, tmp_path / "out", "--jobs", "0", "--scheduler-timeout", "5"))
     _one_line(run, 2, "weldcpp place: --scheduler-timeout: only with --scheduler")
+
+
+def test_a_scheduler_without_a_task_for_it_is_an_error(tmp_path):
+    # Was: `study --scheduler X` without --placement or --sensitivity ran locally without a word.
+    run = _run([BIN / "weldcpp", "study", "case1", "--no-plots", "--out", str(tmp_path / "out"), "--scheduler",
+                "tcp://127.0.0.1:9"])
+    _one_line(run, 2, "weldcpp study: --scheduler: only the --placement and --sensitivity tasks run on a scheduler")
+    assert not (tmp_path / "out").exists()

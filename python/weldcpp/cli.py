@@ -239,6 +239,10 @@ def cmd_study(args: argparse.Namespace) -> int:
             # after minutes of evaluation below a progress bar. A LocalCluster is started
             # later, for the placement section only.
             timeout = scheduler.timeout_of(args)
+            if args.scheduler is not None and not (args.placement or args.sensitivity):
+                # Was ignored without a word: the study's own runs use local worker processes.
+                raise ValueError("--scheduler: only the --placement and --sensitivity tasks run on a scheduler; "
+                                 "add one of them, or leave --scheduler out")
             remote = (args.placement or args.sensitivity) and args.scheduler is not None
             client = _placement_client(stack, jobs, args.scheduler, timeout) if remote else None
         except ValueError as e:  # StudyError, a case file that does not validate, a bad --out

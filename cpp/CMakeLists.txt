@@ -28,6 +28,10 @@ add_library(weldcpp_core
   src/evaluation_free_spin.cpp
   src/seam_check.cpp
   src/seam_files.cpp
+  src/path_files.cpp
+  src/strict_json.cpp
+  src/strict_csv.cpp
+  src/printable.cpp
   src/validate.cpp
 )
 add_library(weldcpp::core ALIAS weldcpp_core)

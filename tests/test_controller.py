@@ -199,7 +199,7 @@ def test_bad_scene_files(check_seam, files, tmp_path):
         "unknown key": (unknown, r"bad.json: objects\[0\].colour: unknown key"),
         "wrong type": (wrong, r"bad.json: objects\[1\].size_m: expected 3 numbers"),
         "mount": (mount, r"bad.json: robot.mount: no object named 'ceiling'"),
-        "not json": ("{\"format\": ", r"bad.json: not valid JSON"),
+        "not json": ("{\"format\": ", r"bad.json:1: not valid JSON"),
     }
     for name, (content, pattern) in cases.items():
         r = bad_scene(check_seam, folder, tmp_path, content)

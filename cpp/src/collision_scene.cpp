@@ -13,9 +13,8 @@ std::uint64_t next_stamp() {
 }
 
 int Scene::object_index(const std::string& name) const {
-  for (size_t i = 0; i < objects_.size(); ++i)
-    if (objects_[i].name == name) return static_cast<int>(i);
-  return -1;
+  const auto it = index_.find(name);
+  return it == index_.end() ? -1 : it->second;
 }
 
 int Scene::add(const std::string& name, CollisionShape shape, const Pose& pose, bool workpiece) {
@@ -29,6 +28,7 @@ int Scene::add(const std::string& name, CollisionShape shape, const Pose& pose, 
   } else {
     o.aabb = o.shape.world_aabb(pose);
   }
+  index_.emplace(name, static_cast<int>(objects_.size()));
   objects_.push_back(std::move(o));
   stamp_ = next_stamp();
   return static_cast<int>(objects_.size()) - 1;
@@ -38,11 +38,14 @@ int Scene::add_mesh(const std::string& name, const std::string& path, const Pose
                     const Eigen::Vector3d& scale, bool workpiece) {
   // Loading and building the hierarchy is the expensive part: share it between objects
   // made from the same file and scale (a scene reused for many bases never reloads).
-  for (const auto& c : mesh_cache_)
-    if (c.path == path && c.scale == scale) return add(name, c.shape, pose, workpiece);
+  // A NaN scale would compare equivalent to any key: load_mesh refuses it (throws) first.
+  if (!scale.allFinite()) load_mesh(path, scale);
+  const auto key = std::make_pair(path, std::array<double, 3>{scale.x(), scale.y(), scale.z()});
+  const auto cached = mesh_cache_.find(key);
+  if (cached != mesh_cache_.end()) return add(name, cached->second, pose, workpiece);
   CollisionShape shape = CollisionShape::mesh(std::make_shared<const TriangleMesh>(load_mesh(path, scale)));
   const int index = add(name, shape, pose, workpiece);
-  mesh_cache_.push_back({path, scale, shape});
+  mesh_cache_.emplace(key, shape);
   return index;
 }
 

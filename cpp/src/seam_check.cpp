@@ -3,6 +3,8 @@
 // the first failure and the posture to run.
 #include "weldcpp/seam_check.hpp"
 
+#include "printable.hpp"
+
 namespace weldcpp {
 
 const char* rule_name(std::uint8_t rule) {
@@ -68,18 +70,29 @@ int best_posture(const std::vector<PostureTrack>& tracks) {
   return best;
 }
 
-SeamChecker::SeamChecker(const std::string& urdf_file, const std::string& scene_file)
+SeamChecker::SeamChecker(const std::string& urdf_file, const std::string& scene_file, const FileLimits& limits)
     : scene_(std::make_unique<Scene>()) {
-  read_scene_file(scene_file, *scene_, setup_);
-  robot_ = std::make_unique<Robot>(Robot::from_urdf_file(urdf_file, setup_.tool));
+  read_scene_file(scene_file, *scene_, setup_, limits);
+  try {
+    robot_ = std::make_unique<Robot>(Robot::from_urdf_file(urdf_file, setup_.tool));
+  } catch (const std::invalid_argument& e) {
+    // issue 30: the tool name (from the scene file) and the URDF may hold control characters.
+    throw std::invalid_argument(escape_controls(e.what()));
+  }
   ik_ = std::make_unique<IkSolver>(*robot_);
   model_ = std::make_unique<RobotCollisionModel>(*robot_);
 }
 
 std::vector<PostureTrack> SeamChecker::check(const SeamPath& path) const {
   const EvaluationContext ctx{*robot_, *ik_, scene_.get(), model_.get()};
-  return setup_.free_spin ? evaluate_path_free_spin(ctx, path.poses, path.times, setup_.base, setup_.request)
-                          : evaluate_path(ctx, path.poses, path.times, setup_.base, setup_.request);
+  try {
+    return setup_.free_spin ? evaluate_path_free_spin(ctx, path.poses, path.times, setup_.base, setup_.request)
+                            : evaluate_path(ctx, path.poses, path.times, setup_.base, setup_.request);
+  } catch (const std::invalid_argument& e) {
+    // issue 30: their validation names the argument ("poses[2]"), not the file.
+    if (path.file.empty()) throw;
+    throw std::invalid_argument(escape_controls(path.file) + ": " + e.what());
+  }
 }
 
 }  // namespace weldcpp

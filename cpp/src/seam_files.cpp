@@ -1,14 +1,15 @@
-// The controller's plain files (README "Controller files"): the scene JSON and the path
-// CSV read, the joint trajectory CSV written. Every error names the file and the field
-// (and the line, for CSV); nothing is printed.
+// The controller's scene file (docs/file_formats.md "Controller files"), read into a
+// Scene and a SceneSetup. Every error names the file and the field (and the line, for
+// what is found while parsing: strict_json.hpp); nothing is printed. The path and
+// trajectory files (CSV) are in path_files.cpp.
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
-#include <fstream>
-#include <nlohmann/json.hpp>
 #include <set>
-#include <sstream>
 #include <stdexcept>
 
+#include "printable.hpp"
+#include "strict_json.hpp"
 #include "weldcpp/seam_check.hpp"
 #include "weldcpp/validate.hpp"
 
@@ -16,15 +17,19 @@ namespace weldcpp {
 
 namespace {
 
-using Json = nlohmann::json;
-
 [[noreturn]] void fail(const std::string& file, const std::string& where, const std::string& what) {
   throw std::invalid_argument(file + ": " + where + ": " + what);
 }
 
+std::string shown(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.9g", x);
+  return buf;
+}
+
 // Numbers: finite, and checked field by field with the field's name in the error.
 double number(const std::string& file, const Json& j, const std::string& where) {
-  if (!j.is_number()) fail(file, where, "expected a number, got " + j.dump());
+  if (!j.is_number()) fail(file, where, "expected a number, got " + brief(j));
   const double x = j.get<double>();
   if (!std::isfinite(x)) fail(file, where, "expected a finite number");
   return x;
@@ -32,7 +37,7 @@ double number(const std::string& file, const Json& j, const std::string& where) 
 
 std::vector<double> numbers(const std::string& file, const Json& j, const std::string& where, size_t n) {
   if (!j.is_array() || j.size() != n)
-    fail(file, where, "expected " + std::to_string(n) + " numbers, got " + j.dump().substr(0, 80));
+    fail(file, where, "expected " + std::to_string(n) + " numbers, got " + brief(j));
   std::vector<double> out;
   for (size_t i = 0; i < n; ++i) out.push_back(number(file, j[i], where + "[" + std::to_string(i) + "]"));
   return out;
@@ -40,21 +45,21 @@ std::vector<double> numbers(const std::string& file, const Json& j, const std::s
 
 double positive(const std::string& file, const Json& j, const std::string& where) {
   const double x = number(file, j, where);
-  if (!(x > 0)) fail(file, where, "expected a positive number, got " + j.dump());
+  if (!(x > 0)) fail(file, where, "expected a positive number, got " + brief(j));
   return x;
 }
 
 std::string text(const std::string& file, const Json& j, const std::string& where) {
-  if (!j.is_string()) fail(file, where, "expected a string, got " + j.dump().substr(0, 80));
+  if (!j.is_string()) fail(file, where, "expected a string, got " + brief(j));
   return j.get<std::string>();
 }
 
 // Every key of an object must be known: a misspelt key is an error, not a silent default.
 void known_keys(const std::string& file, const Json& j, const std::string& where, const std::set<std::string>& keys,
                 const std::set<std::string>& required = {}) {
-  if (!j.is_object()) fail(file, where, "expected an object, got " + j.dump().substr(0, 80));
+  if (!j.is_object()) fail(file, where, "expected an object, got " + brief(j));
   for (const auto& item : j.items())
-    if (!keys.count(item.key())) fail(file, where + "." + item.key(), "unknown key");
+    if (!keys.count(item.key())) fail(file, where + "." + printable(item.key(), 40), "unknown key");
   for (const auto& k : required)
     if (!j.contains(k)) fail(file, where + "." + k, "missing");
 }
@@ -63,11 +68,7 @@ void known_keys(const std::string& file, const Json& j, const std::string& where
 Eigen::Quaterniond unit_quaternion(double x, double y, double z, double w, const std::string& file,
                                    const std::string& where) {
   Eigen::Quaterniond q(w, x, y, z);
-  if (std::abs(q.norm() - 1.0) > 1e-6) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "not a unit quaternion (norm %.9g)", q.norm());
-    fail(file, where, buf);
-  }
+  if (std::abs(q.norm() - 1.0) > 1e-6) fail(file, where, "not a unit quaternion (norm " + shown(q.norm()) + ")");
   return q.normalized();
 }
 
@@ -75,6 +76,11 @@ Pose pose_of(const std::string& file, const Json& j, const std::string& where) {
   known_keys(file, j, where, {"xyz_m", "quat_xyzw"}, {"xyz_m"});
   Pose T = Pose::Identity();
   const std::vector<double> p = numbers(file, j["xyz_m"], where + ".xyz_m", 3);
+  // issue 30: a far base was refused only when checked, as "base_pose: ...", naming no file.
+  for (int a = 0; a < 3; ++a)
+    if (!(std::abs(p[a]) <= kMaxLength))
+      fail(file, where + ".xyz_m[" + std::to_string(a) + "]",
+           "expected a coordinate within " + shown(kMaxLength) + " m, got " + shown(p[a]));
   T.translation() = Eigen::Vector3d(p[0], p[1], p[2]);
   if (j.contains("quat_xyzw")) {
     const std::vector<double> q = numbers(file, j["quat_xyzw"], where + ".quat_xyzw", 4);
@@ -85,7 +91,8 @@ Pose pose_of(const std::string& file, const Json& j, const std::string& where) {
 
 void read_object(const std::string& file, const std::string& folder, const Json& o, const std::string& where,
                  Scene& scene) {
-  if (!o.is_object() || !o.contains("kind")) fail(file, where + ".kind", "missing");
+  if (!o.is_object()) fail(file, where, "expected an object, got " + brief(o));
+  if (!o.contains("kind")) fail(file, where + ".kind", "missing");
   const std::string kind = text(file, o["kind"], where + ".kind");
   std::set<std::string> keys = {"name", "kind", "pose", "workpiece"};
   if (kind == "box")
@@ -97,17 +104,17 @@ void read_object(const std::string& file, const std::string& folder, const Json&
   else if (kind == "mesh")
     keys.insert({"path", "scale"});
   else
-    fail(file, where + ".kind", "expected box, cylinder, sphere or mesh, got '" + kind + "'");
+    fail(file, where + ".kind", "expected box, cylinder, sphere or mesh, got '" + printable(kind, 40) + "'");
   std::set<std::string> required = keys;
   required.erase("workpiece");
   required.erase("scale");
   known_keys(file, o, where, keys, required);
   const std::string name = text(file, o["name"], where + ".name");
-  if (scene.object_index(name) >= 0) fail(file, where + ".name", "a second object named '" + name + "'");
+  if (scene.object_index(name) >= 0) fail(file, where + ".name", "a second object named '" + printable(name) + "'");
   const Pose pose = pose_of(file, o["pose"], where + ".pose");
   bool workpiece = true;
   if (o.contains("workpiece")) {
-    if (!o["workpiece"].is_boolean()) fail(file, where + ".workpiece", "expected true or false");
+    if (!o["workpiece"].is_boolean()) fail(file, where + ".workpiece", "expected true or false, got " + brief(o["workpiece"]));
     workpiece = o["workpiece"].get<bool>();
   }
   try {
@@ -140,7 +147,8 @@ void read_check(const std::string& file, const Json& j, EvaluationRequest& r) {
   auto in = [&](const char* key, double lo, double hi) {
     const double x = number(file, j[key], std::string("check.") + key);
     if (!(x >= lo && x <= hi))
-      fail(file, std::string("check.") + key, "expected a value in [" + Json(lo).dump() + ", " + Json(hi).dump() + "]");
+      fail(file, std::string("check.") + key,
+           "expected a value in [" + shown(lo) + ", " + shown(hi) + "], got " + shown(x));
     return x;
   };
   if (j.contains("margin_m")) r.collision.margin = in("margin_m", 0.0, 1.0);
@@ -148,11 +156,14 @@ void read_check(const std::string& file, const Json& j, EvaluationRequest& r) {
   if (j.contains("jump_tol_deg")) r.jump_tol_rad = in("jump_tol_deg", 1e-6, 180.0) * M_PI / 180.0;
   if (j.contains("spin_step_deg")) r.spin_step_deg = in("spin_step_deg", kMinSpinStepDeg, 180.0);  // validate.hpp
   if (j.contains("threads")) {
-    if (!j["threads"].is_number_unsigned() || j["threads"].get<unsigned>() > 1024)
-      fail(file, "check.threads", "expected a whole number in [0, 1024] (0: one per core)");
-    r.threads = j["threads"].get<unsigned>();
+    // As a 64-bit number: get<unsigned>() wrapped 4294967297 to 1, accepted (issue 30).
+    const Json& t = j["threads"];
+    if (!t.is_number_unsigned() || t.get<std::uint64_t>() > kMaxThreads)
+      fail(file, "check.threads", "expected a whole number in [0, 1024] (0: one per core), got " + brief(t));
+    r.threads = unsigned(t.get<std::uint64_t>());
   }
-  if (j.contains("free_spin") && !j["free_spin"].is_boolean()) fail(file, "check.free_spin", "expected true or false");
+  if (j.contains("free_spin") && !j["free_spin"].is_boolean())
+    fail(file, "check.free_spin", "expected true or false, got " + brief(j["free_spin"]));
   if (j.contains("spin_objective")) {
     const std::string o = text(file, j["spin_objective"], "check.spin_objective");
     if (o == "longest_run")
@@ -160,35 +171,29 @@ void read_check(const std::string& file, const Json& j, EvaluationRequest& r) {
     else if (o == "lowest_speed_ratio")
       r.spin_objective = SpinObjective::kLowestSpeedRatio;
     else
-      fail(file, "check.spin_objective", "expected longest_run or lowest_speed_ratio, got '" + o + "'");
+      fail(file, "check.spin_objective", "expected longest_run or lowest_speed_ratio, got '" + printable(o, 40) + "'");
   }
 }
 
-}  // namespace
-
-void read_scene_file(const std::string& file, Scene& scene, SceneSetup& setup) {
-  std::ifstream in(file);
-  if (!in) throw std::invalid_argument(file + ": cannot read the scene file");
-  Json j;
-  try {
-    j = Json::parse(in);
-  } catch (const Json::parse_error& e) {
-    throw std::invalid_argument(file + ": not valid JSON: " + e.what());
-  }
+void read_scene(const std::string& file, Scene& scene, SceneSetup& setup, const FileLimits& limits) {
+  const Json j =
+      read_json_file(file, limits.max_scene_bytes, "raise it with check_seam --max-scene-bytes N or FileLimits::max_scene_bytes");
   known_keys(file, j, "(top level)", {"format", "robot", "objects", "check"}, {"format", "robot", "objects"});
   if (text(file, j["format"], "format") != "weldcpp-scene/1")
-    fail(file, "format", "expected \"weldcpp-scene/1\", got " + j["format"].dump());
+    fail(file, "format", "expected \"weldcpp-scene/1\", got " + brief(j["format"]));
   const std::string folder = file.find('/') == std::string::npos ? "" : file.substr(0, file.rfind('/') + 1);
-  if (!j["objects"].is_array()) fail(file, "objects", "expected a list of objects");
-  for (size_t i = 0; i < j["objects"].size(); ++i)
-    read_object(file, folder, j["objects"][i], "objects[" + std::to_string(i) + "]", scene);
+  const Json& objects = j["objects"];
+  if (!objects.is_array()) fail(file, "objects", "expected a list of objects, got " + brief(objects));
+  for (size_t i = 0; i < objects.size(); ++i)
+    read_object(file, folder, objects[i], "objects[" + std::to_string(i) + "]", scene);
   const Json& robot = j["robot"];
   known_keys(file, robot, "robot", {"base", "mount", "tool"}, {"base"});
   setup.base = pose_of(file, robot["base"], "robot.base");
   if (robot.contains("tool")) setup.tool = text(file, robot["tool"], "robot.tool");
   if (robot.contains("mount")) {
     setup.mount = text(file, robot["mount"], "robot.mount");
-    if (scene.object_index(setup.mount) < 0) fail(file, "robot.mount", "no object named '" + setup.mount + "'");
+    if (scene.object_index(setup.mount) < 0)
+      fail(file, "robot.mount", "no object named '" + printable(setup.mount) + "'");
   }
   setup.request.collision.mount = setup.mount;
   if (j.contains("check")) {
@@ -197,73 +202,15 @@ void read_scene_file(const std::string& file, Scene& scene, SceneSetup& setup) {
   }
 }
 
-SeamPath read_path_file(const std::string& file) {
-  std::ifstream in(file);
-  if (!in) throw std::invalid_argument(file + ": cannot read the path file");
-  static const char* kFields[8] = {"t", "x", "y", "z", "qx", "qy", "qz", "qw"};
-  std::string line;
-  if (!std::getline(in, line)) throw std::invalid_argument(file + ":1: empty file (expected the header t,x,y,z,qx,qy,qz,qw)");
-  if (!line.empty() && line.back() == '\r') line.pop_back();
-  if (line != "t,x,y,z,qx,qy,qz,qw")
-    throw std::invalid_argument(file + ":1: expected the header t,x,y,z,qx,qy,qz,qw, got '" + line.substr(0, 80) + "'");
-  SeamPath path;
-  for (int number = 2; std::getline(in, line); ++number) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty()) continue;
-    const std::string at = file + ":" + std::to_string(number) + ": ";
-    double v[8];
-    std::stringstream row(line);
-    std::string cell;
-    int k = 0;
-    for (; k < 8 && std::getline(row, cell, ','); ++k) {
-      char* end = nullptr;
-      v[k] = std::strtod(cell.c_str(), &end);
-      if (cell.empty() || end == cell.c_str() || *end != '\0')
-        throw std::invalid_argument(at + kFields[k] + ": not a number: '" + cell.substr(0, 40) + "'");
-      if (!std::isfinite(v[k])) throw std::invalid_argument(at + kFields[k] + ": not a finite number");
-    }
-    if (k < 8) throw std::invalid_argument(at + kFields[k] + ": missing (expected 8 values, got " + std::to_string(k) + ")");
-    if (std::getline(row, cell, ',')) throw std::invalid_argument(at + "more than 8 values");
-    if (!path.times.empty() && !(v[0] > path.times.back()))
-      throw std::invalid_argument(at + "t: times must increase strictly (" + std::to_string(v[0]) + " after " +
-                                  std::to_string(path.times.back()) + ")");
-    Pose T = Pose::Identity();
-    T.translation() = Eigen::Vector3d(v[1], v[2], v[3]);
-    T.linear() = unit_quaternion(v[4], v[5], v[6], v[7], file + ":" + std::to_string(number), "qx..qw")
-                     .toRotationMatrix();
-    path.times.push_back(v[0]);
-    path.poses.push_back(T);
-  }
-  if (path.poses.empty()) throw std::invalid_argument(file + ": no sample after the header");
-  return path;
-}
+}  // namespace
 
-void write_trajectory_file(const std::string& file, const PostureTrack& track, const SeamPath& path) {
-  std::ofstream out(file);
-  if (!out) throw std::invalid_argument(file + ": cannot write the trajectory file");
-  out << "t";
-  for (const char* name : {"q", "qd", "tau"})
-    for (int j = 1; j <= kDof; ++j) out << "," << name << j;
-  out << ",x_m,y_m,z_m,feasible\n";
-  char buf[32];
-  auto put = [&](double x) {
-    std::snprintf(buf, sizeof buf, "%.17g", x);
-    out << buf;
-  };
-  for (size_t i = 0; i < track.q.size(); ++i) {
-    put(path.times[i]);
-    for (const std::vector<Vector6d>* v : {&track.q, &track.qd, &track.tau})
-      for (int j = 0; j < kDof; ++j) {
-        out << ",";
-        put((*v)[i][j]);
-      }
-    for (int a = 0; a < 3; ++a) {
-      out << ",";
-      put(path.poses[i].translation()[a]);
-    }
-    out << "," << (track.verdicts[i].feasible() ? 1 : 0) << "\n";
+void read_scene_file(const std::string& file, Scene& scene, SceneSetup& setup, const FileLimits& limits) {
+  try {
+    read_scene(file, scene, setup, limits);
+  } catch (const std::invalid_argument& e) {
+    // issue 30: the file name, a mesh path or a message from below may hold control characters.
+    throw std::invalid_argument(escape_controls(e.what()));
   }
-  if (!out) throw std::invalid_argument(file + ": write failed");
 }
 
 }  // namespace weldcpp

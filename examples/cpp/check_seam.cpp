@@ -1,16 +1,19 @@
-// Usage: check_seam [--repeat N] ROBOT.urdf SCENE.json PATH.csv [TRAJECTORY.csv]
+// Usage: check_seam [OPTIONS] ROBOT.urdf SCENE.json PATH.csv [TRAJECTORY.csv]
 //
 // The seam check a welding controller runs before it strikes the arc: which postures weld
 // the path (tool poses and times, PATH.csv) from where the robot is clamped (SCENE.json),
 // the first failure of the others, and the best posture's joint trajectory, written to
-// TRAJECTORY.csv (default: trajectory.csv). The file formats are in the README
+// TRAJECTORY.csv (default: trajectory.csv). The file formats are in docs/file_formats.md
 // ("Controller files"). One line per posture:
 //   S+E-W+ FEASIBLE
 //   S-E+W+ collision link2 - link4 at sample 57 (t = 0.76 s)
 // Exit code: 0 when a posture is feasible, 1 when none is, 2 on bad input (one line on
-// stderr naming the file, line and field). --repeat N checks the path N times more and
-// prints the median time of one check on stderr (the controller's latency; the files are
-// read once, before).
+// stderr naming the file, and the line or field). Options:
+//   --repeat N           check the path N times more and print the median time of one check
+//                        on stderr (the controller's latency; the files are read once, before)
+//   --max-path-rows N    the caps on the files (weldcpp::FileLimits): path rows (200000),
+//   --max-line-bytes N   bytes in one path line (4096) and bytes in the scene file (64 MiB)
+//   --max-scene-bytes N
 #include <weldcpp/seam_check.hpp>
 
 #include <algorithm>
@@ -18,6 +21,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <stdexcept>
 #include <string>
 
 namespace {
@@ -34,33 +38,65 @@ std::string what_of(const weldcpp::SeamChecker& c, const weldcpp::PostureFailure
   return f.rule == weldcpp::kRuleReach ? "unreachable or branch change" : "";
 }
 
+// A whole number in [lo, hi] written in plain digits, or -1 (atoi took "abc" as 0).
+long long whole(const char* s, long long lo, long long hi) {
+  long long v = 0;
+  if (!*s) return -1;
+  for (; *s; ++s) {
+    if (*s < '0' || *s > '9' || v > hi) return -1;
+    v = 10 * v + (*s - '0');
+  }
+  return v >= lo && v <= hi ? v : -1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  int repeat = 0;
-  if (argc > 2 && std::string(argv[1]) == "--repeat") {
-    repeat = std::atoi(argv[2]);
-    argv += 2;
-    argc -= 2;
+  const char* usage =
+      "usage: check_seam [--repeat N] [--max-path-rows N] [--max-line-bytes N] [--max-scene-bytes N] ROBOT.urdf "
+      "SCENE.json PATH.csv [TRAJECTORY.csv]";
+  long long repeat = 0;
+  weldcpp::FileLimits limits;
+  int i = 1;
+  for (; i < argc && std::string(argv[i]).rfind("--", 0) == 0; i += 2) {
+    const std::string option = argv[i];
+    const long long v = i + 1 < argc ? whole(argv[i + 1], option == "--repeat" ? 0 : 1, 1LL << 40) : -1;
+    if (option == "--repeat" || option == "--max-path-rows" || option == "--max-line-bytes" ||
+        option == "--max-scene-bytes") {
+      if (v < 0) {
+        std::fprintf(stderr, "check_seam: %s: expected a whole number%s (%s)\n", option.c_str(),
+                     option == "--repeat" ? "" : " >= 1", usage);
+        return 2;
+      }
+    } else {
+      std::fprintf(stderr, "check_seam: an unknown option (%s)\n", usage);
+      return 2;
+    }
+    if (option == "--repeat") repeat = v;
+    if (option == "--max-path-rows") limits.max_path_rows = std::size_t(v);
+    if (option == "--max-line-bytes") limits.max_line_bytes = std::size_t(v);
+    if (option == "--max-scene-bytes") limits.max_scene_bytes = std::size_t(v);
   }
-  if ((argc != 4 && argc != 5) || repeat < 0) {
-    std::fprintf(stderr, "usage: check_seam [--repeat N] ROBOT.urdf SCENE.json PATH.csv [TRAJECTORY.csv]\n");
+  argv += i - 1;
+  argc -= i - 1;
+  if (argc != 4 && argc != 5) {
+    std::fprintf(stderr, "%s\n", usage);
     return 2;
   }
   const std::string out = argc == 5 ? argv[4] : "trajectory.csv";
   try {
-    const weldcpp::SeamChecker checker(argv[1], argv[2]);
-    const weldcpp::SeamPath path = weldcpp::read_path_file(argv[3]);
+    const weldcpp::SeamChecker checker(argv[1], argv[2], limits);
+    const weldcpp::SeamPath path = weldcpp::read_path_file(argv[3], limits);
     const std::vector<weldcpp::PostureTrack> tracks = checker.check(path);
     if (repeat > 0) {
       std::vector<double> ms;
-      for (int r = 0; r < repeat; ++r) {
+      for (long long r = 0; r < repeat; ++r) {
         const auto t0 = std::chrono::steady_clock::now();
         checker.check(path);
         ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
       }
       std::nth_element(ms.begin(), ms.begin() + ms.size() / 2, ms.end());
-      std::fprintf(stderr, "check: median %.3f ms over %d runs (%zu samples, %zu postures)\n", ms[ms.size() / 2],
+      std::fprintf(stderr, "check: median %.3f ms over %lld runs (%zu samples, %zu postures)\n", ms[ms.size() / 2],
                    repeat, path.poses.size(), tracks.size());
     }
     bool any = false;

@@ -6,10 +6,13 @@
 // Model / Data split (design.md): a Scene and a RobotCollisionModel are built once (meshes
 // loaded and their bounding-volume hierarchies built once), then `check` runs for any number
 // of joint configurations and base placements with a per-thread CollisionData.
+#include <array>
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <map>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "weldcpp/kinematics.hpp"
@@ -88,20 +91,19 @@ class Scene {
   int add(const std::string& name, CollisionShape shape, const Pose& pose, bool workpiece = true);
 
   const std::vector<SceneObject>& objects() const { return objects_; }
-  int object_index(const std::string& name) const;  // -1 if absent
+  int object_index(const std::string& name) const;  // -1 if absent; a hash look-up
   // Unique in the process to these contents: a new one with every object added (so that a
   // workspace's memo, CollisionData::PairMemo, never outlives what it was proven on).
   std::uint64_t stamp() const { return stamp_; }
 
  private:
   std::vector<SceneObject> objects_;
+  // Issue 30: name -> index. A linear search per add made loading 100,000 objects take
+  // 95 s (quadratic); the checks look the mount up by name on every call, too.
+  std::unordered_map<std::string, int> index_;
   std::uint64_t stamp_ = next_stamp();
-  struct CachedMesh {
-    std::string path;
-    Eigen::Vector3d scale;
-    CollisionShape shape;
-  };
-  std::vector<CachedMesh> mesh_cache_;
+  // Meshes loaded, by file and scale (x, y, z): one look-up per add_mesh (issue 30).
+  std::map<std::pair<std::string, std::array<double, 3>>, CollisionShape> mesh_cache_;
 };
 
 // One collision element of the robot, in FCL form.

@@ -4,6 +4,7 @@
 // once, then paths (a CSV file of tool poses and times) checked by evaluate_path. The file
 // formats are documented in the README ("Controller files"); they are read here and
 // nowhere else in C++ (python/weldcpp/export.py writes them).
+#include <cstddef>
 #include <memory>
 #include <string>
 #include <vector>
@@ -23,20 +24,35 @@ struct SceneSetup {
   EvaluationRequest request;
 };
 
-// Reads a scene file into `scene` and `setup`. Throws std::invalid_argument naming the
-// file and the field ("scene.json: objects[2].size_m: expected 3 positive numbers").
-void read_scene_file(const std::string& file, Scene& scene, SceneSetup& setup);
+// Caps on what the controller's files may hold (issue 30: a path of 10^7 rows ended in
+// std::bad_alloc at 2.6 GB, naming no file). A file past one is refused with the file, the
+// line and how to raise it, before more of it is read. Raise them here, or with
+// check_seam's --max-path-rows, --max-line-bytes and --max-scene-bytes.
+struct FileLimits {
+  std::size_t max_path_rows = 200000;  // a check holds ~3.5 KB per row: ~0.7 GB
+  std::size_t max_line_bytes = 4096;  // a path row is about 200 bytes
+  std::size_t max_scene_bytes = std::size_t(64) << 20;  // 100,000 objects as exported: ~35 MB
+};
 
-// A path: tool poses in the world and their times (s).
+// Reads a scene file into `scene` and `setup`. Throws std::invalid_argument naming the
+// file and the field ("scene.json: objects[2].size_m: expected 3 positive numbers"), and
+// the line for what is found while parsing ("scene.json:12: objects[0].name: a second key
+// 'name'"); JSON nested deeper than 32 levels is refused while parsing. Control
+// characters in messages are escaped (\x1b).
+void read_scene_file(const std::string& file, Scene& scene, SceneSetup& setup, const FileLimits& limits = {});
+
+// A path: tool poses in the world and their times (s), and the file it was read from
+// (read_path_file; SeamChecker::check names it in its errors).
 struct SeamPath {
   std::vector<Pose> poses;
   std::vector<double> times;
+  std::string file;
 };
 
 // Reads a path file (CSV with the header t,x,y,z,qx,qy,qz,qw: metres, a unit quaternion,
-// strictly increasing times). Throws std::invalid_argument naming the file, the line and
-// the field ("path.csv:7: qw: not a number: 'abc'").
-SeamPath read_path_file(const std::string& file);
+// strictly increasing times; exactly 8 plain decimals a row). Throws std::invalid_argument
+// naming the file, the line and the field ("path.csv:7: qw: not a number: 'abc' ...").
+SeamPath read_path_file(const std::string& file, const FileLimits& limits = {});
 
 // Why a posture fails: the rule that ends its longest feasible interval (or, when that
 // interval reaches the end of the path, the one just before it starts; without a feasible
@@ -59,13 +75,15 @@ const char* rule_name(std::uint8_t rule);  // "joint limit", "reach", "collision
 int best_posture(const std::vector<PostureTrack>& tracks);
 
 // Writes a posture's joint trajectory as CSV: t, q1..q6 (rad), qd1..qd6 (rad/s),
-// tau1..tau6 (N m), x_m, y_m, z_m (the tool point), feasible (0/1), full precision.
+// tau1..tau6 (N m), x_m, y_m, z_m (the tool point), feasible (0/1), full precision. It is
+// written to FILE.partial and renamed to FILE when complete.
 void write_trajectory_file(const std::string& file, const PostureTrack& track, const SeamPath& path);
 
 // The robot, its IK, the scene and its collision model, built once from the files.
 class SeamChecker {
  public:
-  SeamChecker(const std::string& urdf_file, const std::string& scene_file);
+  SeamChecker(const std::string& urdf_file, const std::string& scene_file, const FileLimits& limits = {});
+  // Throws std::invalid_argument "PATH_FILE: poses[2]: ..." for what the checks refuse.
   std::vector<PostureTrack> check(const SeamPath& path) const;
   const Robot& robot() const { return *robot_; }
   const IkSolver& ik() const { return *ik_; }  // its posture names: ik().posture_name(label)

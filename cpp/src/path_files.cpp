@@ -19,9 +19,9 @@ namespace {
 const char* const kHeader = "t,x,y,z,qx,qy,qz,qw";
 const char* const kFields[8] = {"t", "x", "y", "z", "qx", "qy", "qz", "qw"};
 
-std::string shown(double x) {
+std::string shown(double x, const char* format = "%.9g") {
   char buf[32];
-  std::snprintf(buf, sizeof buf, "%.9g", x);
+  std::snprintf(buf, sizeof buf, format, x);
   return buf;
 }
 
@@ -83,7 +83,7 @@ SeamPath read_path(const std::string& file, const FileLimits& limits) {
     read_row(line, at, v);
     for (int a = 1; a <= 3; ++a)  // issue 30: found only when checked, as "poses[2]: ..." with no file
       if (!(std::abs(v[a]) <= kMaxLength))
-        throw std::invalid_argument(at + kFields[a] + ": expected a coordinate within " + shown(kMaxLength) +
+        throw std::invalid_argument(at + kFields[a] + ": expected a coordinate within " + shown(kMaxLength, "%g") +
                                     " m, got " + shown(v[a]));
     if (!path.times.empty() && !(v[0] - path.times.back() >= kMinTimeStep))
       throw std::invalid_argument(at + "t: times must increase strictly, by at least " + shown(kMinTimeStep) +

@@ -21,9 +21,9 @@ namespace {
   throw std::invalid_argument(file + ": " + where + ": " + what);
 }
 
-std::string shown(double x) {
+std::string shown(double x, const char* format = "%.9g") {
   char buf[32];
-  std::snprintf(buf, sizeof buf, "%.9g", x);
+  std::snprintf(buf, sizeof buf, format, x);
   return buf;
 }
 
@@ -80,7 +80,7 @@ Pose pose_of(const std::string& file, const Json& j, const std::string& where) {
   for (int a = 0; a < 3; ++a)
     if (!(std::abs(p[a]) <= kMaxLength))
       fail(file, where + ".xyz_m[" + std::to_string(a) + "]",
-           "expected a coordinate within " + shown(kMaxLength) + " m, got " + shown(p[a]));
+           "expected a coordinate within " + shown(kMaxLength, "%g") + " m, got " + shown(p[a]));
   T.translation() = Eigen::Vector3d(p[0], p[1], p[2]);
   if (j.contains("quat_xyzw")) {
     const std::vector<double> q = numbers(file, j["quat_xyzw"], where + ".quat_xyzw", 4);

@@ -109,7 +109,7 @@ SeamPath read_path_file(const std::string& file, const FileLimits& limits) {
   try {
     return read_path(file, limits);
   } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(escape_controls(e.what()));  // issue 30: the file name may hold them too
+    throw std::invalid_argument(printable(e.what(), 1000));  // issue 30: the file name may hold them too
   }
 }
 

@@ -76,8 +76,12 @@ SeamChecker::SeamChecker(const std::string& urdf_file, const std::string& scene_
   try {
     robot_ = std::make_unique<Robot>(Robot::from_urdf_file(urdf_file, setup_.tool));
   } catch (const std::invalid_argument& e) {
-    // issue 30: the tool name (from the scene file) and the URDF may hold control characters.
-    throw std::invalid_argument(escape_controls(e.what()));
+    // issue 30: the tool name (from the scene file) and the URDF may hold control
+    // characters; an unknown tool is the scene's field (urdf_model.cpp's message).
+    const std::string msg = printable(e.what(), 1000);
+    if (msg.find("unknown tool frame '") != std::string::npos)
+      throw std::invalid_argument(escape_controls(scene_file) + ": robot.tool: " + msg);
+    throw std::invalid_argument(msg);
   }
   ik_ = std::make_unique<IkSolver>(*robot_);
   model_ = std::make_unique<RobotCollisionModel>(*robot_);

@@ -130,6 +130,10 @@ void read_object(const std::string& file, const std::string& folder, const Json&
       scene.add_sphere(name, positive(file, o["radius_m"], where + ".radius_m"), pose, workpiece);
     } else {
       std::string path = text(file, o["path"], where + ".path");
+      // issue 30: a NUL would end the path early (another file read); a path is echoed in
+      // the mesh loader's messages, so it is bounded (PATH_MAX on Linux).
+      if (path.find('\0') != std::string::npos) fail(file, where + ".path", "contains a NUL character");
+      if (path.size() > 4096) fail(file, where + ".path", "longer than 4096 bytes");
       if (!path.empty() && path[0] != '/') path = folder + path;  // relative to the scene file
       const double scale = o.contains("scale") ? positive(file, o["scale"], where + ".scale") : 1.0;
       scene.add_mesh(name, path, pose, Eigen::Vector3d::Constant(scale), workpiece);
@@ -189,7 +193,10 @@ void read_scene(const std::string& file, Scene& scene, SceneSetup& setup, const 
   const Json& robot = j["robot"];
   known_keys(file, robot, "robot", {"base", "mount", "tool"}, {"base"});
   setup.base = pose_of(file, robot["base"], "robot.base");
-  if (robot.contains("tool")) setup.tool = text(file, robot["tool"], "robot.tool");
+  if (robot.contains("tool")) {
+    setup.tool = text(file, robot["tool"], "robot.tool");
+    if (setup.tool.size() > 256) fail(file, "robot.tool", "longer than 256 bytes (a URDF link name)");
+  }
   if (robot.contains("mount")) {
     setup.mount = text(file, robot["mount"], "robot.mount");
     if (scene.object_index(setup.mount) < 0)
@@ -208,8 +215,9 @@ void read_scene_file(const std::string& file, Scene& scene, SceneSetup& setup, c
   try {
     read_scene(file, scene, setup, limits);
   } catch (const std::invalid_argument& e) {
-    // issue 30: the file name, a mesh path or a message from below may hold control characters.
-    throw std::invalid_argument(escape_controls(e.what()));
+    // issue 30: the file name, a mesh path or a message from below may hold control
+    // characters; one line of bounded length.
+    throw std::invalid_argument(printable(e.what(), 1000));
   }
 }
 

@@ -1,6 +1,7 @@
 // Strict CSV lines and numbers (strict_csv.hpp says why).
 #include "strict_csv.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cstring>
 #include <stdexcept>
@@ -52,6 +53,31 @@ bool LineReader::next(std::string& line) {
   return true;
 }
 
+namespace {
+
+// The power of ten of a well-formed decimal's first non-zero digit (1.5e3: 3, 0.02: -2),
+// the exponent's digits capped (only its sign matters to the caller).
+long decimal_exponent(const std::string& cell) {
+  const std::size_t start = (cell[0] == '+' || cell[0] == '-') ? 1 : 0;
+  const std::size_t e = std::min(cell.find_first_of("eE"), cell.size());
+  const std::size_t dot = std::min(cell.find('.'), e);
+  long place = -1000000000L;  // all zeros: as if tiny
+  for (std::size_t k = start; k < e; ++k)
+    if (k != dot && cell[k] != '0') {
+      place = k < dot ? long(dot - k) - 1 : -long(k - dot);
+      break;
+    }
+  long exponent = 0;
+  if (e < cell.size()) {
+    for (std::size_t k = e + 1; k < cell.size(); ++k)
+      if (cell[k] >= '0' && cell[k] <= '9') exponent = std::min(10L * exponent + (cell[k] - '0'), 1000000000L);
+    if (e + 1 < cell.size() && cell[e + 1] == '-') exponent = -exponent;
+  }
+  return place + exponent;
+}
+
+}  // namespace
+
 Decimal decimal(const std::string& cell, double& value) {
   const char* p = cell.data();
   const char* const end = p + cell.size();
@@ -75,7 +101,13 @@ Decimal decimal(const std::string& cell, double& value) {
   }
   if (p != end) return Decimal::kNotDecimal;
   const auto r = std::from_chars(number, end, value, std::chars_format::general);
-  if (r.ec == std::errc::result_out_of_range) return Decimal::kOutOfRange;
+  if (r.ec == std::errc::result_out_of_range) {
+    // Beyond double's range, or below its smallest subnormal: 1e-400 is a decimal that
+    // rounds to 0 (as Python and strtod read it), 1e400 is refused.
+    if (decimal_exponent(cell) > 0) return Decimal::kOutOfRange;
+    value = cell[0] == '-' ? -0.0 : 0.0;
+    return Decimal::kOk;
+  }
   return r.ec == std::errc() && r.ptr == end ? Decimal::kOk : Decimal::kNotDecimal;
 }
 

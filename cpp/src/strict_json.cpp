@@ -16,7 +16,7 @@ namespace weldcpp {
 namespace {
 
 // A pointer into the text that records how far nlohmann's lexer has read, so that an error
-// raised from the parser callback can name its line.
+// found by the checking pass (Checker, below) can name its line.
 struct Cursor {
   using iterator_category = std::input_iterator_tag;
   using value_type = char;

@@ -1,9 +1,9 @@
 #pragma once
 // A JSON file read strictly and safely (issue 30), for the controller's scene file:
 // - at most `max_bytes` bytes are read (a regular file; an endless one is refused);
-// - nesting is counted while parsing, before any value is built below the limit: a 400 KB
-//   array nested 200,000 deep crashed check_seam (SIGSEGV) when its error message
-//   serialised it, recursively;
+// - nesting is counted by a first pass that builds no value, before nlohmann builds them:
+//   a 400 KB array nested 200,000 deep crashed check_seam (SIGSEGV) when its error
+//   message serialised it, recursively;
 // - a key given twice in one object is an error (nlohmann keeps the last, silently);
 // - every error names the file and the line ("scene.json:12: objects[0].name: a second
 //   key 'name'"), with the field where there is one, and quotes no value whole.

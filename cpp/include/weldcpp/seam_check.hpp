@@ -31,7 +31,7 @@ struct SceneSetup {
 struct FileLimits {
   std::size_t max_path_rows = 200000;  // a check holds ~3.5 KB per row: ~0.7 GB
   std::size_t max_line_bytes = 4096;  // a path row is about 200 bytes
-  std::size_t max_scene_bytes = std::size_t(64) << 20;  // 100,000 objects as exported: ~35 MB
+  std::size_t max_scene_bytes = std::size_t(64) << 20;  // 100,000 boxes as exported: 26 MB
 };
 
 // Reads a scene file into `scene` and `setup`. Throws std::invalid_argument naming the

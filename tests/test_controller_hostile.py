@@ -241,3 +241,27 @@ def test_an_object_found_among_100000(check_seam, tmp_path, good):
     s["objects"].append({"name": "s99999", "kind": "sphere", "radius_m": 0.01, "pose": {"xyz_m": [0, 0, 0]}})
     one_line(bad_scene(check_seam, tmp_path, good, json.dumps(s)),
              r"bad\.json: objects\[100005\]\.name: a second object named 's99999'$")
+
+
+def test_a_nul_in_a_mesh_path_is_refused(check_seam, tmp_path, good):
+    # Was: the path cut at the NUL, so another file was read ("robot.urdf\0.stl" read the URDF).
+    s = scene()
+    s["objects"][4]["path"] = str(good[0]) + "\0.stl"
+    one_line(bad_scene(check_seam, tmp_path, good, json.dumps(s)), r"bad\.json: objects\[4\]\.path: contains a NUL")
+
+
+def test_an_unknown_tool_names_the_scene_field_escaped(check_seam, tmp_path, good):
+    # Was: "ur_like.urdf: unknown tool frame '<ESC>[2Jx'; ...", raw, naming the URDF only.
+    s = scene()
+    s["robot"]["tool"] = "\x1b[2Jx"
+    err = one_line(bad_scene(check_seam, tmp_path, good, json.dumps(s)),
+                   r"bad\.json: robot\.tool: \S+ur_like\.urdf: unknown tool frame '\\x1b\[2Jx'; the links are: ")
+    assert "\x1b" not in err
+
+
+def test_a_value_below_the_smallest_subnormal_reads_as_zero(check_seam, tmp_path, good):
+    # A plain decimal (Python and strtod read 1e-400 as 0): accepted, unlike 1e400.
+    lines = path_lines()
+    lines[3] = with_cell(lines[3], 5, "1e-400")
+    r = bad_path(check_seam, tmp_path, good, lines)
+    assert r.returncode in (0, 1), r.stderr

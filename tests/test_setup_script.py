@@ -100,10 +100,6 @@ def test_the_runtime_dependencies_cover_every_import_of_the_package():
     # install the extra when it is missing; the test extra covers nothing the package imports.
     runtime |= {_name(r) for extra, reqs in PROJECT["optional-dependencies"].items() if extra != "test"
                 for r in reqs}
-    # A user's optional extra (e.g. "frames": pandas) covers its module, which says to
-    # install the extra when it is missing; the test extra covers nothing the package imports.
-    runtime |= {_name(r) for extra, reqs in PROJECT["optional-dependencies"].items() if extra != "test"
-                for r in reqs}
     missing = set()
     for f in (ROOT / "python" / "weldcpp").rglob("*.py"):
         for node in ast.walk(ast.parse(f.read_text())):

@@ -90,9 +90,7 @@ void GeneralIk::solve(const Pose& target, GeneralSolutions& out) const {
   const int found = out.count;
   for (int k = 0; k < found; ++k) {
     if (!out.near_singular[size_t(k)]) continue;
-    const Matrix6d J = scaled_jacobian(rows_, out.t[size_t(k)], length_);
-    const Eigen::JacobiSVD<Matrix6d> svd(J, Eigen::ComputeFullV);
-    const Vector6d v = svd.matrixV().col(kDof - 1);
+    const Vector6d v = out.null_direction[size_t(k)];
     for (double step : {0.05, 0.2})
       for (int sign = -1; sign <= 1; sign += 2) {
         Thetas t = out.t[size_t(k)];
@@ -115,7 +113,8 @@ void GeneralIk::accept(const Pose& target, Thetas t, int iterations, GeneralSolu
     return false;
   };
   if (known(t)) return;
-  const PolishResult p = polish(rows_, frame6_to_tool_, target, t, iterations, kPoseTol);
+  const PolishResult p =
+      polish(rows_, frame6_to_tool_, target, t, iterations, kPoseTol, out.t.data(), out.count, kDuplicate);
   if (!p.converged) return;
   for (double& x : t) x = ik_detail::wrap_angle(x);
   if (known(t)) return;
@@ -128,7 +127,12 @@ void GeneralIk::accept(const Pose& target, Thetas t, int iterations, GeneralSolu
   const double near_threshold = method_ == Method::kSearch2d ? kNearSingular2d : kNearSingular;
   const bool near = !ik_general::smallest_singular_value_above(J_s, near_threshold);
   out.near_singular[size_t(out.count)] = near;
-  out.singular[size_t(out.count)] = near && smallest_singular_value(J_s) < kSingularFlag;
+  out.singular[size_t(out.count)] = false;
+  if (near) {
+    const Eigen::JacobiSVD<Matrix6d> svd(J_s, Eigen::ComputeFullV);
+    out.singular[size_t(out.count)] = svd.singularValues()[kDof - 1] < kSingularFlag;
+    out.null_direction[size_t(out.count)] = svd.matrixV().col(kDof - 1);
+  }
   ++out.count;
 }
 

@@ -60,9 +60,11 @@ struct Position3RProblem {
   // The first row's a or sin(alpha) is zero (a degree-1 equation, labelled branches).
   bool linear() const;
 };
-// Up to 4 solutions in `out`; returns how many.
+// Up to 4 solutions in `out`; returns how many. `only` (0..3, degree-1 cases) computes the
+// solution of that branch label alone, when it exists: the 1D search's refinement follows
+// one branch, and the other three cost as much again (issue 25, speed). Elsewhere ignored.
 int solve_position_3r(const Position3RProblem& pb, const Eigen::Vector3d& w, const Eigen::Vector3d& P,
-                      Position3R (&out)[4]);
+                      Position3R (&out)[4], int only = -1);
 
 // ---- Newton polish -------------------------------------------------------------------
 // The tool pose of the DH chain (frame 0 -> tool) at thetas.
@@ -75,9 +77,18 @@ struct PolishResult {
   Matrix6d flange_jacobian;  // the geometric Jacobian at the flange at the final thetas (frame 0)
   int iterations = 0;
   bool converged = false;
+  // Stopped early: a step landed within `duplicate` rad of one of the `known` solutions.
+  bool duplicate = false;
 };
+// With `known` (n_known solutions, already polished): stops as soon as a step lands within
+// `duplicate` rad of one of them (wrapped, every joint), since the iteration then converges
+// to that root, which the caller would drop as a duplicate (issue 25, speed: most of the
+// near-singular partner seeds return to the solution they started from). Newton's basins
+// of two roots split about half-way between them, so this loses a root only when two lie
+// within about 2 x `duplicate` of each other.
 PolishResult polish(const Rows& rows, const Pose& frame6_to_tool, const Pose& target, Thetas& t,
-                    int max_iterations, double tol);
+                    int max_iterations, double tol, const Thetas* known = nullptr, int n_known = 0,
+                    double duplicate = 0);
 // The geometric Jacobian at the flange (frame 6 origin), in frame 0, with its linear rows
 // divided by `length` (dimensionless): its smallest singular value measures nearness to a
 // singularity (IkSolver::singularity for general arms).
@@ -117,6 +128,10 @@ struct GeneralSolutions {
   // Whether each may have a close partner: its scaled Jacobian's smallest singular value is
   // below the method's threshold (GeneralIk::solve looks for the partner).
   std::array<bool, kMaxSolutions> near_singular{};
+  // For the near-singular ones: the scaled Jacobian's right singular vector of its smallest
+  // singular value (the direction to the partner), from the one SVD that also sets
+  // `singular` (issue 25, speed: it was computed twice).
+  std::array<Vector6d, kMaxSolutions> null_direction;
   int count = 0;
 };
 

@@ -7,6 +7,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/SVD>
 
+#include "ik_common.hpp"
 #include "ik_general.hpp"
 
 namespace weldcpp::ik_general {
@@ -65,7 +66,7 @@ Pose chain_pose(const Rows& rows, const Pose& frame6_to_tool, const Thetas& t) {
 }
 
 PolishResult polish(const Rows& rows, const Pose& frame6_to_tool, const Pose& target, Thetas& t, int max_iterations,
-                    double tol) {
+                    double tol, const Thetas* known, int n_known, double duplicate) {
   PolishResult r;
   std::array<Pose, kDof + 1> T;
   double previous = std::numeric_limits<double>::infinity();
@@ -94,6 +95,15 @@ PolishResult polish(const Rows& rows, const Pose& frame6_to_tool, const Pose& ta
     H.diagonal().array() += 1e-3 * size * size + 1e-30;
     const Eigen::Matrix<double, 6, 1> step = H.ldlt().solve(J.transpose() * e);
     for (int i = 0; i < kDof; ++i) t[size_t(i)] += step[i];
+    for (int k = 0; k < n_known; ++k) {
+      double d = 0;
+      for (int i = 0; i < kDof && d < duplicate; ++i)
+        d = std::max(d, std::abs(ik_detail::wrap_angle(known[k][size_t(i)] - t[size_t(i)])));
+      if (d < duplicate) {
+        r.duplicate = true;
+        return r;
+      }
+    }
   }
   r.converged = r.position_error <= tol && r.rotation_error <= tol;
   return r;

@@ -165,7 +165,7 @@ int roots_degree2(const Trig2& f, double (&t)[4]) {
 bool Position3RProblem::linear() const { return std::abs(r1.a) < kZero * scale || std::abs(r1.sa) < kZero; }
 
 int solve_position_3r(const Position3RProblem& pb, const Eigen::Vector3d& w, const Eigen::Vector3d& P,
-                      Position3R (&out)[4]) {
+                      Position3R (&out)[4], int only) {
   const Row &r1 = pb.r1, &r3 = pb.r3;
   const Equations eq{pb,
                      Eigen::Vector3d(r3.a + w.x(), r3.ca * w.y() - r3.sa * w.z(), r3.d + r3.sa * w.y() + r3.ca * w.z()),
@@ -207,6 +207,7 @@ int solve_position_3r(const Position3RProblem& pb, const Eigen::Vector3d& w, con
     bool fold3, clamped3;
     const int m = roots_degree1_cs(f, 1e-12, rc, rs, fold3, pb.least_squares, clamped3, excess3);
     for (int i = 0; i < m; ++i) {
+      if (only >= 0 && i != (only & 1)) continue;
       const Terms e = eq.at(rc[i], rs[i]);
       const double known = a_zero ? e.V / r1.sa : e.u / (2 * r1.a);
       const double rest = e.k1 * e.k1 + e.k2 * e.k2 - known * known;
@@ -216,6 +217,7 @@ int solve_position_3r(const Position3RProblem& pb, const Eigen::Vector3d& w, con
       const bool fold = fold3 || root < 1e-7 * pb.scale;
       const double excess = std::max(excess3, short_of ? -rest / scale2 : 0.0);
       for (int sign = 0; sign < 2; ++sign) {
+        if (only >= 0 && sign != (only >> 1)) continue;
         const double other = sign ? -root : root;
         if (a_zero)
           finish(rc[i], rs[i], other, known, e, i | (sign << 1), fold, excess);

@@ -16,10 +16,12 @@ namespace {
 // Clamped roots farther out of reach than this (Position3R::excess) seed nothing.
 constexpr double kClampedSeed = 0.1;
 
+// No default member initialisers: search_1d keeps 64 x 4 of them a call, and branches()
+// sets `valid` on each before use (zeroing 20 kB a call showed in the profile, issue 25).
 struct Branch {
-  bool valid = false;
-  double e = 0;
-  Position3R s{};
+  bool valid;
+  double e;
+  Position3R s;
 };
 
 // R^T v for a row's rotation R = Rz(t) Rx(alpha), t given by cos and sin.
@@ -69,7 +71,7 @@ struct Search {
     if (method == Method::kSearchWrist) {
       // Where axes 5 and 6 meet, seen from frame 3.
       const Eigen::Vector3d w(c * w4.x() - s * w4.y(), s * w4.x() + c * w4.y(), w4.z());
-      n = solve_position_3r(pb, w, o5, sols);
+      n = solve_position_3r(pb, w, o5, sols, only);
     } else {
       // Where axes 4 and 5 meet, (0, 0, d4) in frame 3: fixed in frame 5, so known in
       // frame 0 given theta_6 (A6^-1 = Tz(-d6) Rz(-theta_6): a6 = alpha6 = 0, dh.hpp).
@@ -77,7 +79,7 @@ struct Search {
       const Eigen::Vector3d a(c * axis5_in_5.x() + s * axis5_in_5.y(), -s * axis5_in_5.x() + c * axis5_in_5.y(),
                               axis5_in_5.z());
       at.w = T06.linear() * a;
-      n = solve_position_3r(pb, Eigen::Vector3d(0, 0, r[3].d), T06 * in6, sols);
+      n = solve_position_3r(pb, Eigen::Vector3d(0, 0, r[3].d), T06 * in6, sols, only);
     }
     for (int k = 0; k < n; ++k) {
       const int label = sols[k].branch & 3;

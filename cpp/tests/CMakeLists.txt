@@ -16,6 +16,7 @@ if(NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize=")
   weldcpp_test(test_no_alloc)
 endif()
 weldcpp_test(test_ik)
+weldcpp_test(test_ik_general_parts)
 weldcpp_test(test_collision)
 weldcpp_test(test_segment_triangle)
 target_link_libraries(test_segment_triangle PRIVATE fcl)  # the oracle: FCL capsule-triangle

@@ -63,20 +63,8 @@ struct Position3RProblem {
 // Up to 4 solutions in `out`; returns how many. `only` (0..3, degree-1 cases) computes the
 // solution of that branch label alone, when it exists: the 1D search's refinement follows
 // one branch, and the other three cost as much again (issue 25, speed). Elsewhere ignored.
-// `equation` (degree-1 cases): the equation in t3 for this w and P when the caller has it
-// cheaper than the subproblem's three evaluations (the 1D search, Position3REquation).
-struct Position3REquation;
 int solve_position_3r(const Position3RProblem& pb, const Eigen::Vector3d& w, const Eigen::Vector3d& P,
-                      Position3R (&out)[4], int only = -1, const Position3REquation* equation = nullptr);
-// The degree-1 cases' equation in t3, f0 + fc cos t3 + fs sin t3 = 0 (u = 0 when a1 = 0,
-// V = 0 when sa1 = 0). Its three coefficients are affine in w and P, and |w| enters only
-// through |w|^2: so along w = Rz(x) w0 (P fixed) each is affine in (cos x, sin x), and the
-// 1D search gets it at each sample from its values at x = 0, pi/2, pi (issue 25, speed).
-struct Position3REquation {
-  double f0 = 0, fc = 0, fs = 0;
-};
-Position3REquation position_3r_equation(const Position3RProblem& pb, const Eigen::Vector3d& w,
-                                        const Eigen::Vector3d& P);
+                      Position3R (&out)[4], int only = -1);
 
 // ---- Newton polish -------------------------------------------------------------------
 // The tool pose of the DH chain (frame 0 -> tool) at thetas.

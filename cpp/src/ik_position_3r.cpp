@@ -164,20 +164,8 @@ int roots_degree2(const Trig2& f, double (&t)[4]) {
 
 bool Position3RProblem::linear() const { return std::abs(r1.a) < kZero * scale || std::abs(r1.sa) < kZero; }
 
-Position3REquation position_3r_equation(const Position3RProblem& pb, const Eigen::Vector3d& w,
-                                        const Eigen::Vector3d& P) {
-  const Row& r3 = pb.r3;
-  const Equations eq{pb,
-                     Eigen::Vector3d(r3.a + w.x(), r3.ca * w.y() - r3.sa * w.z(), r3.d + r3.sa * w.y() + r3.ca * w.z()),
-                     P.squaredNorm(), P.z()};
-  const bool a_zero = std::abs(pb.r1.a) < kZero * pb.scale;
-  const Trig1 f = a_zero ? fit([&](double c, double s) { return eq.at(c, s).u; })
-                         : fit([&](double c, double s) { return eq.at(c, s).V; });
-  return {f.f0, f.fc, f.fs};
-}
-
 int solve_position_3r(const Position3RProblem& pb, const Eigen::Vector3d& w, const Eigen::Vector3d& P,
-                      Position3R (&out)[4], int only, const Position3REquation* equation) {
+                      Position3R (&out)[4], int only) {
   const Row &r1 = pb.r1, &r3 = pb.r3;
   const Equations eq{pb,
                      Eigen::Vector3d(r3.a + w.x(), r3.ca * w.y() - r3.sa * w.z(), r3.d + r3.sa * w.y() + r3.ca * w.z()),
@@ -213,9 +201,8 @@ int solve_position_3r(const Position3RProblem& pb, const Eigen::Vector3d& w, con
     const bool a_zero = std::abs(r1.a) < kZero * pb.scale;
     // a1 = 0: u(t3) = 0, B = V / sa1, A = +-sqrt(k1^2 + k2^2 - B^2); sa1 = 0: V(t3) = 0,
     // A = u / (2 a1), B = +-sqrt(k1^2 + k2^2 - A^2).
-    const Trig1 f = equation ? Trig1{equation->f0, equation->fc, equation->fs}
-                    : a_zero ? fit([&](double c, double s) { return eq.at(c, s).u; })
-                             : fit([&](double c, double s) { return eq.at(c, s).V; });
+    const Trig1 f = a_zero ? fit([&](double c, double s) { return eq.at(c, s).u; })
+                           : fit([&](double c, double s) { return eq.at(c, s).V; });
     double rc[2], rs[2], excess3;
     bool fold3, clamped3;
     const int m = roots_degree1_cs(f, 1e-12, rc, rs, fold3, pb.least_squares, clamped3, excess3);

@@ -41,10 +41,6 @@ struct Search {
   Eigen::Vector3d c5;           // joint 6 searched: where axes 4 and 5 meet, in frame 5 (fixed)
   Eigen::Vector3d axis5_in_5;   // joint 6 searched: axis 5 (z of frame 4) in frame 5 (fixed)
   Eigen::Matrix3d undo_alpha5;
-  // Joint 4 searched, degree-1 subproblem: its equation in t3 at theta_4 is e0 + cos e_c +
-  // sin e_s (Position3REquation: affine in cos and sin of theta_4), from three solves here.
-  bool fitted = false;
-  Position3REquation e0, e_c, e_s;
 
   Search(const Rows& rows, const Position3RProblem& problem, Method m, const Pose& t06)
       : r(rows), pb(problem), method(m), T06(t06) {
@@ -55,15 +51,6 @@ struct Search {
     c5 = row_transform(r[4], 0.0).inverse().translation();
     axis5_in_5 = Eigen::Vector3d(0, r[4].sa, r[4].ca);
     undo_alpha5 = Eigen::AngleAxisd(-std::atan2(r[4].sa, r[4].ca), Eigen::Vector3d::UnitX()).toRotationMatrix();
-    if (method == Method::kSearchWrist && pb.linear()) {
-      const Position3REquation at_0 = position_3r_equation(pb, w4, o5),
-                               at_half = position_3r_equation(pb, Eigen::Vector3d(-w4.y(), w4.x(), w4.z()), o5),
-                               at_pi = position_3r_equation(pb, Eigen::Vector3d(-w4.x(), -w4.y(), w4.z()), o5);
-      e0 = {0.5 * (at_0.f0 + at_pi.f0), 0.5 * (at_0.fc + at_pi.fc), 0.5 * (at_0.fs + at_pi.fs)};
-      e_c = {0.5 * (at_0.f0 - at_pi.f0), 0.5 * (at_0.fc - at_pi.fc), 0.5 * (at_0.fs - at_pi.fs)};
-      e_s = {at_half.f0 - e0.f0, at_half.fc - e0.fc, at_half.fs - e0.fs};
-      fitted = true;
-    }
   }
 
   Eigen::Matrix3d rot(int row, double theta) const { return row_transform(r[size_t(row)], theta).linear(); }
@@ -84,13 +71,7 @@ struct Search {
     if (method == Method::kSearchWrist) {
       // Where axes 5 and 6 meet, seen from frame 3.
       const Eigen::Vector3d w(c * w4.x() - s * w4.y(), s * w4.x() + c * w4.y(), w4.z());
-      if (fitted) {
-        const Position3REquation e{e0.f0 + c * e_c.f0 + s * e_s.f0, e0.fc + c * e_c.fc + s * e_s.fc,
-                                   e0.fs + c * e_c.fs + s * e_s.fs};
-        n = solve_position_3r(pb, w, o5, sols, only, &e);
-      } else {
-        n = solve_position_3r(pb, w, o5, sols, only);
-      }
+      n = solve_position_3r(pb, w, o5, sols, only);
     } else {
       // Where axes 4 and 5 meet, (0, 0, d4) in frame 3: fixed in frame 5, so known in
       // frame 0 given theta_6 (A6^-1 = Tz(-d6) Rz(-theta_6): a6 = alpha6 = 0, dh.hpp).

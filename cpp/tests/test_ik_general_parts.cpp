@@ -1,6 +1,5 @@
 // Pieces of the general IK's 1D search that its speed work (issue 25) added: the position
-// subproblem solving one branch label alone, its equation in t3 affine in the searched angle,
-// and the polish stopping on a known solution.
+// subproblem solving one branch label alone, and the polish stopping on a known solution.
 #include <gtest/gtest.h>
 
 #include <random>
@@ -116,30 +115,4 @@ TEST(IkGeneralParts, PolishStopsOnAKnownSolution) {
     EXPECT_EQ(again, free_run) << k;
   }
   EXPECT_GT(stopped, 40);
-}
-
-// The 1D search's equation in t3 along w = Rz(x) w0 (P fixed), from its values at x = 0,
-// pi/2, pi, equals the subproblem's own at any x: each coefficient is affine in (cos x, sin x).
-TEST(IkGeneralParts, TheSubproblemEquationIsAffineInTheSearchedAngle) {
-  for (const char* arm : {"crx10ia_l.urdf", "wrist_offset.urdf"}) {
-    const Rows r = rows_of_urdf(arm);
-    Position3RProblem pb;
-    pb.r1 = r[0], pb.r2 = r[1], pb.r3 = r[2];
-    std::mt19937 rng(2);
-    std::uniform_real_distribution<double> u(-M_PI, M_PI), len(-0.8, 0.8);
-    for (int k = 0; k < 200; ++k) {
-      const Eigen::Vector3d w0(len(rng), len(rng), len(rng)), P(len(rng), len(rng), len(rng));
-      auto at = [&](double x) {
-        return position_3r_equation(pb, Eigen::AngleAxisd(x, Eigen::Vector3d::UnitZ()) * w0, P);
-      };
-      const Position3REquation a = at(0), b = at(M_PI / 2), c = at(M_PI);
-      const double x = u(rng), cx = std::cos(x), sx = std::sin(x);
-      const Position3REquation direct = at(x);
-      const double m0 = 0.5 * (a.f0 + c.f0), mc = 0.5 * (a.fc + c.fc), ms = 0.5 * (a.fs + c.fs);
-      const double scale = 1 + std::abs(a.f0) + std::abs(a.fc) + std::abs(a.fs);
-      EXPECT_NEAR(direct.f0, m0 + cx * 0.5 * (a.f0 - c.f0) + sx * (b.f0 - m0), 1e-13 * scale) << arm << k;
-      EXPECT_NEAR(direct.fc, mc + cx * 0.5 * (a.fc - c.fc) + sx * (b.fc - mc), 1e-13 * scale) << arm << k;
-      EXPECT_NEAR(direct.fs, ms + cx * 0.5 * (a.fs - c.fs) + sx * (b.fs - ms), 1e-13 * scale) << arm << k;
-    }
-  }
 }

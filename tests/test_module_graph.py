@@ -153,3 +153,12 @@ def test_the_package_names_the_stage_functions(name):
 
     assert callable(getattr(weldcpp.study, name)) and not isinstance(getattr(weldcpp.study, name), type(sys))
     assert sys.modules[f"weldcpp.study.{name}"].__name__ == f"weldcpp.study.{name}"
+
+
+def test_the_cli_starts_without_opencascade():
+    # issue 29: `weldcpp seams` is a command of every CLI start; OpenCASCADE (0.8 s to load)
+    # is imported only when it runs (weldcpp.cad's names are imported on first use).
+    code = "import sys, weldcpp.cli; weldcpp.cli.build_parser(); print('\\n'.join(sorted(sys.modules)))"
+    loaded = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.split()
+    assert "weldcpp.cad.command" in loaded
+    assert [m for m in loaded if m == "OCP" or m.startswith("OCP.")] == []

@@ -663,11 +663,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=cmd_place)
 
+    from .cad.command import add_parser as add_seams_parser  # issue 29: weldcpp seams
     from .sensitivity.command import add_parser as add_sensitivity_parser  # issue 27
     from .viewer.command import add_parser as add_view_parser  # issue 13: weldcpp view
 
     add_view_parser(sub)
     add_sensitivity_parser(sub)
+    add_seams_parser(sub)
     for name in CASE_COMMANDS:  # issue 30: the commands that read case files
         sub.choices[name].add_argument(
             "--allow-outside-meshes", action="store_true",

@@ -38,13 +38,35 @@ def _numbers(v) -> list[float]:
     return [float(f"{float(x):.12g}") + 0.0 for x in v]
 
 
+def _point(p) -> list[float]:
+    """A point rounded to 1e-7 m, OCCT's Precision::Confusion (two points closer are one):
+    the float noise of a mesh's single precision (0.15000000596 for 0.15) stays out of the
+    case file."""
+    return [round(float(x), 7) + 0.0 for x in p]
+
+
 def _segment(s) -> dict:
+    """The segment as the case file writes it, points rounded (``_point``) and the normals
+    made perpendicular again to the travel between the rounded points."""
     if isinstance(s, Line):
-        return {"kind": "line", "start_m": _numbers(s.start), "end_m": _numbers(s.end),
-                "n1": _numbers(s.n1), "n2": _numbers(s.n2)}
+        start, end = _point(s.start), _point(s.end)
+        t = np.subtract(end, start)
+        t = t / np.linalg.norm(t)
+        return {"kind": "line", "start_m": start, "end_m": end,
+                "n1": _numbers(_perpendicular(s.n1, t)), "n2": _numbers(_perpendicular(s.n2, t))}
     assert isinstance(s, Arc)
-    return {"kind": "arc", "center_m": _numbers(s.center), "axis": _numbers(s.axis), "start_m": _numbers(s.start),
-            "sweep_deg": _numbers([math.degrees(s.sweep)])[0], "n1": _numbers(s.n1), "n2": _numbers(s.n2)}
+    center, start = _point(s.center), _point(s.start)  # 1.7e-7 m at most off the arc's plane: within its 1e-6
+    t = np.sign(s.sweep) * np.cross(s.axis, np.subtract(start, center))
+    t = t / np.linalg.norm(t)
+    return {"kind": "arc", "center_m": center, "axis": _numbers(s.axis), "start_m": start,
+            "sweep_deg": _numbers([math.degrees(s.sweep)])[0], "n1": _numbers(_perpendicular(s.n1, t)),
+            "n2": _numbers(_perpendicular(s.n2, t))}
+
+
+def _perpendicular(n, t: np.ndarray) -> np.ndarray:
+    n = np.asarray(n, dtype=float)
+    n = n - (n @ t) * t
+    return n / np.linalg.norm(n)
 
 
 def _proposed_base(seams: list[SeamCandidate], floor_z: float) -> tuple[list[float], float]:

@@ -40,6 +40,7 @@ from .occ import bounding_box, box_corners, faces_of_edges, on_face, outside_sol
 from .step_file import Part
 
 MIN_ANGLE_DEG, MAX_ANGLE_DEG = 30.0, 150.0  # the inside dihedral angles of a fillet seam
+MIN_LENGTH_M = 0.02  # shorter corners (a 10 mm plate's end, a snipe's edge) are no seams to weld alone
 FIT_M = 5e-5  # a curve that is no line or circle: a polyline within 0.05 mm of it
 # How far past the edge the base face must go on (the flush test), and how far off the seam
 # the accessibility probes are (along the wedge's bisector).
@@ -271,15 +272,18 @@ def _accessible(seam: Seam, parts: list[Part], boxes: list) -> tuple[bool, np.nd
     return free, sides[0]
 
 
-def find_seams(parts: list[Part], min_length_m: float = 0.0, fit_m: float = FIT_M) -> list[SeamCandidate]:
-    """The candidate fillet seams between the parts (module docstring), longest first within
-    each pair of parts, those shorter than ``min_length_m`` left out."""
+def find_seams(parts: list[Part], min_length_m: float = MIN_LENGTH_M, fit_m: float = FIT_M,
+               every_pair: bool = False) -> list[SeamCandidate]:
+    """The candidate fillet seams between the parts (module docstring), in the order of the
+    parts, those shorter than ``min_length_m`` left out. Only pairs of parts whose bounding
+    boxes touch are searched; ``every_pair`` searches them all (the benchmark's baseline,
+    benchmarks/bench_cad.py: the same seams, slower)."""
     boxes = [bounding_box(p.solid) for p in parts]
     corners = [box_corners(b) for b in boxes]
     pieces: list[_Piece] = []
     for i, base in enumerate(parts):
         for j, edge in enumerate(parts):
-            if i != j and not boxes[i].IsOut(boxes[j]):
+            if i != j and (every_pair or not boxes[i].IsOut(boxes[j])):
                 pieces += _pieces_on(i, j, base.solid, edge.solid, fit_m)
     chains: list[list[_Piece]] = []
     for chain in _chained(pieces):

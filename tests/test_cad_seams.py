@@ -1,0 +1,120 @@
+"""Issue 29: seams found on a STEP assembly's B-rep, against the hand geometry of workpieces
+built with OpenCASCADE's API (tests/cad_parts.py) and written to STEP by the test."""
+
+from __future__ import annotations
+
+import math
+import re
+
+import numpy as np
+import pytest
+from cad_parts import BASE, PIPE_AXIS_XY, PIPE_R, PIPE_WALL, PLATE_TOP, UPRIGHT, pipe_on_plate, t_joint
+from weldcpp.cad import find_seams, read_step, write_step
+from weldcpp.seams import Arc, Line
+
+
+def _round_trip(parts, tmp_path, unit="mm"):
+    path = tmp_path / f"workpiece_{unit}.step"
+    write_step(parts, path, unit=unit)
+    return read_step(path)
+
+
+def _ends(seam):
+    first, last = seam.segments[0], seam.segments[-1]
+    return first.evaluate(0.0)[0][0], last.evaluate(last.length)[0][0]
+
+
+def test_t_joint_one_line_each_side(tmp_path):
+    seams = find_seams(_round_trip(t_joint(), tmp_path))  # default: none shorter than 0.02 m
+    assert len(seams) == 2
+    x0, x1 = UPRIGHT["x"]
+    top = BASE["z"][1]
+    by_side = {int(np.sign(c.seam.segments[0].n2[1])): c for c in seams}
+    assert set(by_side) == {-1, 1}
+    for sign, y in ((-1, UPRIGHT["y"][0]), (1, UPRIGHT["y"][1])):
+        c = by_side[sign]
+        (line,) = c.seam.segments
+        assert isinstance(line, Line) and c.kind == "line"
+        assert (c.base_part, c.edge_part) == ("base_plate", "upright")
+        assert c.length == pytest.approx(x1 - x0, abs=1e-6)
+        np.testing.assert_allclose(line.n1, [0, 0, 1], atol=1e-6)        # the base plate's top
+        np.testing.assert_allclose(line.n2, [0, sign, 0], atol=1e-6)     # the upright's side
+        # travel n2 x n1: +y side along +x, -y side along -x (docs/cad.md)
+        start, end = (x0, x1) if sign > 0 else (x1, x0)
+        np.testing.assert_allclose(_ends(c.seam), [[start, y, top], [end, y, top]], atol=1e-6)
+        assert c.angle_deg == pytest.approx(90.0, abs=1e-6)
+        assert c.accessible
+        np.testing.assert_allclose(c.side, np.array([0, sign, 1]) / math.sqrt(2), atol=1e-6)
+
+
+def test_t_joint_plate_ends_are_short_seams(tmp_path):
+    # The upright's two ends (its 10 mm thickness) are corners too: kept with --min-length 0.
+    seams = find_seams(_round_trip(t_joint(), tmp_path), min_length_m=0.0)
+    lengths = sorted(round(c.length, 6) for c in seams)
+    assert lengths == [0.01, 0.01, 0.25, 0.25]
+
+
+def test_inches_are_converted(tmp_path):
+    # The T-joint written in a file in inches: its own length unit is a conversion-based
+    # unit named INCH, and its numbers are inches (the base plate's 0.40 m is 15.748 in) ...
+    path = tmp_path / "t_inch.step"
+    write_step(t_joint(), path, unit="inch")
+    text = path.read_text()
+    assert "CONVERSION_BASED_UNIT('INCH'" in text
+    xs = {round(float(x), 4) for x in re.findall(r"CARTESIAN_POINT\('',\(([-0-9.E+]+),", text)}
+    assert round(BASE["x"][1] / 0.0254, 4) in xs and BASE["x"][1] not in xs
+    # ... which the reader gives back in metres: the same seams as the millimetre file's.
+    inches = find_seams(read_step(path))
+    millimetres = find_seams(_round_trip(t_joint(), tmp_path))
+    assert len(inches) == len(millimetres) == 2
+    for a, b in zip(sorted(inches, key=lambda c: c.side[1]), sorted(millimetres, key=lambda c: c.side[1])):
+        np.testing.assert_allclose(_ends(a.seam), _ends(b.seam), atol=1e-6)
+
+
+def _circle(c):
+    (arc,) = c.seam.segments
+    assert isinstance(arc, Arc) and c.kind == "circle"
+    return arc
+
+
+def test_pipe_on_plate_outer_and_inner_circles(tmp_path):
+    seams = find_seams(_round_trip(pipe_on_plate(hollow=True), tmp_path))
+    assert [c.kind for c in seams] == ["circle", "circle"]
+    by_radius = sorted(seams, key=lambda c: _circle(c).radius)
+    inner, outer = (_circle(c) for c in by_radius)
+    for arc, r in ((outer, PIPE_R), (inner, PIPE_R - PIPE_WALL)):
+        assert arc.radius == pytest.approx(r, abs=1e-6)
+        np.testing.assert_allclose(arc.center, [*PIPE_AXIS_XY, PLATE_TOP], atol=1e-6)
+        assert abs(arc.sweep) == pytest.approx(2 * math.pi, abs=1e-9)
+        np.testing.assert_allclose(np.abs(arc.axis), [0, 0, 1], atol=1e-9)
+        # n1 is the plate's top all round, n2 the pipe's wall: radial out of the metal.
+        u = np.linspace(0, arc.length, 7)
+        p, t, n1, n2 = arc.evaluate(u)
+        radial = (p - arc.center) / r
+        np.testing.assert_allclose(n1, np.tile([0, 0, 1], (7, 1)), atol=1e-6)
+        outward = radial if arc is outer else -radial  # the bore's wall faces the axis
+        np.testing.assert_allclose(n2, outward, atol=1e-6)
+        np.testing.assert_allclose(t, np.cross(n2, n1), atol=1e-6)  # travel n2 x n1
+    assert all(c.accessible for c in seams)
+    assert all((c.base_part, c.edge_part) == ("plate", "pipe") for c in seams)
+
+
+def test_a_solid_bar_on_a_plate_is_one_circle(tmp_path):
+    (c,) = find_seams(_round_trip(pipe_on_plate(hollow=False), tmp_path))
+    assert _circle(c).radius == pytest.approx(PIPE_R, abs=1e-6)
+    assert c.length == pytest.approx(2 * math.pi * PIPE_R, abs=1e-6)
+
+
+def test_a_closed_corner_is_not_accessible(tmp_path):
+    # A lid on the T-joint's upright, resting on the base plate on the +y side, closes the
+    # +y corner: that seam is still found but its corner does not face free space.
+    from cad_parts import box
+    from weldcpp.cad import Part
+
+    lid = box((0.0, 0.40), (UPRIGHT["y"][1], UPRIGHT["y"][1] + 0.005), (BASE["z"][1], BASE["z"][1] + 0.005))
+    parts = _round_trip([*t_joint(), Part("strip", lid)], tmp_path)
+    by_side = {}
+    for c in find_seams(parts):
+        if (c.base_part, c.edge_part) == ("base_plate", "upright"):
+            by_side[int(np.sign(c.seam.segments[0].n2[1]))] = c.accessible
+    assert by_side == {1: False, -1: True}

@@ -38,3 +38,19 @@ def pipe_on_plate(hollow: bool = True) -> list[Part]:
     if hollow:
         pipe = BRepAlgoAPI_Cut(pipe, cylinder(PIPE_R - PIPE_WALL, PIPE_H + 0.02, PLATE_TOP - 0.01)).Shape()
     return [Part("plate", box((0.0, 0.40), (0.0, 0.30), (0.0, PLATE_TOP))), Part("pipe", pipe)]
+
+
+def slanted_pipe_on_plate(tilt_deg: float = 30.0) -> list[Part]:
+    """A solid bar of radius PIPE_R, its axis tilted ``tilt_deg`` from the vertical (towards
+    +x) through (PIPE_AXIS_XY, PLATE_TOP), cut by the plate's top: it meets the plate along
+    an ellipse of semi-axes PIPE_R / cos(tilt) (along x) and PIPE_R (along y)."""
+    import math
+
+    x, y = PIPE_AXIS_XY
+    t = math.radians(tilt_deg)
+    axis = gp_Dir(math.sin(t), 0, math.cos(t))
+    start = gp_Pnt(x - 0.05 * math.sin(t), y, PLATE_TOP - 0.05 * math.cos(t))  # from below the plate's top
+    bar = BRepPrimAPI_MakeCylinder(gp_Ax2(start, axis), PIPE_R, 0.3).Shape()
+    below = box((-1.0, 1.0), (-1.0, 1.0), (-1.0, PLATE_TOP))
+    return [Part("plate", box((0.0, 0.40), (0.0, 0.30), (0.0, PLATE_TOP))),
+            Part("bar", BRepAlgoAPI_Cut(bar, below).Shape())]

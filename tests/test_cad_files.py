@@ -182,3 +182,58 @@ def test_step_to_placement_to_verdict(t_step, tmp_path, capsys):
     code, text, err = run(["check", str(moved), "--robot", "ur_like", "--base", "A", "--seam", "S2", "--json"], capsys)
     postures = [p for run_ in json.loads(text) for p in run_["postures"] if p["camera"] == "front"]
     assert sum(p["feasible"] for p in postures) == best["value"]
+
+
+def _nested_assembly(path):
+    """A cell assembly: a plate, and two 'station' sub-assemblies, each two instances of the
+    product 'upright' (a box at the origin), placed by translations at both levels."""
+    from OCP.gp import gp_Trsf, gp_Vec
+    from OCP.STEPCAFControl import STEPCAFControl_Writer
+    from OCP.STEPControl import STEPControl_AsIs
+    from OCP.TDocStd import TDocStd_Document
+    from OCP.TopLoc import TopLoc_Location
+    from OCP.XCAFApp import XCAFApp_Application
+    from OCP.XCAFDoc import XCAFDoc_DocumentTool
+
+    def moved(x, y, z):
+        t = gp_Trsf()
+        t.SetTranslation(gp_Vec(x, y, z))
+        return TopLoc_Location(t)
+
+    def named(label, name):
+        TDataStd_Name.Set_s(label, TCollection_ExtendedString(name))
+        return label
+
+    doc = TDocStd_Document(TCollection_ExtendedString("XmlXCAF"))
+    XCAFApp_Application.GetApplication_s().InitDocument(doc)
+    XCAFDoc_DocumentTool.SetLengthUnit_s(doc, 1.0)
+    tool = XCAFDoc_DocumentTool.ShapeTool_s(doc.Main())
+    upright = named(tool.AddShape(box((0, 0.2), (0, 0.01), (0, 0.1)), False), "upright")
+    plate = named(tool.AddShape(box((0, 2.0), (0, 1.0), (-0.01, 0)), False), "plate")
+    station = named(tool.NewShape(), "station")
+    tool.AddComponent(station, upright, moved(0.1, 0.2, 0))
+    tool.AddComponent(station, upright, moved(0.1, 0.6, 0))
+    cell = named(tool.NewShape(), "cell")
+    tool.AddComponent(cell, plate, moved(0, 0, 0))
+    tool.AddComponent(cell, station, moved(0, 0, 0))
+    tool.AddComponent(cell, station, moved(1.0, 0, 0))
+    tool.UpdateAssemblies()
+    writer = STEPCAFControl_Writer()
+    writer.SetNameMode(True)
+    assert writer.Transfer(doc, STEPControl_AsIs)
+    writer.Write(str(path))
+
+
+def test_names_and_placements_of_a_nested_assembly(tmp_path):
+    from weldcpp.cad.occ import extent
+
+    path = tmp_path / "cell.step"
+    _nested_assembly(path)
+    parts = read_step(path)
+    assert sorted(p.name for p in parts) == ["plate", "upright", "upright_2", "upright_3", "upright_4"]
+    corners = sorted(tuple(np.round(extent(p.solid)[0], 9)) for p in parts if p.name.startswith("upright"))
+    # each instance where its two translations put it (station at x 0 and 1; y 0.2 and 0.6)
+    assert corners == [(0.1, 0.2, 0.0), (0.1, 0.6, 0.0), (1.1, 0.2, 0.0), (1.1, 0.6, 0.0)]
+    # and the seams: each upright's two long sides on the plate
+    seams = find_seams(parts)
+    assert len(seams) == 8 and {c.base_part for c in seams} == {"plate"}

@@ -118,3 +118,34 @@ def test_a_closed_corner_is_not_accessible(tmp_path):
         if (c.base_part, c.edge_part) == ("base_plate", "upright"):
             by_side[int(np.sign(c.seam.segments[0].n2[1]))] = c.accessible
     assert by_side == {1: False, -1: True}
+
+
+def test_an_ellipse_is_a_polyline_within_the_fit(tmp_path):
+    # A bar slanted 30 deg meets the plate along an ellipse (no line, no circle): a polyline
+    # whose chords' ends lie on the ellipse and whose chords stay within 0.05 mm of it.
+    from cad_parts import slanted_pipe_on_plate
+    from weldcpp.cad.seam_finder import FIT_M
+
+    (c,) = find_seams(_round_trip(slanted_pipe_on_plate(30.0), tmp_path))
+    assert c.kind == "polyline" and len(c.seam.segments) > 20
+    a, b = PIPE_R / math.cos(math.radians(30.0)), PIPE_R  # the ellipse's semi-axes (x, y)
+    x0, y0 = PIPE_AXIS_XY
+    for seg in c.seam.segments:
+        p, t, n1, n2 = seg.evaluate(np.linspace(0.0, seg.length, 5))
+        np.testing.assert_allclose(p[:, 2], PLATE_TOP, atol=1e-7)
+        ends = p[[0, -1]]
+        np.testing.assert_allclose(((ends[:, 0] - x0) / a) ** 2 + ((ends[:, 1] - y0) / b) ** 2, 1.0, atol=1e-6)
+        # the chord's middle: inside the ellipse by at most the fit (a chord cuts inside)
+        mid = p[2]
+        r_mid = math.hypot((mid[0] - x0) / a, (mid[1] - y0) / b)
+        assert 1.0 - FIT_M / b - 1e-9 <= r_mid <= 1.0 + 1e-9
+        np.testing.assert_allclose(n1, np.tile([0, 0, 1], (5, 1)), atol=1e-6)
+        assert np.all(np.abs(np.einsum("ij,ij->i", n2, t)) < 1e-9)
+    # closed: it ends where it starts, all round (2 pi r-ish: between the two circles')
+    first, last = _ends(c.seam)
+    np.testing.assert_allclose(first, last, atol=1e-6)
+    assert 2 * math.pi * b < c.length < 2 * math.pi * a
+    # the corner's angle goes from 60 to 120 deg round the ellipse (90 -+ the tilt)
+    lo, hi = c.angle_range_deg
+    assert lo == pytest.approx(60.0, abs=0.5) and hi == pytest.approx(120.0, abs=0.5)
+    assert lo < c.angle_deg < hi

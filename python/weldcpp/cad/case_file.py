@@ -123,7 +123,7 @@ def write_case(path: str | Path, step_file: Path, parts: list[Part], seams: list
              "# Surface 1 of each seam is the part whose face it lies on, surface 2 the part whose edge it is;",
              "# each seam travels along n2 x n1. The seams found:"]
     notes += [f"#   {c.id}: {c.base_part} / {c.edge_part}, {c.kind}, {c.length:.4f} m, inside angle "
-              f"{c.angle_deg:.1f} deg{'' if c.accessible else ', NOT accessible (its corner is closed)'}"
+              f"{c.angle_text} deg{'' if c.accessible else ', NOT accessible (its corner is closed)'}"
               for c in seams]
     if added_floor:
         notes.append("# Assumed: a 3 m x 3 m floor under the workpiece, its top at the workpiece's lowest point.")

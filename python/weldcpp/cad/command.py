@@ -26,7 +26,7 @@ def _picked(candidates, pick: str | None, accessible_only: bool):
 def table(candidates) -> list[str]:
     """The candidates as aligned lines, for the terminal."""
     rows = [("id", "parts (face / edge)", "length m", "kind", "angle deg", "accessible")]
-    rows += [(c.id, f"{c.base_part} / {c.edge_part}", f"{c.length:.4f}", c.kind, f"{c.angle_deg:.1f}",
+    rows += [(c.id, f"{c.base_part} / {c.edge_part}", f"{c.length:.4f}", c.kind, c.angle_text,
               "yes" if c.accessible else "no") for c in candidates]
     widths = [max(len(r[i]) for r in rows) for i in range(len(rows[0]))]
     return ["  ".join(v.ljust(w) for v, w in zip(r, widths)).rstrip() for r in rows]

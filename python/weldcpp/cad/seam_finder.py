@@ -61,13 +61,20 @@ class SeamCandidate:
     edge_part: str
     seam: Seam
     kind: str  # "line", "arc", "circle", "polyline" or "chain" (segments of several kinds)
-    angle_deg: float
+    angle_deg: float  # the mean over its length
     accessible: bool
     side: np.ndarray
+    angle_range_deg: tuple = (0.0, 0.0)  # the least and the greatest, at the segments' middles
 
     @property
     def length(self) -> float:
         return self.seam.length
+
+    @property
+    def angle_text(self) -> str:
+        """"90.0", or "90.0 (60-120)" for a corner whose angle changes along the seam."""
+        lo, hi = self.angle_range_deg
+        return f"{self.angle_deg:.1f}" if hi - lo < 0.5 else f"{self.angle_deg:.1f} ({lo:.0f}-{hi:.0f})"
 
 
 @dataclass
@@ -173,6 +180,7 @@ def _segments(piece_edge, base_face, edge_face, fit_m: float) -> list:
 
 
 def _wedge_angle(n_base: np.ndarray, n_edge: np.ndarray) -> float:
+    n_base, n_edge = np.reshape(n_base, 3), np.reshape(n_edge, 3)
     return 180.0 - math.degrees(math.acos(max(-1.0, min(1.0, float(n_base @ n_edge)))))
 
 
@@ -296,6 +304,8 @@ def find_seams(parts: list[Part], min_length_m: float = MIN_LENGTH_M, fit_m: flo
         if seam.length < min_length_m:
             continue
         accessible, side = _accessible(seam, parts, corners)
+        angles = [_wedge_angle(*seg.evaluate(seg.length / 2)[2:4]) for seg in segments]
+        mean = float(np.average(angles, weights=seam.lengths))
         out.append(SeamCandidate(f"S{len(out) + 1}", parts[chain[0].base].name, parts[chain[0].edge].name, seam,
-                                 _kind(segments), float(np.mean([p.angle_deg for p in chain])), accessible, side))
+                                 _kind(segments), mean, accessible, side, (min(angles), max(angles))))
     return out

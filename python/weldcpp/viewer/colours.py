@@ -51,6 +51,11 @@ FALLBACK = (150, 150, 150)
 HIGHLIGHT = (128, 255, 0)
 SCENE_COLOUR = (175, 175, 185)
 WORKPIECE_COLOUR = (140, 150, 175)
+# `weldcpp view --seams` (issue 29): the STEP's parts grey and see-through, so that a seam in
+# a corner shows through the plates; a candidate seam blue where its corner faces free space,
+# orange where it is closed (no torch gets in), and the picked ones in the highlight colour.
+PART_COLOUR, PART_OPACITY = (160, 160, 165), 0.35
+SEAM_OPEN, SEAM_CLOSED, SEAM_PICKED = (20, 110, 255), (235, 120, 0), HIGHLIGHT
 
 
 def link_colour(name: str) -> tuple[int, int, int]:
@@ -70,5 +75,5 @@ def legend_html() -> str:
     return f'<div style="font-size:12px;line-height:1.5">{items}</div>'
 
 
-__all__ = ["HIGHLIGHT", "LINK_COLOURS", "VERDICTS", "VERDICT_COLOURS", "VERDICT_TEXT", "hex_colour", "legend_html",
-           "link_colour"]
+__all__ = ["HIGHLIGHT", "LINK_COLOURS", "PART_COLOUR", "PART_OPACITY", "SEAM_CLOSED", "SEAM_OPEN", "SEAM_PICKED",
+           "VERDICTS", "VERDICT_COLOURS", "VERDICT_TEXT", "hex_colour", "legend_html", "link_colour"]

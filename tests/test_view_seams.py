@@ -199,7 +199,7 @@ def test_the_live_viewer_picks_by_click_and_checkbox_and_writes(picker, workpiec
     assert all(f"/seams/{c.id}/label" in nodes and f"/seams/{c.id}/line" in nodes for c in found)
     assert all(f"/parts/{p}" in nodes for p in ("plate", "web", "bar"))
     assert sorted(v.boxes) == [c.id for c in found]
-    assert [b.label.split(":")[0] for b in v.boxes.values()] == [c.id for c in found]
+    assert [b.label for b in v.boxes.values()] == [c.id for c in found]
 
     # A click on S3's tube picks it: the checkbox ticks, the tube turns the picked colour.
     _click(nodes["/seams/S3/tube"])

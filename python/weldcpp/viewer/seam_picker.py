@@ -51,9 +51,17 @@ def tube(points: np.ndarray, radius: float) -> trimesh.Trimesh:
 
 
 def candidate_text(c) -> str:
-    """One candidate as the panel lists it."""
-    return (f"{c.id}: {c.base_part} / {c.edge_part}, {c.length:.3f} m, {c.kind}, {c.angle_deg:.0f} deg"
-            + ("" if c.accessible else ", closed"))
+    """One candidate on one line (a checkbox's hint)."""
+    return (f"{c.id}: {c.base_part} / {c.edge_part}, {c.length:.3f} m, {c.kind}, {c.angle_deg:.0f} deg, "
+            + ("its corner faces free space" if c.accessible else "its corner is closed: no torch reaches it"))
+
+
+def candidates_table(candidates) -> str:
+    """The candidates as the panel's markdown table: id, parts, length, kind, inside angle."""
+    rows = ["| seam | parts (face / edge) | length m | kind | angle |", "|---|---|---|---|---|"]
+    rows += [f"| {c.id}{'' if c.accessible else ' (closed)'} | {c.base_part} / {c.edge_part} | {c.length:.3f} | "
+             f"{c.kind} | {c.angle_deg:.0f} deg |" for c in candidates]
+    return "\n".join(rows)
 
 
 class SeamPicker:
@@ -109,11 +117,12 @@ class SeamPicker:
         gui.add_markdown(f"**{picks.step_file.name}**: {len(picks.parts)} part(s), {n} candidate seam(s). "
                          "Tick a seam, or click it in the view, to pick it.")
         gui.add_html(self._legend_html())
-        with gui.add_folder("candidate seams"):
+        gui.add_markdown(candidates_table(picks.candidates))
+        # The checkboxes carry the ids only: viser's label column is narrow, and a whole
+        # candidate in it wraps to four lines. The table above has the rest; the hint too.
+        with gui.add_folder("picked seams"):
             for c in picks.candidates:
-                box = gui.add_checkbox(candidate_text(c), False,
-                                       hint=("its corner faces free space" if c.accessible else
-                                             "its corner is closed: no torch reaches it"))
+                box = gui.add_checkbox(c.id, False, hint=candidate_text(c))
                 box.on_update(lambda _event, seam_id=c.id: self._from_box(seam_id))
                 self.boxes[c.id] = box
         self.write_button = gui.add_button("write case file")
@@ -175,4 +184,4 @@ def start(picks: SeamPicks, host: str = "127.0.0.1", port: int = 8080):
         raise
 
 
-__all__ = ["SeamPicker", "candidate_text", "seam_polyline", "start", "tube"]
+__all__ = ["SeamPicker", "candidate_text", "candidates_table", "seam_polyline", "start", "tube"]

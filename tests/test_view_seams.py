@@ -3,7 +3,9 @@ file written of it (no server), the command line's errors, and the live viewer: 
 clickable node per candidate, whose click and whose checkbox are the same state, and the
 "write case file" button. The workpiece is built here with OCCT: a web standing on a plate
 (a T-joint: two line seams along the web's foot) and a round bar standing on the plate (a
-circle), so that the oracle for each seam is the hand geometry of its construction."""
+circle), so that the oracle for each seam is the hand geometry of its construction. Its
+corners lie on whole tenths of a millimetre, so the case file's points (rounded to 1e-7 m,
+docs/cad.md) are the candidates' own within 1e-9 m."""
 
 from __future__ import annotations
 

@@ -8,7 +8,7 @@ import math
 import threading
 from collections import OrderedDict
 from dataclasses import dataclass, field
-from functools import cache
+from functools import cache, cmp_to_key
 
 import numpy as np
 
@@ -258,11 +258,31 @@ def _interval_length(p: PostureResult) -> int:
     return 0 if p.interval is None else p.interval[1] - p.interval[0] + 1
 
 
-def rank_key(p: PostureResult):
+# The ranking's numbers are equal within a relative 1e-9: two postures that a mirror
+# symmetry of the arm makes equal (S+E-W+ and S-E+W+ on a seam in the arm's plane) differ
+# by float noise of 1e-12, and a tie broken by that noise flips with any change that moves
+# a float (a mesh in single precision, another IK). Equal within that, the label decides.
+# (Not a rounding of the numbers: one on either side of a rounding boundary would still
+# part them.)
+RANK_REL_TOL = 1e-9
+
+
+def _rank_fields(p: PostureResult) -> tuple:
     # spec/welding.md "Posture ranking": maximise the criterion; where it ties (a seam that
     # no posture completes scores 0 for criteria 3-5), the highest feasible fraction, then
     # the longest feasible interval; then minimise torques and speeds.
-    return (-p.criterion_value, -p.feasible_fraction, -_interval_length(p), p.tau_mean_pct, p.qd_mean_pct, p.label)
+    return (-p.criterion_value, -p.feasible_fraction, -_interval_length(p), p.tau_mean_pct, p.qd_mean_pct)
+
+
+def _rank_compare(a: PostureResult, b: PostureResult) -> int:
+    for x, y in zip(_rank_fields(a), _rank_fields(b)):
+        if abs(x - y) > RANK_REL_TOL * max(1.0, abs(x), abs(y)):
+            return -1 if x < y else 1
+    return (a.label > b.label) - (a.label < b.label)
+
+
+# The key of min() and sorted() that ranks postures best first.
+rank_key = cmp_to_key(_rank_compare)
 
 
 def _score(name: str, postures: list[PostureResult], path: TorchPath, robot) -> None:

@@ -54,3 +54,21 @@ def slanted_pipe_on_plate(tilt_deg: float = 30.0) -> list[Part]:
     below = box((-1.0, 1.0), (-1.0, 1.0), (-1.0, PLATE_TOP))
     return [Part("plate", box((0.0, 0.40), (0.0, 0.30), (0.0, PLATE_TOP))),
             Part("bar", BRepAlgoAPI_Cut(bar, below).Shape())]
+
+
+GUSSET_X, GUSSET_T, GUSSET_LEG = (0.15, 0.158), 0.008, 0.05  # across the upright's +y foot
+
+
+def t_joint_with_gusset() -> list[Part]:
+    """The T-joint with a triangular gusset on the upright's +y side, x 0.150 .. 0.158, its
+    legs 0.05 m along the plate (+y) and up the upright: it fills the +y corner there."""
+    from OCP.BRepBuilderAPI import BRepBuilderAPI_MakeFace, BRepBuilderAPI_MakePolygon
+    from OCP.BRepPrimAPI import BRepPrimAPI_MakePrism
+    from OCP.gp import gp_Vec
+
+    y, z = UPRIGHT["y"][1], BASE["z"][1]
+    x0 = GUSSET_X[0]
+    tri = BRepBuilderAPI_MakePolygon(gp_Pnt(x0, y, z), gp_Pnt(x0, y + GUSSET_LEG, z), gp_Pnt(x0, y, z + GUSSET_LEG),
+                                     True)
+    gusset = BRepPrimAPI_MakePrism(BRepBuilderAPI_MakeFace(tri.Wire()).Face(), gp_Vec(GUSSET_T, 0, 0)).Shape()
+    return [*t_joint(), Part("gusset", gusset)]

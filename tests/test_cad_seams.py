@@ -149,3 +149,25 @@ def test_an_ellipse_is_a_polyline_within_the_fit(tmp_path):
     lo, hi = c.angle_range_deg
     assert lo == pytest.approx(60.0, abs=0.5) and hi == pytest.approx(120.0, abs=0.5)
     assert lo < c.angle_deg < hi
+
+
+def test_a_gusset_cuts_the_seam_it_crosses(tmp_path):
+    # The gusset fills the upright's +y corner over its 8 mm: that seam becomes the two
+    # stretches either side of it, their ends at the gusset's faces (within 1e-6 m); the
+    # -y seam stays whole. The gusset's own four seams (on the plate and on the upright)
+    # are found too.
+    from cad_parts import GUSSET_LEG, GUSSET_X, t_joint_with_gusset
+
+    seams = find_seams(_round_trip(t_joint_with_gusset(), tmp_path))
+    upright = [c for c in seams if (c.base_part, c.edge_part) == ("base_plate", "upright")]
+    plus = sorted((c for c in upright if c.seam.segments[0].n2[1] > 0), key=lambda c: _ends(c.seam)[0][0])
+    minus = [c for c in upright if c.seam.segments[0].n2[1] < 0]
+    x0, x1 = UPRIGHT["x"]
+    y, top = UPRIGHT["y"][1], BASE["z"][1]
+    assert len(plus) == 2 and len(minus) == 1
+    np.testing.assert_allclose(_ends(plus[0].seam), [[x0, y, top], [GUSSET_X[0], y, top]], atol=1e-6)
+    np.testing.assert_allclose(_ends(plus[1].seam), [[GUSSET_X[1], y, top], [x1, y, top]], atol=1e-6)
+    assert minus[0].length == pytest.approx(x1 - x0, abs=1e-9)
+    assert all(c.accessible for c in upright)
+    gusset = sorted((c.base_part, c.edge_part, round(c.length, 6)) for c in seams if "gusset" in (c.edge_part,))
+    assert gusset == sorted([("base_plate", "gusset", GUSSET_LEG)] * 2 + [("upright", "gusset", GUSSET_LEG)] * 2)

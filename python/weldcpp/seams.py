@@ -94,6 +94,12 @@ class Line:
         ones = np.ones((u.size, 1))
         return self.start + u[:, None] * t, ones * t, ones * self.n1, ones * self.n2
 
+    def part(self, u0: float, u1: float) -> Line:
+        """The segment from local arc length ``u0`` to ``u1`` (a seam cut where a third part
+        fills its corner, weldcpp.cad)."""
+        (a, b), _, _, _ = self.evaluate([u0, u1])
+        return Line(a, b, self.n1, self.n2, self.contour)
+
 
 @dataclass(frozen=True)
 class Arc:
@@ -158,6 +164,12 @@ class Arc:
         radial, t0, n1, n2 = (R.apply(v) for v in self._at_start)
         return self.center + radial, t0, n1, n2
 
+    def part(self, u0: float, u1: float) -> Arc:
+        """The arc from local arc length ``u0`` to ``u1``, its normals those at ``u0``."""
+        p, _, n1, n2 = self.evaluate([u0])
+        return Arc(self.center, self.axis, p[0], np.sign(self.sweep) * (u1 - u0) / self.radius, n1[0], n2[0],
+                   self.contour)
+
 
 Segment = Union[Line, Arc]
 
@@ -194,3 +206,23 @@ class Seam:
     @cached_property
     def length(self) -> float:
         return float(self.lengths.sum())
+
+    def at(self, s: float):
+        """(point, travel, n1, n2) at arc length ``s`` along the chain, each (3,)."""
+        k = min(int(np.searchsorted(self.starts, s, side="right")) - 1, len(self.segments) - 1)
+        segment = self.segments[max(k, 0)]
+        p, t, n1, n2 = segment.evaluate(min(max(s - self.starts[max(k, 0)], 0.0), segment.length))
+        return p[0], t[0], n1[0], n2[0]
+
+    def part(self, s0: float, s1: float, name: str | None = None) -> Seam:
+        """The chain from arc length ``s0`` to ``s1`` (0 <= s0 < s1 <= length): the segments
+        it covers, the first and last cut (weldcpp.cad cuts a seam where a third part fills
+        its corner)."""
+        if not 0.0 <= s0 < s1 <= self.length + _GAP_TOL:
+            raise SeamError(f"seam {self.name!r}: no part [{s0}, {s1}] of a seam {self.length} m long")
+        kept = []
+        for seg, start in zip(self.segments, self.starts):
+            u0, u1 = max(s0 - start, 0.0), min(s1 - start, seg.length)
+            if u1 - u0 > _GAP_TOL:
+                kept.append(seg if (u0 == 0.0 and u1 == seg.length) else seg.part(u0, u1))
+        return Seam(self.name if name is None else name, tuple(kept))

@@ -14,7 +14,6 @@ from OCP.BRep import BRep_Tool
 from OCP.BRepAdaptor import BRepAdaptor_Surface
 from OCP.BRepBndLib import BRepBndLib
 from OCP.BRepClass import BRepClass_FaceClassifier
-from OCP.BRepClass3d import BRepClass3d_SolidClassifier
 from OCP.BRepLProp import BRepLProp_SLProps
 from OCP.collections import IndexedDataMap_TopoDS_Shape_List_TopoDS_Shape_TopTools_ShapeMapHasher as ShapeAncestors
 from OCP.collections import IndexedMap_TopoDS_Shape_TopTools_ShapeMapHasher as ShapeIndex
@@ -26,7 +25,6 @@ from OCP.TopAbs import (
     TopAbs_FACE,
     TopAbs_IN,
     TopAbs_ON,
-    TopAbs_OUT,
     TopAbs_REVERSED,
     TopAbs_SHELL,
     TopAbs_SOLID,
@@ -126,12 +124,6 @@ def on_face(face, p: np.ndarray, tol: float = ON_FACE_M) -> bool:
         return False
     state = BRepClass_FaceClassifier(face, gp_Pnt2d(u, v), tol).State()
     return state in (TopAbs_IN, TopAbs_ON)
-
-
-def outside_solid(solid, p: np.ndarray, tol: float = ON_FACE_M) -> bool:
-    """Whether ``p`` is outside ``solid`` (neither in it nor on its boundary)."""
-    classifier = BRepClass3d_SolidClassifier(solid, gp_Pnt(*map(float, p)), tol)
-    return classifier.State() == TopAbs_OUT
 
 
 def explore(shape, kind):

@@ -19,8 +19,10 @@ the edge and the face gives the part that lies on it):
 - pieces of one pair of parts that meet end to start with the same tangent (within 1 deg)
   are chained into one seam (a full circle split by its seam vertex, a line running on
   into an arc); a sharp corner ends a seam;
-- ``accessible``: points a few millimetres off the seam along the wedge's bisector, at its
-  start, middle and end, are outside every part (the inside corner faces free space).
+- ``accessible``: points 2 mm off the seam along the wedge's bisector, every 2 mm, are
+  outside every part (the inside corner faces free space); where a third part fills the
+  corner over a stretch (a gusset across an upright's foot), the seam is cut there
+  (weldcpp.cad.corner_access); a corner filled all along is kept whole, inaccessible.
 """
 
 from __future__ import annotations
@@ -36,16 +38,15 @@ from OCP.GeomAbs import GeomAbs_Circle, GeomAbs_Line
 from OCP.TopAbs import TopAbs_EDGE, TopAbs_FACE
 
 from ..seams import Arc, Line, Seam
-from .occ import bounding_box, box_corners, faces_of_edges, on_face, outside_solid, outward_normal, point, sub_shapes
+from .corner_access import Occupancy, free_stretches, side
+from .occ import bounding_box, faces_of_edges, on_face, outward_normal, point, sub_shapes
 from .step_file import Part
 
 MIN_ANGLE_DEG, MAX_ANGLE_DEG = 30.0, 150.0  # the inside dihedral angles of a fillet seam
 MIN_LENGTH_M = 0.02  # shorter corners (a 10 mm plate's end, a snipe's edge) are no seams to weld alone
 FIT_M = 5e-5  # a curve that is no line or circle: a polyline within 0.05 mm of it
-# How far past the edge the base face must go on (the flush test), and how far off the seam
-# the accessibility probes are (along the wedge's bisector).
+# How far past the edge the base face must go on (the flush test).
 _PAST_EDGE_M = 1e-4
-_PROBE_M = 3e-3
 _MATCH_M = 1e-6  # end points that are the same point (pieces chained, duplicates merged)
 _G1_COS = math.cos(math.radians(1.0))  # tangent continuity of a chain
 
@@ -263,23 +264,6 @@ def _kind(segments: list) -> str:
     return "chain"
 
 
-def _accessible(seam: Seam, parts: list[Part], boxes: list) -> tuple[bool, np.ndarray]:
-    sides = []
-    free = True
-    for s in (0.0, seam.length / 2, seam.length):
-        k = min(int(np.searchsorted(seam.starts, s, side="right")) - 1, len(seam.segments) - 1)
-        segment = seam.segments[k]
-        p, _, n1, n2 = segment.evaluate(min(s - seam.starts[k], segment.length))
-        side = _unit(n1[0] + n2[0])
-        sides.append(side)
-        probe = p[0] + _PROBE_M * side
-        for part, box in zip(parts, boxes):
-            lo, hi = box
-            if np.all(probe >= lo) and np.all(probe <= hi) and not outside_solid(part.solid, probe):
-                free = False
-    return free, sides[0]
-
-
 def find_seams(parts: list[Part], min_length_m: float = MIN_LENGTH_M, fit_m: float = FIT_M,
                every_pair: bool = False) -> list[SeamCandidate]:
     """The candidate fillet seams between the parts (module docstring), in the order of the
@@ -287,7 +271,6 @@ def find_seams(parts: list[Part], min_length_m: float = MIN_LENGTH_M, fit_m: flo
     boxes touch are searched; ``every_pair`` searches them all (the benchmark's baseline,
     benchmarks/bench_cad.py: the same seams, slower)."""
     boxes = [bounding_box(p.solid) for p in parts]
-    corners = [box_corners(b) for b in boxes]
     pieces: list[_Piece] = []
     for i, base in enumerate(parts):
         for j, edge in enumerate(parts):
@@ -297,15 +280,24 @@ def find_seams(parts: list[Part], min_length_m: float = MIN_LENGTH_M, fit_m: flo
     for chain in _chained(pieces):
         if not any(_same(chain, c) for c in chains):
             chains.append(chain)
+    occupancy = Occupancy(parts)
     out = []
     for chain in sorted(chains, key=lambda c: (c[0].base, c[0].edge)):
-        segments = [s for p in chain for s in p.segments]
-        seam = Seam(f"S{len(out) + 1}", tuple(segments))
-        if seam.length < min_length_m:
-            continue
-        accessible, side = _accessible(seam, parts, corners)
-        angles = [_wedge_angle(*seg.evaluate(seg.length / 2)[2:4]) for seg in segments]
-        mean = float(np.average(angles, weights=seam.lengths))
-        out.append(SeamCandidate(f"S{len(out) + 1}", parts[chain[0].base].name, parts[chain[0].edge].name, seam,
-                                 _kind(segments), mean, accessible, side, (min(angles), max(angles))))
+        whole = Seam("whole", tuple(s for p in chain for s in p.segments))
+        stretches = free_stretches(whole, occupancy)
+        if not stretches:  # a third part fills the corner all along: kept whole, inaccessible
+            pieces_of = [(whole, False)]
+        elif len(stretches) == 1 and stretches[0] == (0.0, whole.length):
+            pieces_of = [(whole, True)]
+        else:  # cut where a third part fills the corner (a gusset at an upright's foot)
+            pieces_of = [(whole.part(a, b), True) for a, b in stretches if b - a > _MATCH_M]
+        for seam, accessible in pieces_of:
+            if seam.length < min_length_m:
+                continue
+            name = f"S{len(out) + 1}"
+            angles = [_wedge_angle(*seg.evaluate(seg.length / 2)[2:4]) for seg in seam.segments]
+            mean = float(np.average(angles, weights=seam.lengths))
+            out.append(SeamCandidate(name, parts[chain[0].base].name, parts[chain[0].edge].name,
+                                     Seam(name, seam.segments), _kind(list(seam.segments)), mean, accessible,
+                                     side(seam, 0.0), (min(angles), max(angles))))
     return out

@@ -171,3 +171,27 @@ def test_a_gusset_cuts_the_seam_it_crosses(tmp_path):
     assert all(c.accessible for c in upright)
     gusset = sorted((c.base_part, c.edge_part, round(c.length, 6)) for c in seams if "gusset" in (c.edge_part,))
     assert gusset == sorted([("base_plate", "gusset", GUSSET_LEG)] * 2 + [("upright", "gusset", GUSSET_LEG)] * 2)
+
+
+@pytest.mark.parametrize("deflection_m", [1e-4, 1e-3])
+def test_the_mesh_is_within_the_chordal_tolerance(tmp_path, deflection_m):
+    # The round bar's mesh: every vertex on its cylinder, every facet's centre and edge
+    # middles within the tolerance inside it (a chord cuts inside a convex surface).
+    from weldcpp.cad import triangles
+
+    bar = next(p for p in _round_trip(pipe_on_plate(hollow=False), tmp_path) if p.name == "pipe")
+    v, f = triangles(bar.solid, deflection_m)
+    r = np.hypot(v[:, 0] - PIPE_AXIS_XY[0], v[:, 1] - PIPE_AXIS_XY[1])
+    on_side = (v[:, 2] > PLATE_TOP + 1e-9) & (v[:, 2] < PLATE_TOP + 0.15 - 1e-9)
+    np.testing.assert_allclose(r[on_side], PIPE_R, atol=1e-9)
+    tri = v[f]
+    normals = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+    side = np.abs(normals[:, 2]) < 1e-9 * np.linalg.norm(normals, axis=1)  # the cylinder's side, not its ends
+    assert side.sum() > 20
+    for p in (tri.mean(axis=1), (tri[:, 0] + tri[:, 1]) / 2, (tri[:, 1] + tri[:, 2]) / 2):
+        rp = np.hypot(p[:, 0] - PIPE_AXIS_XY[0], p[:, 1] - PIPE_AXIS_XY[1])
+        assert np.all(rp <= PIPE_R + 1e-9)
+        assert 0 < np.max(PIPE_R - rp[side]) <= deflection_m
+    # closed and outward: the mesh's volume is the bar's
+    vol = np.einsum("ij,ij->i", tri[:, 0], np.cross(tri[:, 1], tri[:, 2])).sum() / 6
+    assert vol == pytest.approx(np.pi * PIPE_R**2 * 0.15, rel=2 * deflection_m / PIPE_R)

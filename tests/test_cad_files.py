@@ -237,3 +237,21 @@ def test_names_and_placements_of_a_nested_assembly(tmp_path):
     # and the seams: each upright's two long sides on the plate
     seams = find_seams(parts)
     assert len(seams) == 8 and {c.base_part for c in seams} == {"plate"}
+
+
+def test_the_proposed_base_stands_on_its_mount(tmp_path, capsys):
+    # A table just larger than the T-joint's plate: 0.45 m out from the seam would be off
+    # it, so base A is kept 0.12 m inside its top, on its surface (no "off its mount"
+    # warning from check).
+    parts = [*t_joint(), Part("table", box((-0.15, 0.55), (-0.15, 0.45), (-0.05, 0.0)))]
+    path = tmp_path / "on_table.step"
+    write_step(parts, path)
+    out = tmp_path / "cell" / "on_table.yaml"
+    assert run(["seams", str(path), "--out", str(out), "--mount", "table"], capsys)[0] == 0
+    data = yaml.safe_load(out.read_text())
+    assert "floor" not in data["scene"]
+    x, y, z = data["bases"]["A"]["xyz_m"]
+    assert -0.15 + 0.12 - 1e-9 <= x <= 0.55 - 0.12 + 1e-9 and -0.15 + 0.12 - 1e-9 <= y <= 0.45 - 0.12 + 1e-9
+    assert z == pytest.approx(0.0, abs=1e-12)
+    code, _, err = run(["check", str(out), "--robot", "ur_like", "--base", "A", "--seam", "S1"], capsys)
+    assert code in (0, 1) and "off the surface" not in err, err

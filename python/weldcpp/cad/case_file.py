@@ -3,11 +3,13 @@ docs/cad.md): every part a mesh scene object (its STL in ``meshes/`` beside the 
 the chosen seams with their segments and normals, and one base to start from.
 
 What the file has to assume, each said in a comment of the file written:
-- a floor under the workpiece (3 m x 3 m, 0.02 m thick, its top at the assembly's lowest
-  point), unless ``mount`` names a part of the assembly to stand the base on;
-- one base, ``A``, on that floor, 0.45 m out from the seams' bounding box on the side their
-  corners face, turned towards them: a start for ``weldcpp place --optimise``, which finds
-  the best placement on the mount (a case file needs a base; the CAD has none);
+- a floor under the workpiece (at least 3 m x 3 m and 1 m past it, 0.02 m thick, its top at
+  the assembly's lowest point), unless ``mount`` names a part of the assembly to stand the
+  base on;
+- one base, ``A``, on that mount, 0.45 m out from the seams' bounding box on the side their
+  corners face (kept 0.12 m inside the mount's top), turned towards them: a start for
+  ``weldcpp place --optimise``, which finds the best placement on the mount (a case file
+  needs a base; the CAD has none);
 - the welding defaults of docs/welding.md, and criterion 5 (feasible postures per seam):
   the criterion that needs no seam to be of a kind.
 """
@@ -31,6 +33,8 @@ from .tessellation import DEFLECTION_M, write_stl
 
 FLOOR_SIZE_M, FLOOR_THICKNESS_M = 3.0, 0.02
 BASE_CLEARANCE_M = 0.45  # from the seams' box to the proposed base: about half a cobot's reach
+BASE_MARGIN_M = 0.12  # the proposed base's centre from its mount's edges: a cobot's base radius and some
+FLOOR_MARGIN_M = 1.0  # the added floor reaches this far past the workpiece (and is at least 3 m square)
 
 
 def _numbers(v) -> list[float]:
@@ -69,17 +73,21 @@ def _perpendicular(n, t: np.ndarray) -> np.ndarray:
     return n / np.linalg.norm(n)
 
 
-def _proposed_base(seams: list[SeamCandidate], floor_z: float) -> tuple[list[float], float]:
-    """(xyz, yaw deg) of base A: out from the seams' box along their corners' mean side."""
+def _proposed_base(seams: list[SeamCandidate], mount_lo: np.ndarray, mount_hi: np.ndarray,
+                   z: float) -> tuple[list[float], float]:
+    """(xyz, yaw deg) of base A: out from the seams' box along their corners' mean side, kept
+    BASE_MARGIN_M inside the mount's top (x, y extent), its x axis towards the seams."""
     pts = np.array([seg.evaluate([0.0, seg.length])[0] for c in seams for seg in c.seam.segments]).reshape(-1, 3)
     lo, hi = pts.min(axis=0), pts.max(axis=0)
     side = np.mean([c.side for c in seams], axis=0)[:2]
     side = side / np.linalg.norm(side) if np.linalg.norm(side) > 1e-6 else np.array([-1.0, 0.0])
     centre = (lo[:2] + hi[:2]) / 2
     reach_out = np.linalg.norm((hi[:2] - lo[:2]) / 2) + BASE_CLEARANCE_M
-    xy = centre + reach_out * side
-    yaw = math.degrees(math.atan2(-side[1], -side[0]))  # the base's x axis towards the seams
-    return _numbers([xy[0], xy[1], floor_z]), _numbers([yaw])[0]
+    inner_lo, inner_hi = mount_lo[:2] + BASE_MARGIN_M, mount_hi[:2] - BASE_MARGIN_M
+    xy = np.clip(centre + reach_out * side, inner_lo, np.maximum(inner_lo, inner_hi))
+    towards = centre - xy
+    yaw = math.degrees(math.atan2(towards[1], towards[0])) if np.linalg.norm(towards) > 1e-6 else 0.0
+    return _numbers([xy[0], xy[1], z]), _numbers([yaw])[0]
 
 
 def write_case(path: str | Path, step_file: Path, parts: list[Part], seams: list[SeamCandidate],
@@ -97,17 +105,22 @@ def write_case(path: str | Path, step_file: Path, parts: list[Part], seams: list
         mesh = meshes / f"{safe_name(path.stem)}_{safe_name(part.name)}.stl"
         write_stl(part.solid, mesh, deflection_m)
         scene[part.name] = {"kind": "mesh", "path": f"meshes/{mesh.name}", "pose": {"xyz_m": [0.0, 0.0, 0.0]}}
-    lows = [extent(p.solid)[0][2] for p in parts]
+    extents = [extent(p.solid) for p in parts]
+    lo = np.min([e[0] for e in extents], axis=0)
+    hi = np.max([e[1] for e in extents], axis=0)
     added_floor = mount is None
     if added_floor:
-        floor_z = float(min(lows))
         floor = "floor" if "floor" not in scene else "added_floor"
-        scene[floor] = {"kind": "box", "size_m": [FLOOR_SIZE_M, FLOOR_SIZE_M, FLOOR_THICKNESS_M],
-                        "pose": {"xyz_m": _numbers([0.0, 0.0, floor_z - FLOOR_THICKNESS_M / 2])}}
-        mount, base_z = floor, floor_z
+        size = np.maximum(FLOOR_SIZE_M, hi[:2] - lo[:2] + 2 * FLOOR_MARGIN_M)
+        middle = (lo[:2] + hi[:2]) / 2
+        scene[floor] = {"kind": "box", "size_m": _numbers([size[0], size[1], FLOOR_THICKNESS_M]),
+                        "pose": {"xyz_m": _numbers([middle[0], middle[1], lo[2] - FLOOR_THICKNESS_M / 2])}}
+        mount, z = floor, float(lo[2])
+        mount_lo, mount_hi = np.append(middle - size / 2, z), np.append(middle + size / 2, z)
     else:
-        base_z = float(extent(parts[names.index(mount)].solid)[1][2])
-    xyz, yaw = _proposed_base(seams, base_z)
+        mount_lo, mount_hi = extents[names.index(mount)]
+        z = float(mount_hi[2])
+    xyz, yaw = _proposed_base(seams, mount_lo, mount_hi, z)
     data = {
         "id": safe_name(path.stem),
         "title": f"{step_file.name}: {len(seams)} seam(s) found on the CAD",
@@ -126,7 +139,8 @@ def write_case(path: str | Path, step_file: Path, parts: list[Part], seams: list
               f"{c.angle_text} deg{'' if c.accessible else ', NOT accessible (its corner is closed)'}"
               for c in seams]
     if added_floor:
-        notes.append("# Assumed: a 3 m x 3 m floor under the workpiece, its top at the workpiece's lowest point.")
+        notes.append("# Assumed: a floor under the workpiece (at least 3 m x 3 m, 1 m past it), its top at the "
+                     "workpiece's lowest point.")
     notes.append("# Assumed: base A is a first guess, 0.45 m out from the seams on the side they face; "
                  "`weldcpp place --optimise` finds the best placement on its mount.")
     notes.append("# Assumed: the welding defaults (docs/welding.md) and criterion 5 (postures per seam).")

@@ -1,44 +1,67 @@
 # The core library weldcpp::core: everything a controller embeds, no Python.
 include(GNUInstallDirs)
+# One list per area (cpp/src/<area>, public headers in include/weldcpp/<area>).
+# model/: the robot: URDF, kinematics, dynamics, DH parameters.
+set(WELDCPP_MODEL_SOURCES
+  src/model/urdf_model.cpp
+  src/model/xml_depth.cpp
+  src/model/robot.cpp
+  src/model/kinematics.cpp
+  src/model/dynamics.cpp
+  src/model/dh.cpp
+)
+# ik/: inverse kinematics: the closed forms, the general solver, singularity distances.
+set(WELDCPP_IK_SOURCES
+  src/ik/ik.cpp
+  src/ik/ik_spherical_wrist.cpp
+  src/ik/ik_parallel_axes.cpp
+  src/ik/ik_general.cpp
+  src/ik/ik_position_3r.cpp
+  src/ik/ik_search_1d.cpp
+  src/ik/ik_search_2d.cpp
+  src/ik/ik_newton.cpp
+  src/ik/singularity.cpp
+)
+# collision/: the scene, the robot's bodies, the margin check and its bounds.
+set(WELDCPP_COLLISION_SOURCES
+  src/collision/collision_mesh.cpp
+  src/collision/collision_shape.cpp
+  src/collision/collision_scene.cpp
+  src/collision/collision_robot.cpp
+  src/collision/collision_allowed.cpp
+  src/collision/collision_check.cpp
+  src/collision/collision_bounds.cpp
+  src/collision/segment_triangle.cpp
+)
+# evaluation/: a path's rules, the free spin, the controller's seam check.
+set(WELDCPP_EVALUATION_SOURCES
+  src/evaluation/evaluation.cpp
+  src/evaluation/evaluation_free_spin.cpp
+  src/evaluation/seam_check.cpp
+)
+# io/: the controller's files (scene JSON, path CSV), the validation layer.
+set(WELDCPP_IO_SOURCES
+  src/io/seam_files.cpp
+  src/io/path_files.cpp
+  src/io/strict_json.cpp
+  src/io/strict_csv.cpp
+  src/io/printable.cpp
+  src/io/validate.cpp
+)
 add_library(weldcpp_core
-  src/urdf_model.cpp
-  src/xml_depth.cpp
-  src/robot.cpp
-  src/kinematics.cpp
-  src/dynamics.cpp
-  src/dh.cpp
-  src/ik.cpp
-  src/ik_spherical_wrist.cpp
-  src/ik_parallel_axes.cpp
-  src/ik_general.cpp
-  src/ik_position_3r.cpp
-  src/ik_search_1d.cpp
-  src/ik_search_2d.cpp
-  src/ik_newton.cpp
-  src/singularity.cpp
-  src/collision_mesh.cpp
-  src/collision_shape.cpp
-  src/collision_scene.cpp
-  src/collision_robot.cpp
-  src/collision_allowed.cpp
-  src/collision_check.cpp
-  src/collision_bounds.cpp
-  src/segment_triangle.cpp
-  src/evaluation.cpp
-  src/evaluation_free_spin.cpp
-  src/seam_check.cpp
-  src/seam_files.cpp
-  src/path_files.cpp
-  src/strict_json.cpp
-  src/strict_csv.cpp
-  src/printable.cpp
-  src/validate.cpp
+  ${WELDCPP_MODEL_SOURCES}
+  ${WELDCPP_IK_SOURCES}
+  ${WELDCPP_COLLISION_SOURCES}
+  ${WELDCPP_EVALUATION_SOURCES}
+  ${WELDCPP_IO_SOURCES}
 )
 add_library(weldcpp::core ALIAS weldcpp_core)
 set_target_properties(weldcpp_core PROPERTIES EXPORT_NAME core OUTPUT_NAME weldcpp_core)
 target_include_directories(weldcpp_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# The private headers by area ("ik/ik_general.hpp"), for the sources only: never installed.
+target_include_directories(weldcpp_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 # KDL has no imported target (design.md): its include dirs and library name.
 target_include_directories(weldcpp_core SYSTEM PUBLIC ${orocos_kdl_INCLUDE_DIRS})
 target_link_libraries(weldcpp_core

@@ -13,7 +13,7 @@
 #include <cmath>
 #include <random>
 
-#include "../src/collision_bounds.hpp"
+#include "../src/collision/collision_bounds.hpp"
 
 namespace {
 

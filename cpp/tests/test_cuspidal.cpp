@@ -6,7 +6,7 @@
 
 #include "weldcpp/evaluation.hpp"
 #include "weldcpp/kinematics.hpp"
-#include "../src/evaluation_sample.hpp"
+#include "../src/evaluation/evaluation_sample.hpp"
 
 using namespace weldcpp;
 using namespace weldcpp::evaluation_detail;

@@ -10,7 +10,7 @@
 #include <random>
 
 #include "weldcpp/dynamics.hpp"
-#include "../src/evaluation_sample.hpp"
+#include "../src/evaluation/evaluation_sample.hpp"
 
 using namespace weldcpp;
 

@@ -7,7 +7,7 @@
 
 #include "weldcpp/dynamics.hpp"
 #include "weldcpp/evaluation.hpp"
-#include "../src/evaluation_sample.hpp"
+#include "../src/evaluation/evaluation_sample.hpp"
 
 using namespace weldcpp;
 

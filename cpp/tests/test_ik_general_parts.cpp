@@ -6,7 +6,7 @@
 
 #include "weldcpp/dh.hpp"
 #include "weldcpp/robot.hpp"
-#include "../src/ik_general.hpp"
+#include "../src/ik/ik_general.hpp"
 
 using namespace weldcpp;
 using namespace weldcpp::ik_general;

@@ -14,7 +14,7 @@
 #include <cmath>
 #include <random>
 
-#include "../src/segment_triangle.hpp"
+#include "../src/collision/segment_triangle.hpp"
 
 namespace {
 

@@ -3,7 +3,7 @@
 
 #include "weldcpp/robot.hpp"
 #include "message_of.hpp"
-#include "../src/xml_depth.hpp"
+#include "../src/model/xml_depth.hpp"
 
 using weldcpp::Robot;
 

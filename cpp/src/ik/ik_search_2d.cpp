@@ -7,7 +7,7 @@
 // minimum over its neighbours on the grid, and small, seeds the Newton polish.
 #include <cmath>
 
-#include "ik_general.hpp"
+#include "ik/ik_general.hpp"
 
 namespace weldcpp::ik_general {
 namespace {

@@ -4,8 +4,8 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "ik_common.hpp"
-#include "ik_general.hpp"
+#include "ik/ik_common.hpp"
+#include "ik/ik_general.hpp"
 #include "weldcpp/ik.hpp"
 #include "weldcpp/validate.hpp"
 

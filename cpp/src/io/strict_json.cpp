@@ -1,5 +1,5 @@
 // The strict JSON reader (strict_json.hpp says what and why).
-#include "strict_json.hpp"
+#include "io/strict_json.hpp"
 
 #include <algorithm>
 #include <fstream>
@@ -8,7 +8,7 @@
 #include <unordered_set>
 #include <vector>
 
-#include "printable.hpp"
+#include "io/printable.hpp"
 #include "weldcpp/validate.hpp"
 
 namespace weldcpp {

@@ -1,5 +1,5 @@
 // Strict CSV lines and numbers (strict_csv.hpp says why).
-#include "strict_csv.hpp"
+#include "io/strict_csv.hpp"
 
 #include <algorithm>
 #include <charconv>

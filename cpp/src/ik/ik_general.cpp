@@ -5,8 +5,8 @@
 
 #include <Eigen/SVD>
 
-#include "ik_common.hpp"
-#include "ik_general.hpp"
+#include "ik/ik_common.hpp"
+#include "ik/ik_general.hpp"
 
 namespace weldcpp::ik_general {
 namespace {

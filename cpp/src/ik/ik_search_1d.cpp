@@ -8,7 +8,7 @@
 // seeds the Newton polish instead.
 #include <cmath>
 
-#include "ik_general.hpp"
+#include "ik/ik_general.hpp"
 
 namespace weldcpp::ik_general {
 namespace {

@@ -48,7 +48,7 @@
 #include <cmath>
 #include <limits>
 
-#include "evaluation_sample.hpp"
+#include "evaluation/evaluation_sample.hpp"
 #include "weldcpp/validate.hpp"
 
 namespace weldcpp {

@@ -1,5 +1,5 @@
 // Capsule bounds for the margin check (collision_bounds.hpp).
-#include "collision_bounds.hpp"
+#include "collision/collision_bounds.hpp"
 
 #include <fcl/geometry/bvh/BVH_model.h>
 #include <fcl/geometry/shape/box.h>
@@ -11,7 +11,7 @@
 #include <cmath>
 #include <limits>
 
-#include "segment_triangle.hpp"
+#include "collision/segment_triangle.hpp"
 
 namespace weldcpp {
 namespace {

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "ik_general.hpp"
+#include "ik/ik_general.hpp"
 #include "weldcpp/ik.hpp"
 #include "weldcpp/validate.hpp"
 

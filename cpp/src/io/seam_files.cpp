@@ -8,8 +8,8 @@
 #include <set>
 #include <stdexcept>
 
-#include "printable.hpp"
-#include "strict_json.hpp"
+#include "io/printable.hpp"
+#include "io/strict_json.hpp"
 #include "weldcpp/seam_check.hpp"
 #include "weldcpp/validate.hpp"
 

@@ -1,5 +1,5 @@
 // XML nesting depth without recursion (issue 16; xml_depth.hpp says why).
-#include "xml_depth.hpp"
+#include "model/xml_depth.hpp"
 
 #include <cstring>
 #include <stdexcept>

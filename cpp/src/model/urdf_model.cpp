@@ -18,7 +18,7 @@
 
 #include "weldcpp/robot.hpp"
 #include "weldcpp/validate.hpp"
-#include "xml_depth.hpp"
+#include "model/xml_depth.hpp"
 
 namespace weldcpp {
 namespace {

@@ -3,7 +3,7 @@
 // the first failure and the posture to run.
 #include "weldcpp/seam_check.hpp"
 
-#include "printable.hpp"
+#include "io/printable.hpp"
 
 namespace weldcpp {
 

@@ -2,7 +2,7 @@
 // the wrist centre fixes joints 1-3, the wrist orientation joints 4-6.
 #include <cmath>
 
-#include "ik_common.hpp"
+#include "ik/ik_common.hpp"
 #include "weldcpp/ik.hpp"
 
 namespace weldcpp {

@@ -9,7 +9,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "evaluation_sample.hpp"
+#include "evaluation/evaluation_sample.hpp"
 #include "weldcpp/parallel.hpp"
 #include "weldcpp/validate.hpp"
 

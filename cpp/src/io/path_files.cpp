@@ -7,8 +7,8 @@
 #include <fstream>
 #include <stdexcept>
 
-#include "printable.hpp"
-#include "strict_csv.hpp"
+#include "io/printable.hpp"
+#include "io/strict_csv.hpp"
 #include "weldcpp/seam_check.hpp"
 #include "weldcpp/validate.hpp"
 

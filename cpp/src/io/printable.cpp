@@ -1,5 +1,5 @@
 // Escaping user text for error messages (printable.hpp says why).
-#include "printable.hpp"
+#include "io/printable.hpp"
 
 #include <cstdio>
 

@@ -1,5 +1,5 @@
 // Segment and triangle distances, closed form (Ericson, Real-Time Collision Detection).
-#include "segment_triangle.hpp"
+#include "collision/segment_triangle.hpp"
 
 #include <Eigen/Geometry>
 #include <algorithm>

@@ -4,7 +4,7 @@
 // the tool frame, then joints 2-4 as a planar 3R arm.
 #include <cmath>
 
-#include "ik_common.hpp"
+#include "ik/ik_common.hpp"
 #include "weldcpp/ik.hpp"
 
 namespace weldcpp {

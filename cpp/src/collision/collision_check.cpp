@@ -12,7 +12,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "collision_bounds.hpp"
+#include "collision/collision_bounds.hpp"
 #include "weldcpp/collision.hpp"
 #include "weldcpp/kinematics.hpp"
 #include "weldcpp/validate.hpp"

@@ -1,6 +1,6 @@
 #pragma once
 // Checked conversions between numpy arrays and the core's fixed-size types: the Python
-// side of the validation layer (weldcpp/validate.hpp, issue 16). Every array argument is
+// side of the validation layer (weldcpp/io/validate.hpp, issue 16). Every array argument is
 // taken as a Python object and converted here, so that each error is a ValueError naming
 // the argument and what was expected, never a TypeError that reprs the whole input, and
 // a complex array is refused instead of losing its imaginary part.
@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "weldcpp/types.hpp"
-#include "weldcpp/validate.hpp"
+#include "weldcpp/io/validate.hpp"
 
 namespace weldcpp::bindings {
 

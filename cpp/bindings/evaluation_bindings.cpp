@@ -10,7 +10,7 @@
 #include "released.hpp"
 #include "robot_handle.hpp"
 #include "scene_handle.hpp"
-#include "weldcpp/evaluation.hpp"
+#include "weldcpp/evaluation/evaluation.hpp"
 
 namespace weldcpp::bindings {
 
@@ -137,7 +137,7 @@ void bind_evaluation(py::module_& m) {
          const std::optional<std::string>& mount, double margin, double singularity_margin_deg, bool free_spin,
          double spin_step_deg, const std::string& spin_objective, bool all_rules, bool whole_seam, double jump_tol_deg,
          long long threads, const std::string& torque_model, bool reference_collisions, bool verdicts_only) {
-        // The validation layer (weldcpp/validate.hpp): every argument is checked here or at
+        // The validation layer (weldcpp/io/validate.hpp): every argument is checked here or at
         // the start of evaluate_path, before the GIL is released and any thread starts.
         const std::vector<Pose> path = to_poses(as_array(poses, "poses"), "poses");
         const Array times = as_array(times_in, "times");

@@ -246,7 +246,7 @@ Distance to each singular family in degrees: {'shoulder', 'elbow', 'wrist', 'jac
 the angle between axis 1 and the wrist point seen from the shoulder, in the arm's plane.
 'jacobian' is a general arm's one family: acos(1 - sigma^2) for the smallest singular value
 sigma of the Jacobian with its linear rows divided by L_arm (90 for the closed forms, whose
-three families are 90 for a general arm). cpp/include/weldcpp/ik.hpp documents each family.
+three families are 90 for a general arm). cpp/include/weldcpp/ik/ik.hpp documents each family.
 )doc")
       .def(
           "is_singular",

@@ -8,7 +8,7 @@
 #include "abandonable.hpp"
 #include "released.hpp"
 #include "robot_handle.hpp"
-#include "weldcpp/dynamics.hpp"
+#include "weldcpp/model/dynamics.hpp"
 
 namespace weldcpp::bindings {
 

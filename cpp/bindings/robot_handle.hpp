@@ -3,8 +3,8 @@
 // Batch calls make their own RobotData so that they can run with the GIL released.
 #include <memory>
 
-#include "weldcpp/ik.hpp"
-#include "weldcpp/kinematics.hpp"
+#include "weldcpp/ik/ik.hpp"
+#include "weldcpp/model/kinematics.hpp"
 
 namespace weldcpp::bindings {
 

@@ -8,7 +8,7 @@
 
 #include "abandonable.hpp"
 #include "robot_handle.hpp"
-#include "weldcpp/collision.hpp"
+#include "weldcpp/collision/collision.hpp"
 
 namespace weldcpp::bindings {
 

@@ -9,7 +9,7 @@
 #include <sstream>
 #include <string>
 
-#include "weldcpp/collision.hpp"
+#include "weldcpp/collision/collision.hpp"
 
 namespace {
 

@@ -1,4 +1,4 @@
-// The bounds in front of FCL (cpp/src/collision_bounds.cpp) between two primitives, against
+// The bounds in front of FCL (cpp/src/collision/collision_bounds.cpp) between two primitives, against
 // FCL's own distance (libccd's GJK at a 1e-9 tolerance): a pair the bounds call clear is at
 // least clear_at apart, one they call touching is closer than touch_below. Random spheres,
 // cylinders and boxes in random poses near each other, many of them end to end or side by

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "weldcpp/collision.hpp"
+#include "weldcpp/collision/collision.hpp"
 
 namespace {
 

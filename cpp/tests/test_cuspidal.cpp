@@ -4,8 +4,8 @@
 // singular configurations are by hand: the wrist family is theta_5 within the margin of 0.
 #include <gtest/gtest.h>
 
-#include "weldcpp/evaluation.hpp"
-#include "weldcpp/kinematics.hpp"
+#include "weldcpp/evaluation/evaluation.hpp"
+#include "weldcpp/model/kinematics.hpp"
 #include "../src/evaluation/evaluation_sample.hpp"
 
 using namespace weldcpp;

@@ -9,7 +9,7 @@
 #include <cmath>
 #include <random>
 
-#include "weldcpp/dynamics.hpp"
+#include "weldcpp/model/dynamics.hpp"
 #include "../src/evaluation/evaluation_sample.hpp"
 
 using namespace weldcpp;

@@ -5,8 +5,8 @@
 
 #include <random>
 
-#include "weldcpp/dynamics.hpp"
-#include "weldcpp/evaluation.hpp"
+#include "weldcpp/model/dynamics.hpp"
+#include "weldcpp/evaluation/evaluation.hpp"
 #include "../src/evaluation/evaluation_sample.hpp"
 
 using namespace weldcpp;

@@ -7,8 +7,8 @@
 #include <fstream>
 #include <unistd.h>
 
-#include "weldcpp/kinematics.hpp"
-#include "weldcpp/seam_check.hpp"
+#include "weldcpp/model/kinematics.hpp"
+#include "weldcpp/evaluation/seam_check.hpp"
 
 using namespace weldcpp;
 

@@ -12,9 +12,9 @@
 #include <sstream>
 #include <thread>
 
-#include "weldcpp/evaluation.hpp"
+#include "weldcpp/evaluation/evaluation.hpp"
 #include "weldcpp/parallel.hpp"
-#include "weldcpp/validate.hpp"
+#include "weldcpp/io/validate.hpp"
 #include "message_of.hpp"
 
 using namespace weldcpp;

@@ -3,8 +3,8 @@
 
 #include <random>
 
-#include "weldcpp/ik.hpp"
-#include "weldcpp/kinematics.hpp"
+#include "weldcpp/ik/ik.hpp"
+#include "weldcpp/model/kinematics.hpp"
 
 using namespace weldcpp;
 

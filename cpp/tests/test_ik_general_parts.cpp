@@ -4,8 +4,8 @@
 
 #include <random>
 
-#include "weldcpp/dh.hpp"
-#include "weldcpp/robot.hpp"
+#include "weldcpp/model/dh.hpp"
+#include "weldcpp/model/robot.hpp"
 #include "../src/ik/ik_general.hpp"
 
 using namespace weldcpp;

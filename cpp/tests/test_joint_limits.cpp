@@ -13,9 +13,9 @@
 #include <unistd.h>
 
 #include "message_of.hpp"
-#include "weldcpp/evaluation.hpp"
-#include "weldcpp/kinematics.hpp"
-#include "weldcpp/seam_check.hpp"
+#include "weldcpp/evaluation/evaluation.hpp"
+#include "weldcpp/model/kinematics.hpp"
+#include "weldcpp/evaluation/seam_check.hpp"
 
 using namespace weldcpp;
 

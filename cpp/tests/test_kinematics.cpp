@@ -5,8 +5,8 @@
 #include <random>
 
 #include "dh_oracle.hpp"
-#include "weldcpp/dynamics.hpp"
-#include "weldcpp/kinematics.hpp"
+#include "weldcpp/model/dynamics.hpp"
+#include "weldcpp/model/kinematics.hpp"
 
 using namespace weldcpp;
 

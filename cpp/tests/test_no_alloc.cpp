@@ -5,9 +5,9 @@
 
 #include <cstdlib>
 
-#include "weldcpp/collision.hpp"
-#include "weldcpp/dynamics.hpp"
-#include "weldcpp/ik.hpp"
+#include "weldcpp/collision/collision.hpp"
+#include "weldcpp/model/dynamics.hpp"
+#include "weldcpp/ik/ik.hpp"
 
 extern "C" {
 void* __libc_malloc(size_t);

@@ -10,7 +10,7 @@
 #include <unistd.h>
 
 #include "message_of.hpp"
-#include "weldcpp/seam_check.hpp"
+#include "weldcpp/evaluation/seam_check.hpp"
 
 using namespace weldcpp;
 

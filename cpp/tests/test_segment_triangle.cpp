@@ -1,4 +1,4 @@
-// The closed-form segment-triangle distance (cpp/src/segment_triangle.cpp) behind the
+// The closed-form segment-triangle distance (cpp/src/collision/segment_triangle.cpp) behind the
 // capsule bound of the margin check, against two oracles: a dense sampling of both sets
 // (the closed form must never exceed it: the bound's soundness), and FCL's own
 // capsule-triangle distance (libccd's GJK, an independent iterative method).

@@ -1,7 +1,7 @@
 // Bad URDF input gives std::invalid_argument with a message that names the problem.
 #include <gtest/gtest.h>
 
-#include "weldcpp/robot.hpp"
+#include "weldcpp/model/robot.hpp"
 #include "message_of.hpp"
 #include "../src/model/xml_depth.hpp"
 

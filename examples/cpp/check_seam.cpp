@@ -14,7 +14,7 @@
 //   --max-path-rows N    the caps on the files (weldcpp::FileLimits): path rows (200000),
 //   --max-line-bytes N   bytes in one path line (4096) and bytes in the scene file (64 MiB)
 //   --max-scene-bytes N
-#include <weldcpp/seam_check.hpp>
+#include <weldcpp/evaluation/seam_check.hpp>
 
 #include <algorithm>
 #include <chrono>

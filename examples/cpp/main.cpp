@@ -1,7 +1,7 @@
 // Usage: fk_example ROBOT.urdf q1 q2 q3 q4 q5 q6
 // Prints the weld-tip pose in the base frame (4 rows) and the floor-mounted holding
 // torques (1 row), with full precision.
-#include <weldcpp/dynamics.hpp>
+#include <weldcpp/model/dynamics.hpp>
 
 #include <cstdio>
 #include <cstdlib>

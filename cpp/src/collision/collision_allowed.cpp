@@ -1,6 +1,6 @@
 // spec/robots.md "Collision geometry": the allowed-collision list. Every exclusion is here
 // and nowhere else; a pair not excluded here is checked with the margin.
-#include "weldcpp/collision.hpp"
+#include "weldcpp/collision/collision.hpp"
 
 namespace weldcpp {
 

@@ -10,7 +10,7 @@
 // to end), separating axes bound the distance from below and alternating projections
 // between the two convex sets (primitive and primitive, or primitive and triangle) bound
 // it from above. What cannot be proven either way goes to FCL, unchanged.
-#include "weldcpp/collision.hpp"
+#include "weldcpp/collision/collision.hpp"
 
 namespace weldcpp {
 

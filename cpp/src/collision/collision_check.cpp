@@ -13,9 +13,9 @@
 #include <stdexcept>
 
 #include "collision/collision_bounds.hpp"
-#include "weldcpp/collision.hpp"
-#include "weldcpp/kinematics.hpp"
-#include "weldcpp/validate.hpp"
+#include "weldcpp/collision/collision.hpp"
+#include "weldcpp/model/kinematics.hpp"
+#include "weldcpp/io/validate.hpp"
 
 namespace weldcpp {
 namespace {
@@ -225,7 +225,7 @@ CollisionData::CollisionData(const Robot& robot, const RobotCollisionModel& mode
 
 void check(const Scene& scene, const Robot& robot, const RobotCollisionModel& model, CollisionData& data,
            const Vector6d& q, const Pose& base, const CheckRequest& request, CheckResult& result) {
-  require_request(request);  // weldcpp/validate.hpp
+  require_request(request);  // weldcpp/io/validate.hpp
   if (model.link_count() != robot.links().size() || data.link_poses.size() != robot.links().size())
     throw std::invalid_argument("check: the collision model or workspace was built for another robot");
   const auto& objects = scene.objects();

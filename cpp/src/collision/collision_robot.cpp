@@ -8,7 +8,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "weldcpp/collision.hpp"
+#include "weldcpp/collision/collision.hpp"
 
 namespace weldcpp {
 namespace {

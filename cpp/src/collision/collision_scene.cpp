@@ -2,8 +2,8 @@
 #include <atomic>
 #include <stdexcept>
 
-#include "weldcpp/collision.hpp"
-#include "weldcpp/validate.hpp"
+#include "weldcpp/collision/collision.hpp"
+#include "weldcpp/io/validate.hpp"
 
 namespace weldcpp {
 
@@ -20,7 +20,7 @@ int Scene::object_index(const std::string& name) const {
 int Scene::add(const std::string& name, CollisionShape shape, const Pose& pose, bool workpiece) {
   if (name.empty()) throw std::invalid_argument("name: a scene object needs a non-empty name");
   if (object_index(name) >= 0) throw std::invalid_argument("name: the scene already has an object named '" + name + "'");
-  require_pose(pose, "pose of '" + name + "'");  // a rigid motion (weldcpp/validate.hpp)
+  require_pose(pose, "pose of '" + name + "'");  // a rigid motion (weldcpp/io/validate.hpp)
   SceneObject o{name, std::move(shape), pose, workpiece, {}};
   // The world box once (the scene is static); for a mesh, around every vertex (tight).
   if (const TriangleMesh* m = o.shape.triangle_mesh()) {

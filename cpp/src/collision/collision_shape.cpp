@@ -12,8 +12,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "weldcpp/collision.hpp"
-#include "weldcpp/validate.hpp"
+#include "weldcpp/collision/collision.hpp"
+#include "weldcpp/io/validate.hpp"
 
 namespace weldcpp {
 namespace {

@@ -11,7 +11,7 @@
 
 #include "evaluation/evaluation_sample.hpp"
 #include "weldcpp/parallel.hpp"
-#include "weldcpp/validate.hpp"
+#include "weldcpp/io/validate.hpp"
 
 namespace weldcpp {
 

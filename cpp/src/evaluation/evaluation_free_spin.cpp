@@ -49,7 +49,7 @@
 #include <limits>
 
 #include "evaluation/evaluation_sample.hpp"
-#include "weldcpp/validate.hpp"
+#include "weldcpp/io/validate.hpp"
 
 namespace weldcpp {
 

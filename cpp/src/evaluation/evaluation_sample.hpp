@@ -5,8 +5,8 @@
 #include <cmath>
 #include <memory>
 
-#include "weldcpp/dynamics.hpp"
-#include "weldcpp/evaluation.hpp"
+#include "weldcpp/model/dynamics.hpp"
+#include "weldcpp/evaluation/evaluation.hpp"
 
 namespace weldcpp::evaluation_detail {
 

@@ -1,7 +1,7 @@
-// The controller's seam check (weldcpp/seam_check.hpp): the robot, IK, scene and collision
+// The controller's seam check (weldcpp/evaluation/seam_check.hpp): the robot, IK, scene and collision
 // model built once; a path checked by the feasibility engine; the verdict summarised as
 // the first failure and the posture to run.
-#include "weldcpp/seam_check.hpp"
+#include "weldcpp/evaluation/seam_check.hpp"
 
 #include "io/printable.hpp"
 

@@ -6,8 +6,8 @@
 
 #include "ik/ik_common.hpp"
 #include "ik/ik_general.hpp"
-#include "weldcpp/ik.hpp"
-#include "weldcpp/validate.hpp"
+#include "weldcpp/ik/ik.hpp"
+#include "weldcpp/io/validate.hpp"
 
 namespace weldcpp {
 namespace {

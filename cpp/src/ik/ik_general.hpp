@@ -9,7 +9,7 @@
 #include <cstdint>
 #include <string>
 
-#include "weldcpp/dh.hpp"
+#include "weldcpp/model/dh.hpp"
 
 namespace weldcpp::ik_general {
 

@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "ik/ik_common.hpp"
-#include "weldcpp/ik.hpp"
+#include "weldcpp/ik/ik.hpp"
 
 namespace weldcpp {
 

@@ -4,8 +4,8 @@
 #include <cmath>
 
 #include "ik/ik_general.hpp"
-#include "weldcpp/ik.hpp"
-#include "weldcpp/validate.hpp"
+#include "weldcpp/ik/ik.hpp"
+#include "weldcpp/io/validate.hpp"
 
 namespace weldcpp {
 namespace {

@@ -9,8 +9,8 @@
 
 #include "io/printable.hpp"
 #include "io/strict_csv.hpp"
-#include "weldcpp/seam_check.hpp"
-#include "weldcpp/validate.hpp"
+#include "weldcpp/evaluation/seam_check.hpp"
+#include "weldcpp/io/validate.hpp"
 
 namespace weldcpp {
 

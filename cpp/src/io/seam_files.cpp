@@ -10,8 +10,8 @@
 
 #include "io/printable.hpp"
 #include "io/strict_json.hpp"
-#include "weldcpp/seam_check.hpp"
-#include "weldcpp/validate.hpp"
+#include "weldcpp/evaluation/seam_check.hpp"
+#include "weldcpp/io/validate.hpp"
 
 namespace weldcpp {
 

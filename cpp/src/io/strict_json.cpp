@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "io/printable.hpp"
-#include "weldcpp/validate.hpp"
+#include "weldcpp/io/validate.hpp"
 
 namespace weldcpp {
 

@@ -1,5 +1,5 @@
-// The validation layer at the API boundary (issue 16; weldcpp/validate.hpp says why).
-#include "weldcpp/validate.hpp"
+// The validation layer at the API boundary (issue 16; weldcpp/io/validate.hpp says why).
+#include "weldcpp/io/validate.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -7,7 +7,7 @@
 
 #include <sys/stat.h>
 
-#include "weldcpp/evaluation.hpp"
+#include "weldcpp/evaluation/evaluation.hpp"
 
 namespace weldcpp {
 namespace {

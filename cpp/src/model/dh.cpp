@@ -1,9 +1,9 @@
-#include "weldcpp/dh.hpp"
+#include "weldcpp/model/dh.hpp"
 
 #include <cmath>
 #include <stdexcept>
 
-#include "weldcpp/kinematics.hpp"
+#include "weldcpp/model/kinematics.hpp"
 
 namespace weldcpp {
 namespace {

@@ -1,4 +1,4 @@
-#include "weldcpp/dynamics.hpp"
+#include "weldcpp/model/dynamics.hpp"
 
 #include <algorithm>
 #include <limits>

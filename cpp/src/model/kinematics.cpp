@@ -1,4 +1,4 @@
-#include "weldcpp/kinematics.hpp"
+#include "weldcpp/model/kinematics.hpp"
 
 #include <cassert>
 #include <cmath>

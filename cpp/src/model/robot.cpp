@@ -1,4 +1,4 @@
-#include "weldcpp/robot.hpp"
+#include "weldcpp/model/robot.hpp"
 
 #include <cmath>
 #include <stdexcept>

@@ -16,8 +16,8 @@
 #include <kdl/rigidbodyinertia.hpp>
 #include <kdl/rotationalinertia.hpp>
 
-#include "weldcpp/robot.hpp"
-#include "weldcpp/validate.hpp"
+#include "weldcpp/model/robot.hpp"
+#include "weldcpp/io/validate.hpp"
 #include "model/xml_depth.hpp"
 
 namespace weldcpp {

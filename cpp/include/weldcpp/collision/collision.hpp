@@ -15,7 +15,7 @@
 #include <unordered_map>
 #include <vector>
 
-#include "weldcpp/kinematics.hpp"
+#include "weldcpp/model/kinematics.hpp"
 
 namespace fcl {
 template <typename S>
@@ -143,7 +143,7 @@ class RobotCollisionModel {
 };
 
 // spec/robots.md "Collision geometry": the allowed-collision list, in one place
-// (cpp/src/collision_allowed.cpp). A pair for which these return true is never checked.
+// (cpp/src/collision/collision_allowed.cpp). A pair for which these return true is never checked.
 bool allowed_self_collision(const RobotShape& a, const RobotShape& b);
 bool allowed_scene_collision(const RobotShape& s, const SceneObject& object, bool is_mount);
 

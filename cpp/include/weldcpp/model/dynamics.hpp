@@ -3,7 +3,7 @@
 // dynamic (issue 15: inverse dynamics, to measure what the static assumption neglects).
 #include <vector>
 
-#include "weldcpp/kinematics.hpp"
+#include "weldcpp/model/kinematics.hpp"
 
 namespace weldcpp {
 

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "weldcpp/evaluation.hpp"
+#include "weldcpp/evaluation/evaluation.hpp"
 
 namespace weldcpp {
 

@@ -8,7 +8,7 @@
 #include <memory>
 #include <string>
 
-#include "weldcpp/dh.hpp"
+#include "weldcpp/model/dh.hpp"
 
 namespace weldcpp {
 

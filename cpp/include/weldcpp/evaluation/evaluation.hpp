@@ -8,8 +8,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "weldcpp/collision.hpp"
-#include "weldcpp/ik.hpp"
+#include "weldcpp/collision/collision.hpp"
+#include "weldcpp/ik/ik.hpp"
 #include "weldcpp/parallel.hpp"
 
 namespace weldcpp {
@@ -143,7 +143,7 @@ struct EvaluationContext {
 // limits at that sample starts from its value +- 2 pi where that is within them
 // (start_within_limits). Throws std::invalid_argument for
 // mismatched sizes, non-increasing or non-finite times, a pose that is not a rigid motion
-// or a request value out of range (weldcpp/validate.hpp), before any work starts.
+// or a request value out of range (weldcpp/io/validate.hpp), before any work starts.
 std::vector<PostureTrack> evaluate_path(const EvaluationContext& ctx, const std::vector<Pose>& poses,
                                         const std::vector<double>& times, const Pose& base,
                                         const EvaluationRequest& request);

@@ -3,7 +3,7 @@
 // not hard-coded tables), for the closed-form IK (issue 3) and the robot summary.
 #include <array>
 
-#include "weldcpp/robot.hpp"
+#include "weldcpp/model/robot.hpp"
 
 namespace weldcpp {
 

@@ -12,7 +12,7 @@
 #include <kdl/jacobian.hpp>
 #include <kdl/jntarray.hpp>
 
-#include "weldcpp/robot.hpp"
+#include "weldcpp/model/robot.hpp"
 
 namespace weldcpp {
 

@@ -73,7 +73,7 @@ class Glue:
             T = inv @ o.pose
             g = pin.GeometryObject(o.name, 0, 0, pin.SE3(T[:3, :3], T[:3, 3]), coal.Box(*o.size))
             scene_ids.append((gm.addGeometryObject(g), o))
-        # spec/robots.md allowed collisions (cpp/src/collision_allowed.cpp, written again):
+        # spec/robots.md allowed collisions (cpp/src/collision/collision_allowed.cpp, written again):
         # the bodies are the parent joints (link6, flange, torch, nozzle and camera are
         # one body on joint 6, the base is body 0).
         body = [gm.geometryObjects[i].parentJoint for i in robot_ids]

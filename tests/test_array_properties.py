@@ -80,7 +80,7 @@ def joints_error(a, name: str, batch_only: bool = False, single_only: bool = Fal
 
 
 def pose_problem(m: np.ndarray) -> bool:
-    """weldcpp/validate.hpp's rule, read independently: finite, last row exact, rotation
+    """weldcpp/io/validate.hpp's rule, read independently: finite, last row exact, rotation
     within 1e-9, translation within 1e6 m."""
     if not np.isfinite(m).all() or not (m[3] == [0, 0, 0, 1]).all():
         return True

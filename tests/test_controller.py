@@ -1,4 +1,4 @@
-"""The controller's seam check (examples/cpp/check_seam on weldcpp/seam_check.hpp) and
+"""The controller's seam check (examples/cpp/check_seam on weldcpp/evaluation/seam_check.hpp) and
 `weldcpp export`: a round trip through the plain files gives the verdicts, first failures
 and joint trajectory of weldcpp.evaluate; the exported trajectory re-checked by the DH
 oracle; bad files give exit 2 and a line naming the file and what is wrong."""

@@ -1,5 +1,5 @@
 """The margin check's fast path (capsule bounds, box gaps, grown-shape tests, the free spin's
-verdict-only queries; cpp/src/collision_bounds.cpp, issue 11) against the plain reference
+verdict-only queries; cpp/src/collision/collision_bounds.cpp, issue 11) against the plain reference
 path (``reference_collisions=True``: every pair queried by FCL's distance at every sample,
 nothing skipped), on random seams and bases over the five cases' scenes: the same verdicts,
 first failures, pairs and figures.
@@ -115,7 +115,7 @@ def _free_spin_on_the_cases_seams(robots: list[tuple[int, str, weldcpp.Robot]], 
 
 
 def test_pruned_free_spin_search_equals_the_plain_dp():
-    """The free spin's bound-and-prune passes (cpp/src/evaluation_free_spin.cpp: starts only
+    """The free spin's bound-and-prune passes (cpp/src/evaluation/evaluation_free_spin.cpp: starts only
     up to n-1-lb, lb halved until a run of length >= lb is found) against the plain DP of the
     reference path, which admits every start in one pass. The cases' own seams, where the
     longest runs are whole, partial (cases 1 and 2: seams longer than the reach) or absent

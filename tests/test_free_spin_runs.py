@@ -1,5 +1,5 @@
 """The free-spin dynamic programming (weldcpp._core.evaluate_path, free_spin=True;
-cpp/src/evaluation_free_spin.cpp) against an exhaustive enumeration of every run, on
+cpp/src/evaluation/evaluation_free_spin.cpp) against an exhaustive enumeration of every run, on
 random tiny seams (5 to 7 samples, spins every 45 to 90 degrees) among obstacles.
 
 test_free_spin.py's brute force follows runs over the whole seam from the first sample,

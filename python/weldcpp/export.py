@@ -1,6 +1,6 @@
 """What a welding controller is handed (README "Controller files"): a posture's joint
 trajectory (CSV or JSON), and the scene JSON and path CSV of a run, which the C++ seam
-check (weldcpp/seam_check.hpp, examples/cpp/check_seam) reads back. The files are
+check (weldcpp/evaluation/seam_check.hpp, examples/cpp/check_seam) reads back. The files are
 written here and nowhere else in Python; each one atomically (weldcpp.atomic)."""
 
 from __future__ import annotations

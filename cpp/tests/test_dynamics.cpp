@@ -9,8 +9,8 @@
 #include <cmath>
 #include <random>
 
-#include "weldcpp/dynamics.hpp"
-#include "../src/evaluation_sample.hpp"
+#include "weldcpp/model/dynamics.hpp"
+#include "../src/evaluation/evaluation_sample.hpp"
 
 using namespace weldcpp;
 

@@ -5,9 +5,9 @@
 
 #include <random>
 
-#include "weldcpp/dynamics.hpp"
-#include "weldcpp/evaluation.hpp"
-#include "../src/evaluation_sample.hpp"
+#include "weldcpp/model/dynamics.hpp"
+#include "weldcpp/evaluation/evaluation.hpp"
+#include "../src/evaluation/evaluation_sample.hpp"
 
 using namespace weldcpp;
 

@@ -4,9 +4,9 @@
 
 #include <random>
 
-#include "weldcpp/dh.hpp"
-#include "weldcpp/robot.hpp"
-#include "../src/ik_general.hpp"
+#include "weldcpp/model/dh.hpp"
+#include "weldcpp/model/robot.hpp"
+#include "../src/ik/ik_general.hpp"
 
 using namespace weldcpp;
 using namespace weldcpp::ik_general;

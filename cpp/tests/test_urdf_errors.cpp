@@ -1,9 +1,9 @@
 // Bad URDF input gives std::invalid_argument with a message that names the problem.
 #include <gtest/gtest.h>
 
-#include "weldcpp/robot.hpp"
+#include "weldcpp/model/robot.hpp"
 #include "message_of.hpp"
-#include "../src/xml_depth.hpp"
+#include "../src/model/xml_depth.hpp"
 
 using weldcpp::Robot;
 

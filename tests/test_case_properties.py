@@ -14,6 +14,7 @@ the structural test (default 2000; the byte-level test runs a quarter of that)."
 
 from __future__ import annotations
 
+import copy
 import math
 import os
 import re
@@ -47,6 +48,13 @@ def _bundled_data() -> list[dict]:
 
 
 BUNDLED = _bundled_data()
+# What each example starts from: the bundled data as a YAML dump and load gives it (keys
+# sorted), deep-copied per example; copying it through PyYAML's pure-Python dumper and
+# loader at each example took a fifth of the test's time (benchmarks/ci_test_times.txt).
+START = [yaml.safe_load(yaml.safe_dump(data)) for data in BUNDLED]
+# libyaml's dumper when PyYAML has it, five times faster than yaml.safe_dump: the same data (in
+# a few examples another style, e.g. an empty key written plainly, not as "? ''").
+DUMPER = getattr(yaml, "CSafeDumper", yaml.SafeDumper)
 SECTIONS = ("id", "title", "scene", "bases", "seams", "welding", "criterion", "picture")
 # A section's errors may name another that refers to it: a renamed scene object breaks the
 # bases mounted on it and the seams' surfaces; welding.max_step_m caps each seam's samples
@@ -84,7 +92,7 @@ hostile = st.recursive(leaves, lambda inner: st.one_of(st.lists(inner, max_size=
 
 @st.composite
 def mutated_cases(draw):
-    data = yaml.safe_load(yaml.safe_dump(draw(st.sampled_from(BUNDLED))))  # a deep copy
+    data = copy.deepcopy(draw(st.sampled_from(START)))
     touched = []
     for _ in range(draw(st.integers(1, 3))):
         paths = list(_paths(data))
@@ -169,6 +177,12 @@ def _check(out, file: Path, touched=None):
 @pytest.fixture(scope="module")
 def folder():
     with tempfile.TemporaryDirectory(prefix="weldcpp-properties-") as d:
+        # Each bundled case loaded once here, before the children are forked: they inherit
+        # the imports (trimesh) and the meshes read for the seam checks (a cache keyed by
+        # the resolved path and the scale), which each child read anew before, up to half a
+        # second for cases 4 and 5. What a child then checks of its file is unchanged.
+        for path in weldcpp.cases.bundled():
+            _probe(path)
         yield Path(d)
 
 
@@ -177,7 +191,7 @@ def folder():
 def test_mutated_case_files(folder, mutated):
     data, touched = mutated
     file = folder / "mutated.yaml"
-    file.write_text(yaml.safe_dump(data, sort_keys=False, allow_unicode=False))
+    file.write_text(yaml.dump(data, Dumper=DUMPER, sort_keys=False, allow_unicode=False))
     _check(run_forked(_probe, file, limit_s=LIMIT_S), file, touched)
 
 

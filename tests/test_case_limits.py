@@ -13,21 +13,12 @@ from pathlib import Path
 
 import pytest
 import yaml
-from weldcpp import cli
+from cli_run import run_cli
 from weldcpp.cases import bundled, load_case
 
 CASE1 = next(p for p in bundled() if p.name.startswith("case1_"))
 CASE4 = next(p for p in bundled() if p.name.startswith("case4_"))
 FAST = ["--robots", "ur_like", "--cameras", "front", "--no-relaxed", "--no-plots", "--quiet", "--jobs", "1"]
-
-
-def run(argv, capsys):
-    try:
-        code = cli.main(argv)
-    except SystemExit as e:
-        code = e.code
-    out, err = capsys.readouterr()
-    return code, out, err
 
 
 def listing(root: Path) -> set[str]:
@@ -41,7 +32,7 @@ def refused(case: Path, capsys, *expected: str) -> str:
     before = listing(root)
     for argv in (["study", str(case), *FAST, "--out", str(root / "out")],
                  ["check", str(case), "--robot", "ur_like", "--base", "A"]):
-        code, out, err = run(argv, capsys)
+        code, out, err = run_cli(argv, capsys)
         assert code == 2 and out == "" and err.count("\n") == 1 and "Traceback" not in err, err
         assert err.startswith(f"weldcpp {argv[0]}: {case}: "), err
         for text in expected:
@@ -138,7 +129,7 @@ def test_a_mesh_outside_the_case_folder_is_refused_unless_allowed(tmp_path, caps
     refused(case, capsys, "scene.tube.path: mesh file", "is outside the case file's folder",
             "allow it with --allow-outside-meshes")
     # Allowed by the user: the same file loads and runs, and the switch ends with the command.
-    code, _, err = run(["check", str(case), "--robot", "ur_like", "--base", "A", "--seam", "1.1",
+    code, _, err = run_cli(["check", str(case), "--robot", "ur_like", "--base", "A", "--seam", "1.1",
                         "--allow-outside-meshes"], capsys)
     assert code in (0, 1) and "Traceback" not in err, err
     assert "WELDCPP_ALLOW_OUTSIDE_MESHES" not in os.environ

@@ -12,17 +12,8 @@ import subprocess
 import sys
 
 import pytest
-from weldcpp import atomic, cli, results_dir, workers
-
-
-def run_cli(argv, capsys):
-    """(exit code, stdout, stderr) of weldcpp.cli.main, argparse's own exits included."""
-    try:
-        code = cli.main(argv)
-    except SystemExit as e:
-        code = e.code
-    out, err = capsys.readouterr()
-    return code, out, err
+from cli_run import run_cli
+from weldcpp import atomic, results_dir, workers
 
 
 def one_line_error(argv, capsys, *expected):
@@ -174,20 +165,6 @@ def test_cap_jobs():
 PLACE = ["place", "case1", "--robot", "ur_like", "--base", "A", "--seam", "1", "--quiet"]
 
 
-def _cli_in_child(argv):
-    """(exit code, stderr) of weldcpp.cli.main in this (forked) process."""
-    import contextlib
-    import io
-
-    err = io.StringIO()
-    with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
-        try:
-            code = cli.main(argv)
-        except SystemExit as e:
-            code = e.code
-    return code, err.getvalue()
-
-
 @pytest.mark.parametrize("span, step, side", [("0.2", "1e-9", "400,000,001"), ("0.2", "1e-6", "400,001"),
                                               ("100", "0.001", "200,001"), ("1e300", "1e-300", "more than 1e15")])
 def test_place_grid_too_fine_is_one_line_before_any_allocation(tmp_path, span, step, side):
@@ -197,10 +174,10 @@ def test_place_grid_too_fine_is_one_line_before_any_allocation(tmp_path, span, s
     from forked import run_forked
 
     out = tmp_path / "out"
-    got = run_forked(_cli_in_child, [*PLACE, "--out", str(out), "--span-m", span, "--grid-step", step],
+    got = run_forked(run_cli, [*PLACE, "--out", str(out), "--span-m", span, "--grid-step", step],
                      limit_s=120, memory_bytes=1 << 30)
     assert got.kind == "returned", got
-    code, err = got.value
+    code, _, err = got.value
     assert code == 2, err
     assert err == (f"weldcpp place: --span-m {float(span):g} and --grid-step {float(step):g} give {side} x "
                    f"{side.removeprefix('more than ')} placements, above the limit of 100,000; use a larger "

@@ -11,22 +11,14 @@ from pathlib import Path
 
 import pytest
 import yaml
-from weldcpp import cli, file_names
+from cli_run import run_cli
+from weldcpp import file_names
 from weldcpp.atomic import OutsideRoot, atomic_path, write_text
 from weldcpp.cases import CaseError, bundled, load_case
 
 CASE1 = next(p for p in bundled() if p.name.startswith("case1_"))
 FAST = ["--robots", "ur_like", "--cameras", "front", "--no-relaxed", "--quiet", "--spin-step-deg", "30",
         "--jobs", "1"]
-
-
-def run(argv, capsys):
-    try:
-        code = cli.main(argv)
-    except SystemExit as e:
-        code = e.code
-    out, err = capsys.readouterr()
-    return code, out, err
 
 
 def tree(root: Path, skip: Path | None = None) -> dict[str, tuple]:
@@ -105,7 +97,7 @@ def test_study_with_path_names_writes_only_under_out(tmp_path, capsys):
     case = case_file(work, {"A": "/../../../evil"}, {"1": "a/b"})
     out = work / "out"
     before = tree(tmp_path)
-    code, _, err = run(["study", str(case), *FAST, "--out", str(out), "--export-3d"], capsys)
+    code, _, err = run_cli(["study", str(case), *FAST, "--out", str(out), "--export-3d"], capsys)
     assert code == 0, err
     assert tree(tmp_path, skip=out) == before  # nothing beside --out: no evil.csv, no folder
     stem = "case1_ur_like__.._.._.._evil"
@@ -128,7 +120,7 @@ def test_two_bases_of_one_file_name_are_refused(tmp_path, capsys):
     assert str(e.value) == (f"{case}: bases 'a/b' and 'a_b' give the same file name 'a_b' (in file names, letters, "
                             "digits and . _ - + are kept and any other character becomes _); rename one")
     before = tree(tmp_path)
-    code, _, err = run(["study", str(case), *FAST, "--out", str(tmp_path / "out")], capsys)
+    code, _, err = run_cli(["study", str(case), *FAST, "--out", str(tmp_path / "out")], capsys)
     assert code == 2 and err.count("\n") == 1 and "'a/b' and 'a_b'" in err and "Traceback" not in err
     assert tree(tmp_path) == before  # no --out, no staging folder left
 
@@ -139,7 +131,7 @@ def test_runs_of_two_cases_sharing_a_file_name_are_refused(tmp_path, capsys):
     one = case_file(tmp_path / "one", {"A": "ur_like_A"}, case_id="p")
     two = case_file(tmp_path / "two", case_id="p_ur_like")
     before = tree(tmp_path)
-    code, _, err = run(["study", str(one), str(two), *FAST, "--out", str(tmp_path / "out")], capsys)
+    code, _, err = run_cli(["study", str(one), str(two), *FAST, "--out", str(tmp_path / "out")], capsys)
     assert code == 2 and err.count("\n") == 1, err
     assert ("case 'p', robot 'ur_like', base 'ur_like_A' and case 'p_ur_like', robot 'ur_like', base 'A' give the "
             "same file name 'p_ur_like_ur_like_A'") in err
@@ -165,7 +157,7 @@ def test_export_out_inside_controller_files_is_refused(tmp_path, capsys, out):
     """Before the fix: --out ctl/path.csv was overwritten by the controller's path.csv."""
     (tmp_path / "ctl").mkdir()
     before = tree(tmp_path)
-    code, _, err = run(["export", "case1", "--robot", "ur_like", "--base", "A", "--seam", "1",
+    code, _, err = run_cli(["export", "case1", "--robot", "ur_like", "--base", "A", "--seam", "1",
                         "--out", str(tmp_path / out) + ("" if out.endswith(".csv") else ".csv"),
                         "--controller-files", str(tmp_path / "ctl")], capsys)
     if not out.endswith(".csv"):  # ctl.csv: beside the folder, not in it: allowed
@@ -180,7 +172,7 @@ def test_export_program_csv_beside_it_counts(tmp_path, capsys):
     """A program's trajectory .csv is written beside it: --out x.script with
     --controller-files x.csv would have the folder and the file share a name."""
     before = tree(tmp_path)
-    code, _, err = run(["export", "case1", "--robot", "ur_like", "--base", "A", "--seam", "1",
+    code, _, err = run_cli(["export", "case1", "--robot", "ur_like", "--base", "A", "--seam", "1",
                         "--out", str(tmp_path / "x.script"), "--controller-files", str(tmp_path / "x.csv")], capsys)
     assert code == 2 and err.count("\n") == 1 and "is the folder itself" in err, err
     assert tree(tmp_path) == before

@@ -141,3 +141,23 @@ def test_robots_lists_a_urdf_without_a_torch(tmp_path, capsys):
     out = capsys.readouterr().out
     assert "no torch (no 'weld_tip' link): give one with --tool" in out
     assert "flange at" in out and "weld tip at" not in out
+
+
+def test_robots_decides_a_missing_torch_by_the_links_not_the_error_words(tmp_path, capsys):
+    # Was: whether a URDF had no torch was read from the engine's error text, where the URDF's
+    # path is written too: a URDF with neither weld_tip nor flange, in a folder named
+    # flange_cell, was retried at a 'flange' link it does not have and the error named that.
+    import xml.etree.ElementTree as ET
+
+    from cli_run import run_cli
+
+    cell = write_cell(tmp_path / "flange_cell")
+    tree = ET.parse(cell / "my_arm.urdf")
+    for el in tree.getroot():
+        if el.get("name") in ("flange", "flange_mount"):
+            tree.getroot().remove(el)
+    tree.write(cell / "my_arm.urdf")
+    assert "flange" not in {lk.get("name") for lk in tree.getroot().iterfind("link")}
+    code, _, err = run_cli(["robots", str(cell / "my_arm.urdf")], capsys)
+    assert code == 2 and err.count("\n") == 1, err
+    assert "unknown tool frame 'weld_tip'" in err, err

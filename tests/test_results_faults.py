@@ -15,6 +15,7 @@ import time
 from pathlib import Path
 
 import pytest
+from cli_run import run_cli
 from forked import run_forked
 from weldcpp import atomic, results_dir
 from weldcpp.result_store import FILENAME, ResultStore
@@ -143,17 +144,10 @@ def outputs(out: Path) -> dict:
     return {p: p.read_bytes() for p in out.rglob("*") if p.is_file() and not p.name.startswith(FILENAME)}
 
 
-def place_main(argv, capsys):
-    from weldcpp import cli
-
-    code = cli.main(argv)
-    return code, *capsys.readouterr()
-
-
 def test_place_replaces_its_own_outputs_whole_and_keeps_other_bases(tmp_path, capsys):
     out = tmp_path / "out"
     earlier = earlier_place(out)
-    code, _, err = place_main([*CHEAP_PLACE, "--out", str(out)], capsys)
+    code, _, err = run_cli([*CHEAP_PLACE, "--out", str(out)], capsys)
     assert code == 0, err
     now = outputs(out)
     assert sorted(p.name for p in now) == ["placement_case1_A.json", "placement_case1_A.md", "placement_case1_A.png",
@@ -179,13 +173,13 @@ def test_an_interrupted_place_leaves_out_as_it_was_and_its_store_resumable(tmp_p
             raise KeyboardInterrupt
         return real(path, text, *root)
     monkeypatch.setattr(report, "write_text", interrupted)
-    code, _, err = place_main([*CHEAP_PLACE, "--out", str(out)], capsys)
+    code, _, err = run_cli([*CHEAP_PLACE, "--out", str(out)], capsys)
     assert code == 130 and err == "weldcpp place: stopped by SIGINT; nothing was left half-written\n", err
     assert outputs(out) == before and litter(tmp_path, "out") == []
     with ResultStore(out / FILENAME) as store:
         assert len(store) == 1  # --robot's task (no --compare): the next run takes it from the store
     monkeypatch.setattr(report, "write_text", real)
-    code, stdout, _ = place_main([*CHEAP_PLACE, "--out", str(out)], capsys)
+    code, stdout, _ = run_cli([*CHEAP_PLACE, "--out", str(out)], capsys)
     assert code == 0 and "0 tasks evaluated, 1 from the store" in stdout
 
 
@@ -194,7 +188,7 @@ def test_a_second_place_on_the_same_out_stops_at_once(tmp_path, capsys):
     before = earlier_place(out)
     held = ("placement_*", FILENAME)  # another run holds --out (and, kept, leaves it as it was)
     with results_dir.staged_results(out, own=held, keep=held):
-        code, _, err = place_main([*CHEAP_PLACE, "--out", str(out)], capsys)
+        code, _, err = run_cli([*CHEAP_PLACE, "--out", str(out)], capsys)
     assert code == 2
     assert err == (f"weldcpp place: --out {out}: another weldcpp run is writing it (lock {tmp_path / '.out.lock'}); "
                    f"wait for it or name another folder\n")
@@ -211,7 +205,7 @@ def test_an_error_after_the_staging_leaves_out_as_it_was(tmp_path, capsys):
     before = earlier_place(out)
     (out / FILENAME).write_bytes(b"not an SQLite file" * 100)
     before[out / FILENAME] = (out / FILENAME).read_bytes()
-    code, _, err = place_main([*CHEAP_PLACE, "--out", str(out)], capsys)
+    code, _, err = run_cli([*CHEAP_PLACE, "--out", str(out)], capsys)
     assert code == 2 and "damaged result store" in err, err
     assert {p: p.read_bytes() for p in out.rglob("*") if p.is_file()} == before and litter(tmp_path, "out") == []
     study_out = tmp_path / "study"

@@ -91,6 +91,13 @@ def recorded_pose(messages, node: str, t: float) -> np.ndarray:
     return T
 
 
+def shown_time(driver) -> str:
+    """The playback time the page shows (its number input)."""
+    from selenium.webdriver.common.by import By
+
+    return driver.find_element(By.CSS_SELECTOR, "input.mantine-NumberInput-input").get_attribute("value")
+
+
 def seek(driver, fraction: float, timeout_s: float = 120.0) -> tuple[float, np.ndarray]:
     """Click the playback bar at ``fraction`` of its length (viser pauses there); then, once
     the time shown and the picture have both stopped changing (a software renderer on a
@@ -100,19 +107,26 @@ def seek(driver, fraction: float, timeout_s: float = 120.0) -> tuple[float, np.n
 
     bar = driver.find_element(By.CSS_SELECTOR, ".mantine-Slider-root")
     ActionChains(driver).move_to_element_with_offset(bar, int((fraction - 0.5) * bar.size["width"]), 0).click().perform()
-
-    def shown() -> str:
-        return driver.find_element(By.CSS_SELECTOR, "input.mantine-NumberInput-input").get_attribute("value")
-
     end, last = time.monotonic() + timeout_s, None
     while time.monotonic() < end:
-        before = shown()
+        before = shown_time(driver)
         time.sleep(2)
         img = browser.screenshot(driver)
-        if shown() == before and last is not None and np.abs(img.astype(int) - last).mean() < 0.5:
+        if shown_time(driver) == before and last is not None and np.abs(img.astype(int) - last).mean() < 0.5:
             return float(before), img
         last = img.astype(int)
     pytest.fail("the page did not settle after the seek")
+
+
+def wait_for_element(driver, css: str, timeout_s: float = 120.0) -> None:
+    """Polls until the page has an element matching ``css`` (bounded)."""
+    from selenium.webdriver.common.by import By
+
+    end = time.monotonic() + timeout_s
+    while not driver.find_elements(By.CSS_SELECTOR, css):
+        if time.monotonic() > end:
+            pytest.fail(f"the page shows no {css} within the time allowed")
+        time.sleep(0.5)
 
 
 def test_exported_page(driver, tmp_path):
@@ -123,10 +137,18 @@ def test_exported_page(driver, tmp_path):
     eye, target = camera["SetCameraPositionMessage"]["position"], camera["SetCameraLookAtMessage"]["look_at"]
     up = camera["SetCameraUpDirectionMessage"]["position"]
     driver.get(page.as_uri())
-    wait_for_arm(driver)
+    # The recording plays as soon as the page has read it, and a playing picture never stands
+    # still: waiting for the robot and then for a still picture before the first seek always
+    # ran out its 90 s (each screenshot of a software-drawn page taking seconds). The first
+    # seek pauses the playback; the robot is then looked for in the still page, at the time
+    # that seek reads.
+    wait_for_element(driver, ".mantine-Slider-root")
     shots = []
     for fraction in (0.05, 0.95):
         t, img = seek(driver, fraction)
+        if not shots:
+            img = wait_for_arm(driver)
+            assert float(shown_time(driver)) == t, "the playback moved after the seek"
         assert not browser.blank(img)
         share, where = arm_share(img, driver, recorded_pose(messages, f"/robot/{ARM}", t), eye, target, up)
         assert share >= SHARE, f"at t = {t} s the arm's colour covers {share:.0%} around {where}"

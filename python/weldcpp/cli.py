@@ -61,12 +61,12 @@ def _limits_line(robot) -> str:
 def _load_listed(r: robots.RobotInfo):
     """(robot, tool frame) for `weldcpp robots`: at its weld tip, or, for a URDF with no torch
     yet (a maker's URDF before --tool, issue 28), at its flange."""
-    try:
-        return robots.load(r), "weld_tip"
-    except ValueError as e:
-        if "unknown tool frame 'weld_tip'" not in str(e) or "flange" not in str(e):
-            raise
+    # By the URDF's links, not by the words of the engine's error (a path or a link named
+    # "...flange..." read as a flange link). Neither link: the error names the missing weld_tip.
+    links = robots.link_names(r)
+    if "weld_tip" not in links and "flange" in links:
         return robots.load(r, tool="flange"), "flange"
+    return robots.load(r), "weld_tip"
 
 
 def _listing(r: robots.RobotInfo) -> str:

@@ -207,6 +207,11 @@ def arm_length(model: Robot) -> float | None:
         np.cross(wrist - points[2], axes[2])))
 
 
+def link_names(robot: str | RobotInfo) -> set[str]:
+    """The names of the links of a robot's URDF (a torch is a ``weld_tip`` link)."""
+    return {lk.get("name") for lk in ET.parse(urdf_path(robot)).getroot().iterfind("link")}
+
+
 def load(robot: str | RobotInfo, tool: str = "weld_tip") -> Robot:
     """Load a robot (a bundled name, a URDF path or a RobotInfo) with its L_arm: the URDF's
     ``<weldcpp l_arm>``, else :func:`arm_length` (else the C++ default, the distances
@@ -219,6 +224,5 @@ def load(robot: str | RobotInfo, tool: str = "weld_tip") -> Robot:
     return model
 
 
-__all__ = ["ALL", "GROUPS", "MORPHOLOGIES", "PAPER", "RobotError", "RobotInfo", "arm_length", "bundled", "info", "load",
-           "names",
-           "paper", "select", "urdf_path"]
+__all__ = ["ALL", "GROUPS", "MORPHOLOGIES", "PAPER", "RobotError", "RobotInfo", "arm_length", "bundled", "info",
+           "link_names", "load", "names", "paper", "select", "urdf_path"]

@@ -153,11 +153,12 @@ def test_robots_decides_a_missing_torch_by_the_links_not_the_error_words(tmp_pat
 
     cell = write_cell(tmp_path / "flange_cell")
     tree = ET.parse(cell / "my_arm.urdf")
-    for el in tree.getroot():
-        if el.get("name") in ("flange", "flange_mount"):
-            tree.getroot().remove(el)
+    root = tree.getroot()
+    for el in list(root):  # the flange link and the joint that carries it
+        if el.get("name") == "flange" or (el.tag == "joint" and el.find("child").get("link") == "flange"):
+            root.remove(el)
     tree.write(cell / "my_arm.urdf")
-    assert "flange" not in {lk.get("name") for lk in tree.getroot().iterfind("link")}
+    assert "flange" not in {lk.get("name") for lk in root.iterfind("link")}
     code, _, err = run_cli(["robots", str(cell / "my_arm.urdf")], capsys)
     assert code == 2 and err.count("\n") == 1, err
     assert "unknown tool frame 'weld_tip'" in err, err

@@ -24,34 +24,42 @@ _CLASSIFY_TOL = 1e-7  # a probe on a part's face is not in it (a seam ending at 
 
 
 class Occupancy:
-    """Point-in-solid queries over the parts, each part's classifier built once."""
+    """Point-in-solid queries over the parts, each part's classifier built once. The boxes
+    are tested as one array, so a probe costs one comparison however many parts there are
+    (a 200-part assembly spent 25x the seam search's time in a loop over the boxes)."""
 
     def __init__(self, parts):
-        self._parts = []
-        for part in parts:
-            lo, hi = box_corners(bounding_box(part.solid))
-            self._parts.append((lo, hi, BRepClass3d_SolidClassifier(part.solid)))
+        corners = [box_corners(bounding_box(part.solid)) for part in parts]
+        self._lo = np.array([lo for lo, _ in corners]).reshape(-1, 3)
+        self._hi = np.array([hi for _, hi in corners]).reshape(-1, 3)
+        self._classifiers = [BRepClass3d_SolidClassifier(part.solid) for part in parts]
 
     def filled(self, p: np.ndarray) -> bool:
         """Whether ``p`` lies inside some part (on a face does not count)."""
-        for lo, hi, classifier in self._parts:
-            if np.all(p >= lo) and np.all(p <= hi):
-                classifier.Perform(gp_Pnt(*map(float, p)), _CLASSIFY_TOL)
-                if classifier.State() == TopAbs_IN:
-                    return True
+        holding = np.flatnonzero(np.all((p >= self._lo) & (p <= self._hi), axis=1))
+        point = gp_Pnt(*map(float, p))
+        for k in holding:
+            classifier = self._classifiers[k]
+            classifier.Perform(point, _CLASSIFY_TOL)
+            if classifier.State() == TopAbs_IN:
+                return True
         return False
+
+
+def _bisector(n1: np.ndarray, n2: np.ndarray) -> np.ndarray:
+    b = n1 + n2
+    return b / np.linalg.norm(b)
 
 
 def side(seam: Seam, s: float) -> np.ndarray:
     """The unit bisector of the seam's corner at arc length ``s`` (into the free wedge)."""
     _, _, n1, n2 = seam.at(s)
-    b = n1 + n2
-    return b / np.linalg.norm(b)
+    return _bisector(n1, n2)
 
 
 def _free_at(seam: Seam, s: float, occupancy: Occupancy) -> bool:
-    p, _, _, _ = seam.at(s)
-    return not occupancy.filled(p + PROBE_M * side(seam, s))
+    p, _, n1, n2 = seam.at(s)
+    return not occupancy.filled(p + PROBE_M * _bisector(n1, n2))
 
 
 def _boundary(seam: Seam, free_s: float, filled_s: float, occupancy: Occupancy) -> float:

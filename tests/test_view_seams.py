@@ -136,6 +136,8 @@ def _bad(workpiece, tmp_path):
         (["view", "case4", "--seams", step], "not both"),
         (["view", "--seams", step, "--base", "A"], "--base: not with --seams"),
         (["view", "--seams", step, "--export", str(tmp_path / "p.html")], "--export: not with --seams"),
+        (["view", "--seams", step, "--robot", "ur10e"], "--robot: not with --seams"),
+        (["view", "--seams", step, "--tool", "0,0,0.3,0,0,0", "--l-arm", "1"], "--tool, --l-arm: not with --seams"),
         (["view", "case4", "--out", str(tmp_path / "c.yaml")], "--out: only with --seams"),
         (["view", "--seams", str(tmp_path / "nowhere.step")], "cannot read the STEP file"),
         (["view", "--seams", str(cut)], "truncated"),

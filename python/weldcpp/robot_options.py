@@ -59,6 +59,10 @@ def apply(args: argparse.Namespace) -> None:
     for what a tool's fitting assumed; ValueError (one line) for a bad option."""
     if not hasattr(args, "tool"):
         return
+    # A command that draws no robot in this mode (view --seams) refuses these options itself.
+    without_robot = getattr(args, "without_robot", None)
+    if without_robot is not None and without_robot(args):
+        return
     case_robot, case_tool, folder = _case_entries(args)
     tool, base_dir = (args.tool, None) if args.tool is not None else (case_tool, folder)
     pkg = args.package_path

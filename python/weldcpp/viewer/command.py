@@ -13,7 +13,8 @@ from .run import ViewerError, build_run, load_case
 
 # The options of a run, which mean nothing to the seam picker: given with --seams, an error
 # rather than silently ignored.
-RUN_ONLY = ("base", "seam", "posture", "study", "export")
+# The robot options too: the picker draws the workpiece and its seams, no robot.
+RUN_ONLY = ("robot", "tool", "l_arm", "package_path", "base", "seam", "posture", "study", "export")
 
 
 def _mode_error(args: argparse.Namespace) -> str | None:
@@ -24,7 +25,7 @@ def _mode_error(args: argparse.Namespace) -> str | None:
     if args.seams is None:
         extra = [f"--{o}" for o in ("out", "min_length", "mount") if getattr(args, o) is not None]
         return f"{', '.join(extra).replace('_', '-')}: only with --seams WORKPIECE.step" if extra else None
-    extra = [f"--{o}" for o in RUN_ONLY if getattr(args, o) is not None]
+    extra = [f"--{o}".replace("_", "-") for o in RUN_ONLY if getattr(args, o) is not None]
     return f"{', '.join(extra)}: not with --seams (they choose a run of a case)" if extra else None
 
 
@@ -127,6 +128,7 @@ def add_parser(sub) -> None:
     p.add_argument("--study", metavar="DIR", help="the --out folder of a `weldcpp study --placement`: its placement heat map")
     p.add_argument("--export", metavar="FILE.html", help="write a self-contained page of the run instead of serving")
     # issue 29: the seam picker, instead of a case
+    p.set_defaults(without_robot=lambda a: a.seams is not None)  # robot_options.apply leaves them for RUN_ONLY
     p.add_argument("--seams", metavar="WORKPIECE.step",
                    help="instead of a CASE: the fillet seams found on a STEP assembly, to pick into a case file")
     p.add_argument("--out", metavar="CASE.yaml",

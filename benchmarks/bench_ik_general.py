@@ -18,7 +18,7 @@ each oracle (brute force, ik-geo, the generating q), near-singular poses and the
 then the general solver against the closed forms on the paper's arms.
 
 The load average (uptime) is printed beside every figure: the machine may be shared.
-Run: .venv/bin/python benchmarks/bench_ik_general.py [--poses 50] [--full] > benchmarks/bench_ik_general.txt
+Run: .venv/bin/python benchmarks/bench_ik_general.py [--poses 50] [--full [--full-arms ARM ..]] > benchmarks/bench_ik_general.txt
 """
 
 from __future__ import annotations
@@ -136,13 +136,13 @@ def histogram(counts) -> str:
     return " ".join(f"{k}:{v}" for k, v in sorted(Counter(counts).items()))
 
 
-def full(n: int) -> list[str]:
+def full(n: int, arms: list[str]) -> list[str]:
     lines = [f"## Completeness, {n} poses per arm (tests/test_ik_general.py; brute force {tig.SEEDS} seeds)",
              ("| arm | poses | weldcpp solutions per pose (count:poses) | brute force (count:poses) | "
               "misses vs brute force (far / near singular) | vs ik-geo | vs generator | near-singular poses | "
               "ik-geo: poses answered, empty, panics | max FK error m, rad | load |"),
              "|---|---|---|---|---|---|---|---|---|---|---|"]
-    for name in GENERAL:
+    for name in arms:
         t0 = time.perf_counter()
         o = tig.oracles(name, n)
         missing = weldcpp_general(tig.general_robot(name))
@@ -190,6 +190,8 @@ def main() -> None:
     ap.add_argument("--full", action="store_true", help="also the completeness table")
     ap.add_argument("--full-poses", type=int, default=1000)
     ap.add_argument("--arms", nargs="*", default=CLOSED_FORM + GENERAL)
+    # random6r_a1: the 2D search's fallback arm (tests/dh_chains.py)
+    ap.add_argument("--full-arms", nargs="*", default=GENERAL + ["random6r_a1"])
     args = ap.parse_args()
     commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, capture_output=True, text=True,
                             check=False).stdout
@@ -205,7 +207,7 @@ def main() -> None:
             print(line, flush=True)
     if args.full:
         print()
-        for line in full(args.full_poses):
+        for line in full(args.full_poses, args.full_arms):
             print(line, flush=True)
     print(f"# load after: {load()}")
 

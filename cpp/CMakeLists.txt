@@ -19,6 +19,7 @@ set(WELDCPP_IK_SOURCES
   src/ik/ik_position_3r.cpp
   src/ik/ik_search_1d.cpp
   src/ik/ik_search_2d.cpp
+  src/ik/ik_polynomial.cpp
   src/ik/ik_newton.cpp
   src/ik/singularity.cpp
 )

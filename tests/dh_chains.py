@@ -81,6 +81,9 @@ ROWS = {
     # random_rows(25): no two consecutive axes intersect or are parallel.
     "random6r": random_rows(25).tolist(),
 }
+# The same arm with a_1 = 0: axis 1 meets axis 2, and Raghavan and Roth's elimination
+# degenerates (the polynomial method's probes fail), so the solver falls back to the 2D search.
+ROWS["random6r_a1"] = [[r[0], 0.0 if i == 0 else r[1], r[2], r[3]] for i, r in enumerate(ROWS["random6r"])]
 # The arms of the general solver (issue 25); the first two are the closed-form ones.
 GENERAL = ["wrist_offset", "crx10ial", "gofa", "random6r"]
 CLOSED_FORM = ["puma_like", "ur_like"]

@@ -37,6 +37,7 @@ SOLVERS = {
     "crx10ial": ["two_intersecting", "two_parallel"],
     "gofa": ["two_parallel"],
     "random6r": ["gen_six_dof"],
+    "random6r_a1": [],  # the 2D search's fallback test: the brute force is its oracle
 }
 # A polished answer that moved further than this from ik-geo's is a different solution
 # found by our Newton, not ik-geo's: it is not counted as ik-geo's.

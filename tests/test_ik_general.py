@@ -21,6 +21,7 @@ from __future__ import annotations
 import functools
 import zlib
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -132,10 +133,36 @@ def arm(request):
     return request.param
 
 
+# The method each arm's axis pattern gives (docs/ik.md "Which solver an arm gets").
+METHODS = {"wrist_offset": "search_1d_joint4", "crx10ial": "search_1d_joint4", "gofa": "search_1d_joint6",
+           "random6r": "polynomial_raghavan_roth", "random6r_a1": "search_2d_joints56"}
+
+
 def test_general_family_and_method(arm):
     robot = general_robot(arm)
     assert robot.ik_family == "general"
-    assert isinstance(robot.ik_method, str) and robot.ik_method
+    assert robot.ik_method == METHODS[arm], robot.ik_method_reason
+
+
+def test_a_degenerate_elimination_falls_back_to_the_2d_search():
+    # random6r with a_1 = 0 (dh_chains.py): the polynomial's probes fail, the 2D search
+    # answers, and it is as complete against the brute force on 40 poses.
+    robot = general_robot("random6r_a1")
+    assert robot.ik_method == METHODS["random6r_a1"]
+    assert "degenerates" in robot.ik_method_reason
+    checks = report("random6r_a1", 40)
+    print(summary("random6r_a1", checks))
+    assert sum(c.count for c in checks) >= 2 * len(checks)
+    for oracle in ("generator", "brute_force"):
+        missed = [i for i, c in enumerate(checks) if c.missed[oracle] and not c.near_singular]
+        assert not missed, f"{oracle}: poses {missed}"
+    assert max(max(c.position_error, c.rotation_error) for c in checks) < POSE_TOL
+
+
+def test_the_random_arm_urdf_of_the_cpp_tests_is_current():
+    # cpp/tests/data/random6r.urdf (test_ik_polynomial.cpp, test_no_alloc.cpp) is this arm.
+    path = Path(__file__).parents[1] / "cpp" / "tests" / "data" / "random6r.urdf"
+    assert path.read_text() == chain("random6r").urdf()
 
 
 @pytest.mark.parametrize("oracle", ["generator", "brute_force", "ik_geo"])

@@ -74,7 +74,7 @@ void bind_ik(py::module_& m) {
       .def_property_readonly(
           "ik_method", [](RobotHandle& r) { return r.ik().method(); },
           "The method the IK uses: 'closed_form_spherical_wrist', 'closed_form_parallel_axes', 'search_1d_joint4', "
-          "'search_1d_joint6' or 'search_2d_joints56'.")
+          "'search_1d_joint6', 'polynomial_raghavan_roth' or 'search_2d_joints56'.")
       .def_property_readonly(
           "ik_method_reason", [](RobotHandle& r) { return r.ik().method_reason(); },
           "Why that method: the axis pattern found in the URDF.")

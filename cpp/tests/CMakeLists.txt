@@ -4,7 +4,8 @@ include(GoogleTest)
 function(weldcpp_test name)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE weldcpp::core GTest::gtest GTest::gtest_main)
-  target_compile_definitions(${name} PRIVATE WELDCPP_URDF_DIR="${PROJECT_SOURCE_DIR}/urdf")
+  target_compile_definitions(${name} PRIVATE WELDCPP_URDF_DIR="${PROJECT_SOURCE_DIR}/urdf"
+                                             WELDCPP_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
   gtest_discover_tests(${name})
 endfunction()
 
@@ -17,6 +18,7 @@ if(NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize=")
 endif()
 weldcpp_test(test_ik)
 weldcpp_test(test_ik_general_parts)
+weldcpp_test(test_ik_polynomial)
 weldcpp_test(test_collision)
 weldcpp_test(test_segment_triangle)
 target_link_libraries(test_segment_triangle PRIVATE fcl)  # the oracle: FCL capsule-triangle

@@ -105,9 +105,11 @@ TEST(NoAlloc, InverseDynamics) {
 }
 
 TEST(NoAlloc, IkAndSingularity) {
-  // wrist_offset: the general solver's 1D search (spec/robots.md "Every 6R arm").
-  for (const char* name : {"puma_like", "ur_like", "wrist_offset"}) {
-    const Robot robot = Robot::from_urdf_file(std::string(WELDCPP_URDF_DIR) + "/" + name + ".urdf");
+  // wrist_offset: the general solver's 1D search (spec/robots.md "Every 6R arm"); random6r
+  // (tests/dh_chains.py): its polynomial method.
+  for (const char* name : {"puma_like", "ur_like", "wrist_offset", "random6r"}) {
+    const std::string dir = std::string(name) == "random6r" ? WELDCPP_TEST_DATA_DIR : WELDCPP_URDF_DIR;
+    const Robot robot = Robot::from_urdf_file(dir + "/" + name + ".urdf");
     RobotData data(robot);
     const IkSolver solver(robot);
     IkSolutions solutions;

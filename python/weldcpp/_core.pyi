@@ -235,7 +235,7 @@ class Robot:
     @property
     def ik_method(self) -> str:
         """
-        The method the IK uses: 'closed_form_spherical_wrist', 'closed_form_parallel_axes', 'search_1d_joint4', 'search_1d_joint6' or 'search_2d_joints56'.
+        The method the IK uses: 'closed_form_spherical_wrist', 'closed_form_parallel_axes', 'search_1d_joint4', 'search_1d_joint6', 'polynomial_raghavan_roth' or 'search_2d_joints56'.
         """
     @property
     def ik_method_reason(self) -> str:

@@ -52,10 +52,17 @@ GeneralIk::GeneralIk(const DhModel& dh, double length)
     why << "axes 4 and 5 intersect (a4 = 0) and axis 1 meets or is parallel to axis 2: 1D search over joint 6, "
            "joints 1-3 by the position subproblem of the point where axes 4 and 5 meet";
   } else {
-    method_ = Method::kSearch2d;
-    why << (shoulder_simple ? "neither axes 5, 6 nor axes 4, 5 intersect"
-                            : "axis 1 neither meets nor is parallel to axis 2")
-        << ": 2D search over joints 5 and 6, joints 1-3 by the position subproblem of axis 4's foot";
+    const char* pattern = shoulder_simple ? "neither axes 5, 6 nor axes 4, 5 intersect"
+                                          : "axis 1 neither meets nor is parallel to axis 2";
+    prepare_polynomial();
+    method_ = Method::kPolynomial;  // accept() reads it during the probes
+    if (polynomial_works()) {
+      why << pattern << ": the 16th-degree polynomial of Raghavan and Roth (joint 3), from one 24 x 24 eigenproblem";
+    } else {
+      method_ = Method::kSearch2d;
+      why << pattern << ", and the Raghavan-Roth elimination degenerates on this arm (special geometry)"
+          << ": 2D search over joints 5 and 6, joints 1-3 by the position subproblem of axis 4's foot";
+    }
   }
   why_ = why.str();
   for (int k = 0; k < kSamples1d; ++k) {
@@ -65,12 +72,35 @@ GeneralIk::GeneralIk(const DhModel& dh, double length)
   }
 }
 
+bool GeneralIk::polynomial_works() const {
+  // Three fixed, unremarkable joint vectors: an arm whose elimination degenerates there
+  // (dependent columns of Q, a singular leading matrix) has a special geometry, and the 2D
+  // search handles it. Poses where it degenerates on an arm that passes fall back per pose.
+  const Thetas probes[3] = {{0.3, -0.7, 1.1, 0.4, -0.9, 0.2}, {-1.2, 0.5, -0.3, 2.1, 0.8, -1.6},
+                            {2.4, 1.3, 0.6, -1.9, 2.2, 0.9}};
+  for (const Thetas& t : probes) {
+    GeneralSolutions out;
+    const Pose T06 = chain_pose(rows_, Pose::Identity(), t);
+    if (!polynomial(T06 * frame6_to_tool_, T06, out)) return false;
+    bool found = false;  // the probe's own joint vector among the solutions
+    for (int k = 0; k < out.count && !found; ++k) {
+      double d = 0;
+      for (int i = 0; i < kDof; ++i) d = std::max(d, std::abs(ik_detail::wrap_angle(out.t[size_t(k)][size_t(i)] - t[size_t(i)])));
+      found = d < 1e-6;
+    }
+    if (!found) return false;
+  }
+  return true;
+}
+
 const char* GeneralIk::method_name() const {
   switch (method_) {
     case Method::kSearchWrist:
       return "search_1d_joint4";
     case Method::kSearchJoint6:
       return "search_1d_joint6";
+    case Method::kPolynomial:
+      return "polynomial_raghavan_roth";
     default:
       return "search_2d_joints56";
   }
@@ -79,10 +109,13 @@ const char* GeneralIk::method_name() const {
 void GeneralIk::solve(const Pose& target, GeneralSolutions& out) const {
   out.count = 0;
   const Pose T06 = target * tool_to_frame6_;
-  if (method_ == Method::kSearch2d)
+  if (method_ == Method::kPolynomial) {
+    if (!polynomial(target, T06, out)) search_2d(target, T06, out);
+  } else if (method_ == Method::kSearch2d) {
     search_2d(target, T06, out);
-  else
+  } else {
     search_1d(target, T06, out);
+  }
   // Near a singularity two solutions come close together (a double root in the limit), and
   // a search's bracket or grid cell may hold both, giving one seed. They lie apart along the
   // Jacobian's null direction: from each near-singular solution, seeds a little way along

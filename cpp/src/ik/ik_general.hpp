@@ -114,7 +114,11 @@ enum class Method : std::uint8_t {
   // (Searching joint 3 from the shoulder's intersection instead was tried: on GoFa that
   // subproblem is reachable in windows narrower than the samples.)
   kSearchJoint6,
-  // Anything else: a grid over (theta_5, theta_6); for each, joints 1-3 place axis 4's
+  // Anything else: the elimination of Raghavan and Roth, every solution from one 24 x 24
+  // eigenproblem (ik_polynomial.cpp); a random 6R arm.
+  kPolynomial,
+  // Where that elimination degenerates (special geometry; checked on probe poses when the
+  // solver is built, and per pose): a grid over (theta_5, theta_6); for each, joints 1-3 place axis 4's
   // foot by the position subproblem, the residual is axis 4's direction; every grid point
   // near a root seeds the Newton polish.
   kSearch2d,
@@ -160,6 +164,10 @@ class GeneralIk {
  private:
   void search_1d(const Pose& target, const Pose& T06, GeneralSolutions& out) const;
   void search_2d(const Pose& target, const Pose& T06, GeneralSolutions& out) const;
+  // Method::kPolynomial: false (and nothing added) where the elimination degenerates.
+  bool polynomial(const Pose& target, const Pose& T06, GeneralSolutions& out) const;
+  void prepare_polynomial();
+  bool polynomial_works() const;
   // Polishes a candidate and keeps it when it reaches the pose and is new. A candidate that
   // is already a solution (within 1e-6 rad) is dropped before its polish (two labels meet
   // at a fold of the subproblem, and so does their root).
@@ -171,6 +179,15 @@ class GeneralIk {
   Method method_;
   std::string why_;
   Position3RProblem position_;  // rows 1-3
+  // The polynomial method's arm-only matrices (ik_polynomial.cpp).
+  struct Polynomial {
+    Eigen::Matrix<double, 14, 27> left;  // P: the 14 quantities' coefficients of the 27 products
+    // The quadratic's coefficients in x3 before the elimination, in the monomials of x4, x5.
+    Eigen::Matrix<double, 14, 9> a, b, c;
+    Eigen::Matrix<double, 9, 1> constant_monomials;  // the constant product's half-angle form
+    Eigen::Matrix<double, 9, 9> right_interpolation;  // the 3 x 3 nodes' products, inverted
+    Pose inverse_a1[3], inverse_a2[3];                  // A1^-1, A2^-1 at the nodes
+  } poly_;
   // The 1D search's samples of the searched joint, and their cos and sin.
   std::array<double, kSamples1d> sample_x_, sample_c_, sample_s_;
 };

@@ -81,7 +81,8 @@ class IkSolver {
   IkFamily family() const { return family_; }
   const DhModel& dh() const { return dh_; }
   // The method solve() uses ("closed_form_spherical_wrist", "closed_form_parallel_axes",
-  // "search_1d_joint4", "search_1d_joint6", "search_2d_joints56") and why it was chosen.
+  // "search_1d_joint4", "search_1d_joint6", "polynomial_raghavan_roth", "search_2d_joints56")
+  // and why it was chosen.
   std::string method() const;
   std::string method_reason() const;
   // How many solutions solve() can return: 8 for the closed forms, 16 otherwise.

@@ -190,8 +190,8 @@ def main() -> None:
     ap.add_argument("--full", action="store_true", help="also the completeness table")
     ap.add_argument("--full-poses", type=int, default=1000)
     ap.add_argument("--arms", nargs="*", default=CLOSED_FORM + GENERAL)
-    # random6r_a1: the 2D search's fallback arm (tests/dh_chains.py)
-    ap.add_argument("--full-arms", nargs="*", default=GENERAL + ["random6r_a1"])
+    # random6r_a1: the polynomial of the reversed chain; random6r_a1_alpha5: the 2D search (tests/dh_chains.py)
+    ap.add_argument("--full-arms", nargs="*", default=GENERAL + ["random6r_a1", "random6r_a1_alpha5"])
     args = ap.parse_args()
     commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, capture_output=True, text=True,
                             check=False).stdout

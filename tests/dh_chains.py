@@ -81,9 +81,22 @@ ROWS = {
     # random_rows(25): no two consecutive axes intersect or are parallel.
     "random6r": random_rows(25).tolist(),
 }
-# The same arm with a_1 = 0: axis 1 meets axis 2, and Raghavan and Roth's elimination
-# degenerates (the polynomial method's probes fail), so the solver falls back to the 2D search.
-ROWS["random6r_a1"] = [[r[0], 0.0 if i == 0 else r[1], r[2], r[3]] for i, r in enumerate(ROWS["random6r"])]
+
+
+def modified(rows, changes: dict) -> list:
+    """A copy of the rows with changes {(row, column): value}."""
+    out = [list(r) for r in rows]
+    for (i, j), v in changes.items():
+        out[i][j] = v
+    return out
+
+
+# The same arm with a_1 = 0: axis 1 meets axis 2. Raghavan and Roth's elimination
+# degenerates on it, but not on the chain reversed (tool to base), where the solver takes it.
+ROWS["random6r_a1"] = modified(ROWS["random6r"], {(0, 1): 0.0})
+# Also alpha_5 = 0 (axis 5 parallel to axis 6): the elimination degenerates both ways, and
+# the solver falls back to the 2D search.
+ROWS["random6r_a1_alpha5"] = modified(ROWS["random6r"], {(0, 1): 0.0, (4, 2): 0.0})
 # The arms of the general solver (issue 25); the first two are the closed-form ones.
 GENERAL = ["wrist_offset", "crx10ial", "gofa", "random6r"]
 CLOSED_FORM = ["puma_like", "ur_like"]

@@ -37,7 +37,9 @@ SOLVERS = {
     "crx10ial": ["two_intersecting", "two_parallel"],
     "gofa": ["two_parallel"],
     "random6r": ["gen_six_dof"],
-    "random6r_a1": [],  # the 2D search's fallback test: the brute force is its oracle
+    # the reversed polynomial's and the 2D search's arms: the brute force is their oracle
+    "random6r_a1": [],
+    "random6r_a1_alpha5": [],
 }
 # A polished answer that moved further than this from ik-geo's is a different solution
 # found by our Newton, not ik-geo's: it is not counted as ik-geo's.

@@ -135,7 +135,8 @@ def arm(request):
 
 # The method each arm's axis pattern gives (docs/ik.md "Which solver an arm gets").
 METHODS = {"wrist_offset": "search_1d_joint4", "crx10ial": "search_1d_joint4", "gofa": "search_1d_joint6",
-           "random6r": "polynomial_raghavan_roth", "random6r_a1": "search_2d_joints56"}
+           "random6r": "polynomial_raghavan_roth", "random6r_a1": "polynomial_raghavan_roth",
+           "random6r_a1_alpha5": "search_2d_joints56"}
 
 
 def test_general_family_and_method(arm):
@@ -144,14 +145,16 @@ def test_general_family_and_method(arm):
     assert robot.ik_method == METHODS[arm], robot.ik_method_reason
 
 
-def test_a_degenerate_elimination_falls_back_to_the_2d_search():
-    # random6r with a_1 = 0 (dh_chains.py): the polynomial's probes fail, the 2D search
-    # answers, and it is as complete against the brute force on 40 poses.
-    robot = general_robot("random6r_a1")
-    assert robot.ik_method == METHODS["random6r_a1"]
-    assert "degenerates" in robot.ik_method_reason
-    checks = report("random6r_a1", 40)
-    print(summary("random6r_a1", checks))
+@pytest.mark.parametrize("name, why", [("random6r_a1", "reversed"), ("random6r_a1_alpha5", "degenerates")])
+def test_a_degenerate_elimination_is_reversed_or_falls_back_to_the_2d_search(name, why):
+    # dh_chains.py: with a_1 = 0 the elimination degenerates and the chain reversed is
+    # solved; with alpha_5 = 0 as well it degenerates both ways and the 2D search answers.
+    # Either is as complete against the brute force on 40 poses.
+    robot = general_robot(name)
+    assert robot.ik_method == METHODS[name]
+    assert why in robot.ik_method_reason
+    checks = report(name, 40)
+    print(summary(name, checks))
     assert sum(c.count for c in checks) >= 2 * len(checks)
     for oracle in ("generator", "brute_force"):
         missed = [i for i, c in enumerate(checks) if c.missed[oracle] and not c.near_singular]

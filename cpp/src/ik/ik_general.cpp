@@ -54,13 +54,21 @@ GeneralIk::GeneralIk(const DhModel& dh, double length)
   } else {
     const char* pattern = shoulder_simple ? "neither axes 5, 6 nor axes 4, 5 intersect"
                                           : "axis 1 neither meets nor is parallel to axis 2";
-    prepare_polynomial();
     method_ = Method::kPolynomial;  // accept() reads it during the probes
-    if (polynomial_works()) {
-      why << pattern << ": the 16th-degree polynomial of Raghavan and Roth (joint 3), from one 24 x 24 eigenproblem";
+    prepare_polynomial(false);
+    bool works = polynomial_works();
+    if (!works) {
+      // The elimination degenerates on some special geometries (axis 1 meeting axis 2, for
+      // one) but not on the same arm read from the tool to the base.
+      prepare_polynomial(true);
+      works = polynomial_works();
+    }
+    if (works) {
+      why << pattern << ": the 16th-degree polynomial of Raghavan and Roth (joint "
+          << (poly_.reversed ? "4, of the chain reversed from tool to base" : "3") << "), from one 24 x 24 eigenproblem";
     } else {
       method_ = Method::kSearch2d;
-      why << pattern << ", and the Raghavan-Roth elimination degenerates on this arm (special geometry)"
+      why << pattern << ", and the Raghavan-Roth elimination degenerates on this arm either way (special geometry)"
           << ": 2D search over joints 5 and 6, joints 1-3 by the position subproblem of axis 4's foot";
     }
   }

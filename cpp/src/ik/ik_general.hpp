@@ -115,7 +115,7 @@ enum class Method : std::uint8_t {
   // subproblem is reachable in windows narrower than the samples.)
   kSearchJoint6,
   // Anything else: the elimination of Raghavan and Roth, every solution from one 24 x 24
-  // eigenproblem (ik_polynomial.cpp); a random 6R arm.
+  // eigenproblem (ik_polynomial.cpp), of the chain or of the chain reversed; a random 6R arm.
   kPolynomial,
   // Where that elimination degenerates (special geometry; checked on probe poses when the
   // solver is built, and per pose): a grid over (theta_5, theta_6); for each, joints 1-3 place axis 4's
@@ -166,7 +166,9 @@ class GeneralIk {
   void search_2d(const Pose& target, const Pose& T06, GeneralSolutions& out) const;
   // Method::kPolynomial: false (and nothing added) where the elimination degenerates.
   bool polynomial(const Pose& target, const Pose& T06, GeneralSolutions& out) const;
-  void prepare_polynomial();
+  // Sets poly_ for the chain as given, or reversed (the tool as the base; see
+  // ik_polynomial.cpp).
+  void prepare_polynomial(bool reversed);
   bool polynomial_works() const;
   // Polishes a candidate and keeps it when it reaches the pose and is new. A candidate that
   // is already a solution (within 1e-6 rad) is dropped before its polish (two labels meet
@@ -181,6 +183,11 @@ class GeneralIk {
   Position3RProblem position_;  // rows 1-3
   // The polynomial method's arm-only matrices (ik_polynomial.cpp).
   struct Polynomial {
+    // The rows it eliminates: the arm's, or those of the reversed chain, whose joint j is
+    // -theta_(7-j) and whose pose is prefix_inverse T06^-1.
+    Rows rows;
+    bool reversed = false;
+    Pose prefix_inverse = Pose::Identity();
     Eigen::Matrix<double, 14, 27> left;  // P: the 14 quantities' coefficients of the 27 products
     // The quadratic's coefficients in x3 before the elimination, in the monomials of x4, x5.
     Eigen::Matrix<double, 14, 9> a, b, c;

@@ -23,8 +23,10 @@
 // polished (ik_newton.cpp). The shift delta keeps theta_3 = pi away from x3 = infinity.
 //
 // Where the elimination degenerates (Q's non-constant columns dependent, or A singular: arms
-// with special geometry, and some poses of them), polynomial() says so and the caller falls
-// back to the 2D search.
+// with special geometry, and some poses of them), polynomial() says so. An arm whose probe
+// poses degenerate is tried reversed (tool to base: an arm with a1 = 0 becomes one with
+// a5 = 0, which the elimination handles); if both fail it gets the 2D search, and so does
+// any single pose that degenerates.
 #include <cmath>
 
 #include <Eigen/Eigenvalues>
@@ -106,8 +108,24 @@ double ratio(const Eigen::Matrix<double, 4, 3>& u, bool along_x4) {
 
 }  // namespace
 
-void GeneralIk::prepare_polynomial() {
-  const Rows& r = rows_;
+void GeneralIk::prepare_polynomial(bool reversed) {
+  // The chain reversed: T06^-1 = Rx(-alpha6) Tx(-a6) Tz(-d6) Rz(-theta6) Rx(-alpha5) ...
+  // Rz(-theta1); since Tz commutes with Rz and Tx with Rx, it regroups into standard-DH rows
+  // (d, a, alpha) = (-d6, -a5, -alpha5), (-d5, -a4, -alpha4), ..., (-d2, -a1, -alpha1),
+  // (-d1, 0, 0) of the joints -theta6 .. -theta1, after the fixed prefix Rx(-alpha6) Tx(-a6).
+  poly_.reversed = reversed;
+  poly_.rows = rows_;
+  poly_.prefix_inverse = Pose::Identity();
+  if (reversed) {
+    for (int j = 0; j < kDof; ++j) {
+      const Row& dz = rows_[size_t(kDof - 1 - j)];
+      const Row xa = j < kDof - 1 ? rows_[size_t(kDof - 2 - j)] : Row{0, 0, 1, 0};
+      poly_.rows[size_t(j)] = Row{-dz.d, -xa.a, xa.ca, -xa.sa};
+    }
+    const Row& last = rows_[kDof - 1];
+    poly_.prefix_inverse = row_transform(Row{0, last.a, last.ca, last.sa}, 0.0);  // Tx(a6) Rx(alpha6)
+  }
+  const Rows& r = poly_.rows;
   // P: the left side's 14 quantities at the 27 nodes (theta_3, theta_4, theta_5), and the
   // values of the 27 products there.
   Eigen::Matrix<double, 27, 27> X;
@@ -149,8 +167,10 @@ void GeneralIk::prepare_polynomial() {
   }
 }
 
-bool GeneralIk::polynomial(const Pose& target, const Pose& T06, GeneralSolutions& out) const {
-  const Rows& r = rows_;
+bool GeneralIk::polynomial(const Pose& target, const Pose& pose06, GeneralSolutions& out) const {
+  const Rows& r = poly_.rows;
+  // The pose of the chain eliminated (its frame 6 in its frame 0).
+  const Pose T06 = poly_.reversed ? Pose(poly_.prefix_inverse * pose06.inverse()) : pose06;
   // M = T06 Rx(-alpha6) Tx(-a6) Tz(-d6): its z axis and origin are those of T06 A6^-1.
   const Pose M = T06 * row_transform(r[5], 0.0).inverse();
   const Eigen::Vector3d l_world = M.linear().col(2), p_world = M.translation();
@@ -216,6 +236,10 @@ bool GeneralIk::polynomial(const Pose& target, const Pose& T06, GeneralSolutions
     for (int i = 0; i < 5; ++i) T05 = T05 * row_transform(r[size_t(i)], t[size_t(i)]);
     const Eigen::Matrix3d R6 = T05.linear().transpose() * T06.linear();
     t[5] = std::atan2(R6(1, 0), R6(0, 0));
+    if (poly_.reversed) {
+      const Thetas u = t;
+      for (int i = 0; i < kDof; ++i) t[size_t(i)] = -u[size_t(kDof - 1 - i)];
+    }
     accept(target, t, 30, out);
   }
   return true;

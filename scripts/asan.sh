@@ -27,7 +27,8 @@ ln -s "$PWD/cases" "$site/weldcpp/data/cases"
 export LD_PRELOAD="$(gcc -print-file-name=libasan.so) $(gcc -print-file-name=libstdc++.so)"
 export ASAN_OPTIONS=detect_leaks=0 UBSAN_OPTIONS=print_stacktrace=1 PYTHONPATH="$PWD/$site"
 "$PY" -c "import weldcpp._core as c, sys; sys.exit(0 if '/build/asan/site/' in c.__file__ else 'not the sanitized module: ' + c.__file__)"
-WELDCPP_HYPOTHESIS_EXAMPLES=240 "$PY" -m pytest -q -p no:cacheprovider tests/test_hostile_core.py tests/test_threads.py \
+# -n auto (pytest-xdist): the workers inherit LD_PRELOAD and PYTHONPATH, so each runs the sanitized module.
+WELDCPP_HYPOTHESIS_EXAMPLES=240 "$PY" -m pytest -q -p no:cacheprovider -n auto tests/test_hostile_core.py tests/test_threads.py \
   tests/test_array_properties.py tests/test_robot_errors.py
 
 # issue 30: check_seam (examples/cpp) built against the sanitized core, run on the
@@ -44,5 +45,5 @@ cmake --build build/asan/example
 env -u LD_PRELOAD -u PYTHONPATH WELDCPP_CHECK_SEAM="$PWD/build/asan/example/check_seam" \
   WELDCPP_HYPOTHESIS_EXAMPLES=500 ASAN_OPTIONS=detect_leaks=1:exitcode=86 \
   UBSAN_OPTIONS=print_stacktrace=1:exitcode=86 \
-  "$PY" -m pytest -q -p no:cacheprovider tests/test_controller_hostile.py tests/test_controller_properties.py \
+  "$PY" -m pytest -q -p no:cacheprovider -n auto tests/test_controller_hostile.py tests/test_controller_properties.py \
   -k "not 100000"

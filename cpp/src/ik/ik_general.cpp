@@ -82,8 +82,9 @@ GeneralIk::GeneralIk(const DhModel& dh, double length)
 
 bool GeneralIk::polynomial_works() const {
   // Three fixed, unremarkable joint vectors: an arm whose elimination degenerates there
-  // (dependent columns of Q, a singular leading matrix) has a special geometry, and the 2D
-  // search handles it. Poses where it degenerates on an arm that passes fall back per pose.
+  // (dependent columns of Q, a singular leading matrix) has a special geometry, and is tried
+  // reversed, else gets the 2D search. Poses where it degenerates on an arm that passes fall
+  // back to the 2D search one by one.
   const Thetas probes[3] = {{0.3, -0.7, 1.1, 0.4, -0.9, 0.2}, {-1.2, 0.5, -0.3, 2.1, 0.8, -1.6},
                             {2.4, 1.3, 0.6, -1.9, 2.2, 0.9}};
   for (const Thetas& t : probes) {

@@ -19,5 +19,5 @@ export WELDCPP_INSTALL_PREFIX="$PWD/build/install"
 # -rs: a skipped test (e.g. the browser tests on a machine without Chromium) says why in the output;
 # --durations: the 20 slowest, to keep CI under its 30 minutes; -n auto: one worker per core
 # (pytest-xdist; the tests write only to their tmp_path and the viewer takes a free port; on
-# the 2-core CI machine 31 -> 21 minutes, 2026-12-22).
+# the 2-core CI machine 31 -> 15 minutes in fresh-clone CIs, 2026-12-22).
 .venv/bin/python -m pytest -q -rs --durations=20 -n auto "$@"

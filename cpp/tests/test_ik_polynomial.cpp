@@ -32,7 +32,7 @@ TEST(IkPolynomial, ARandomArmGetsThePolynomialAndItsSolutionsAreExact) {
   std::mt19937 rng(25);
   std::uniform_real_distribution<double> angle(-M_PI, M_PI);
   IkSolutions solutions;
-  int found = 0, near_singular = 0, total = 0;
+  int near_singular = 0, total = 0;
   const int n = 300;
   for (int k = 0; k < n; ++k) {
     Vector6d q;
@@ -50,10 +50,10 @@ TEST(IkPolynomial, ARandomArmGetsThePolynomialAndItsSolutionsAreExact) {
     // Near a singularity (Jacobian equivalent within 1 degree) two roots may merge.
     if (!has && solver.singularity(q).jacobian_deg < 1.0) ++near_singular;
     else EXPECT_TRUE(has) << "pose " << k << ": the generating joints are not among " << solutions.count;
-    found += has;
   }
-  // A random 6R has 2 to 16 real solutions, and on average a few (Raghavan and Roth).
-  EXPECT_GE(found, n - near_singular);
+  // A random 6R has 2 to 16 real solutions, and on average a few (Raghavan and Roth); the
+  // per-pose check above is the oracle, this guards against a solver returning only the
+  // generating joints.
   EXPECT_GT(total, 2 * n);
   EXPECT_LE(near_singular, 3);
 }

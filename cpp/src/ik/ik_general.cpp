@@ -92,11 +92,7 @@ bool GeneralIk::polynomial_works() const {
     const Pose T06 = chain_pose(rows_, Pose::Identity(), t);
     if (!polynomial(T06 * frame6_to_tool_, T06, out)) return false;
     bool found = false;  // the probe's own joint vector among the solutions
-    for (int k = 0; k < out.count && !found; ++k) {
-      double d = 0;
-      for (int i = 0; i < kDof; ++i) d = std::max(d, std::abs(ik_detail::wrap_angle(out.t[size_t(k)][size_t(i)] - t[size_t(i)])));
-      found = d < 1e-6;
-    }
+    for (int k = 0; k < out.count && !found; ++k) found = within_wrapped(out.t[size_t(k)], t, kDuplicate);
     if (!found) return false;
   }
   return true;
@@ -146,12 +142,8 @@ void GeneralIk::accept(const Pose& target, Thetas t, int iterations, GeneralSolu
   for (double& x : t)
     if (!std::isfinite(x)) return;
   auto known = [&](const Thetas& x) {
-    for (int k = 0; k < out.count; ++k) {
-      double d = 0;
-      for (int i = 0; i < kDof && d < kDuplicate; ++i)
-        d = std::max(d, std::abs(ik_detail::wrap_angle(out.t[size_t(k)][size_t(i)] - x[size_t(i)])));
-      if (d < kDuplicate) return true;
-    }
+    for (int k = 0; k < out.count; ++k)
+      if (within_wrapped(out.t[size_t(k)], x, kDuplicate)) return true;
     return false;
   };
   if (known(t)) return;

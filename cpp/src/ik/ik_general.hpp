@@ -11,6 +11,8 @@
 
 #include "weldcpp/model/dh.hpp"
 
+#include "ik_common.hpp"  // beside this file (the unit tests include it by a relative path)
+
 namespace weldcpp::ik_general {
 
 // A DH row with its alpha's cosine and sine.
@@ -25,6 +27,15 @@ Pose row_transform(const Row& r, double theta);
 
 // Joint angles as DH thetas, a candidate solution.
 using Thetas = std::array<double, kDof>;
+
+// Whether every joint of a and b differs by less than tol, modulo a turn: the test for a
+// duplicate solution or seed (stops at the first joint that differs). Inline: the polish
+// asks it after every step.
+inline bool within_wrapped(const Thetas& a, const Thetas& b, double tol) {
+  for (int i = 0; i < kDof; ++i)
+    if (!(std::abs(ik_detail::wrap_angle(a[size_t(i)] - b[size_t(i)])) < tol)) return false;
+  return true;
+}
 
 // ---- The position subproblem of three revolute joints -------------------------------
 // Find (t1, t2, t3) with A1(t1) A2(t2) A3(t3) w = P: a point w fixed after the third row

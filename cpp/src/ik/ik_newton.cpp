@@ -95,15 +95,11 @@ PolishResult polish(const Rows& rows, const Pose& frame6_to_tool, const Pose& ta
     H.diagonal().array() += 1e-3 * size * size + 1e-30;
     const Eigen::Matrix<double, 6, 1> step = H.ldlt().solve(J.transpose() * e);
     for (int i = 0; i < kDof; ++i) t[size_t(i)] += step[i];
-    for (int k = 0; k < n_known; ++k) {
-      double d = 0;
-      for (int i = 0; i < kDof && d < duplicate; ++i)
-        d = std::max(d, std::abs(ik_detail::wrap_angle(known[k][size_t(i)] - t[size_t(i)])));
-      if (d < duplicate) {
+    for (int k = 0; k < n_known; ++k)
+      if (within_wrapped(known[k], t, duplicate)) {
         r.duplicate = true;
         return r;
       }
-    }
   }
   r.converged = r.position_error <= tol && r.rotation_error <= tol;
   return r;

@@ -18,11 +18,8 @@ constexpr double kSmallResidual = 0.15;
 constexpr double kNearFound = 0.02;
 
 bool near_a_solution(const Thetas& t, const GeneralSolutions& out) {
-  for (int k = 0; k < out.count; ++k) {
-    bool near = true;
-    for (int i = 0; i < kDof && near; ++i) near = std::abs(std::remainder(out.t[size_t(k)][size_t(i)] - t[size_t(i)], 2 * M_PI)) < kNearFound;
-    if (near) return true;
-  }
+  for (int k = 0; k < out.count; ++k)
+    if (within_wrapped(out.t[size_t(k)], t, kNearFound)) return true;
   return false;
 }
 

@@ -4,7 +4,7 @@ seam check (examples/cpp/check_seam --repeat, the files read once before), side 
 with the same engine called from Python (weldcpp._core.evaluate_path, threads=1) and the
 whole weldcpp.evaluate-style Python call.
 
-    cmake --install build/cpp --component dev --prefix build/install   # scripts/test.sh does it
+    cmake --install build/python --component dev --prefix build/install   # scripts/test.sh does it
     .venv/bin/python benchmarks/bench_controller.py [--repeat 20]
 
 Prints median times in ms and the ratios, with the machine's load.

@@ -77,7 +77,9 @@ fi
 # lines are printed, so that the few minutes of a first build show their progress; the
 # whole log is kept in build/setup-install.log, and its end printed if the build fails.
 built_stamp=.venv/.weldcpp-built
-if [ ! -f "$built_stamp" ] || [ -n "$(find CMakeLists.txt pyproject.toml cmake cpp python urdf cases \
+# (Also when its build directory, pyproject.toml's build-dir, is gone: scripts/test.sh
+# builds the C++ tests there.)
+if [ ! -f "$built_stamp" ] || [ ! -f build/python/CMakeCache.txt ] || [ -n "$(find CMakeLists.txt pyproject.toml cmake cpp python urdf cases \
     -newer "$built_stamp" -type f 2>/dev/null | head -n 1)" ]; then
   echo "setup: building and installing weldcpp"
   touch "$built_stamp.new"

@@ -5,13 +5,16 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh --test
 
-# C++: the core alone (no Python), its GoogleTest suite, and an installed copy that the
-# example consumer (examples/cpp) is built against by tests/test_cpp_consumer.py.
-cmake -S . -B build/cpp -G Ninja -DCMAKE_BUILD_TYPE=Release -DWELDCPP_BUILD_TESTS=ON \
-  -DCMAKE_INSTALL_PREFIX="$PWD/build/install" >/dev/null
-cmake --build build/cpp
-cmake --install build/cpp --component dev >/dev/null
-(cd build/cpp && ctest --output-on-failure)
+# C++: the GoogleTest suite, built in the module's own build directory (pyproject.toml's
+# build-dir: the core compiled once, Release, for both), and an installed copy of the core
+# that the example consumer (examples/cpp) is built against by tests/test_cpp_consumer.py.
+# The next `pip install` of setup.sh turns the tests off again in its configure step; their
+# built files stay, so switching back costs only the configure.
+build=build/python
+cmake -S . -B "$build" -DWELDCPP_BUILD_TESTS=ON >/dev/null
+cmake --build "$build"
+cmake --install "$build" --component dev --prefix "$PWD/build/install" >/dev/null
+(cd "$build" && ctest --output-on-failure)
 # The same suite and a smoke test of the bindings under ASan/UBSan (issue 16).
 bash scripts/asan.sh
 

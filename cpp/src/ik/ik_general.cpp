@@ -3,7 +3,7 @@
 #include <cmath>
 #include <sstream>
 
-#include <Eigen/SVD>
+#include <Eigen/Eigenvalues>
 
 #include "ik/ik_common.hpp"
 #include "ik/ik_general.hpp"
@@ -128,6 +128,15 @@ void GeneralIk::solve(const Pose& target, GeneralSolutions& out) const {
   const int found = out.count;
   for (int k = 0; k < found; ++k) {
     if (!out.near_singular[size_t(k)]) continue;
+    // The seeds below look 0.05-0.2 rad along the null direction; where another solution
+    // already lies within 0.3 rad on every joint, the pair that merges here was found by the
+    // search, and the seeds would return to one of the two (issue 25, speed: 40 % of the
+    // polish's steps on the CRX; 5,000 poses each of the CRX and wrist_offset arms give the
+    // same solution sets with and without this).
+    bool has_partner = false;
+    for (int j = 0; j < found && !has_partner; ++j)
+      has_partner = j != k && within_wrapped(out.t[size_t(j)], out.t[size_t(k)], 0.3);
+    if (has_partner) continue;
     const Vector6d v = out.null_direction[size_t(k)];
     for (double step : {0.05, 0.2})
       for (int sign = -1; sign <= 1; sign += 2) {
@@ -163,9 +172,13 @@ void GeneralIk::accept(const Pose& target, Thetas t, int iterations, GeneralSolu
   out.near_singular[size_t(out.count)] = near;
   out.singular[size_t(out.count)] = false;
   if (near) {
-    const Eigen::JacobiSVD<Matrix6d> svd(J_s, Eigen::ComputeFullV);
-    out.singular[size_t(out.count)] = svd.singularValues()[kDof - 1] < kSingularFlag;
-    out.null_direction[size_t(out.count)] = svd.matrixV().col(kDof - 1);
+    // The smallest singular value and its right singular vector, as the smallest eigenpair
+    // of J_s^T J_s: cheaper than the 6 x 6 Jacobi SVD (issue 25, speed), and as accurate
+    // where it matters (the squared value's rounding, 1e-16 of the largest, is far
+    // below kSingularFlag^2 = 1e-6).
+    const Eigen::SelfAdjointEigenSolver<Matrix6d> eig(J_s.transpose() * J_s);
+    out.singular[size_t(out.count)] = std::sqrt(std::max(eig.eigenvalues()[0], 0.0)) < kSingularFlag;
+    out.null_direction[size_t(out.count)] = eig.eigenvectors().col(0);
   }
   ++out.count;
 }

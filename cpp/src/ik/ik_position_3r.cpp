@@ -177,7 +177,8 @@ int solve_position_3r(const Position3RProblem& pb, const Eigen::Vector3d& w, con
   auto set = [](Position3R& s, int i, double x, double y) {
     const double r = std::sqrt(x * x + y * y);
     if (r > 0) {
-      s.c[i] = x / r, s.s[i] = y / r;
+      const double inv = 1.0 / r;  // one division, not two: the search calls this 8 times a sample
+      s.c[i] = x * inv, s.s[i] = y * inv;
     } else {
       s.c[i] = 1, s.s[i] = 0;
     }

@@ -24,6 +24,35 @@ struct Branch {
   Position3R s;
 };
 
+// Where a branch's residual crosses zero between two samples lo and hi, by inverse
+// interpolation (x as a polynomial in e) through them and their neighbours before and
+// after where those are on the branch, unclamped and keep e monotone: within about h^4 of
+// the root for samples h apart, against h^2 for the chord (about 3 evaluations of the
+// refinement fewer). NAN where no neighbour qualifies.
+double inverse_interpolation(const Branch& before, const Branch& lo, const Branch& hi, const Branch& after,
+                             double lo_x, double hi_x) {
+  if (lo.s.clamped || hi.s.clamped) return NAN;
+  const double h = hi_x - lo_x;
+  double x[4], y[4];
+  int n = 0;
+  const bool rising = hi.e > lo.e;
+  if (before.valid && !before.s.clamped && (rising ? before.e < lo.e : before.e > lo.e))
+    x[n] = lo_x - h, y[n++] = before.e;
+  x[n] = lo_x, y[n++] = lo.e;
+  x[n] = hi_x, y[n++] = hi.e;
+  if (after.valid && !after.s.clamped && (rising ? after.e > hi.e : after.e < hi.e))
+    x[n] = hi_x + h, y[n++] = after.e;
+  if (n == 2) return NAN;
+  double g = 0;
+  for (int i = 0; i < n; ++i) {
+    double w = x[i];
+    for (int j = 0; j < n; ++j)
+      if (j != i) w *= y[j] / (y[j] - y[i]);
+    g += w;
+  }
+  return g;
+}
+
 // R^T v for a row's rotation R = Rz(t) Rx(alpha), t given by cos and sin.
 inline Eigen::Vector3d rotate_back(const Row& r, double c, double s, const Eigen::Vector3d& v) {
   const double x = c * v.x() + s * v.y(), y = -s * v.x() + c * v.y();
@@ -156,7 +185,7 @@ void GeneralIk::search_1d(const Pose& target, const Pose& T06, GeneralSolutions&
   auto seed = [&](double at, const Position3R& s) { accept(target, search.complete(at, s), 30, out); };
   // The roots of one branch's residual between two samples (both valid).
   auto roots_between = [&](auto&& self, int label, double lo_x, const Branch& lo, double hi_x, const Branch& hi,
-                           int depth) -> void {
+                           int depth, double guess) -> void {
     if (lo.s.clamped != hi.s.clamped && depth == 0) {
       // The subproblem's reach ends between them: the residual has a kink there, and the
       // interval can hold a root on either side of it (a root of the least-squares
@@ -174,22 +203,35 @@ void GeneralIk::search_1d(const Pose& target, const Pose& T06, GeneralSolutions&
         else
           q = here[label], q_x = mid;
       }
-      self(self, label, lo_x, lo, p_x, p, 1);
-      self(self, label, p_x, p, q_x, q, 1);
-      self(self, label, q_x, q, hi_x, hi, 1);
+      self(self, label, lo_x, lo, p_x, p, 1, NAN);
+      self(self, label, p_x, p, q_x, q, 1, NAN);
+      self(self, label, q_x, q, hi_x, hi, 1, NAN);
       return;
     }
     if ((lo.e < 0) == (hi.e < 0)) return;
-    // Illinois false position on the branch's residual, to 1e-13 rad (cheaper steps than
-    // the polish's, which then mostly has nothing left to do).
+    // Secant steps on the branch's residual, kept inside the sign-change bracket (false
+    // position, then bisection, where a step would leave it), to 1e-13 rad: cheaper steps
+    // than the polish's, which then mostly has nothing left to do. The first iterate is the
+    // inverse interpolation through the neighbouring samples when given (`guess`).
     double a = lo_x, fa = lo.e, c = hi_x, fc = hi.e;
-    Position3R best = std::abs(fa) < std::abs(fc) ? lo.s : hi.s;
-    double best_x = std::abs(fa) < std::abs(fc) ? a : c;
-    int side = 0;
+    const bool lo_nearer = std::abs(fa) < std::abs(fc);
+    Position3R best = lo_nearer ? lo.s : hi.s;
+    double best_x = lo_nearer ? a : c;
+    double p_x = best_x, p_f = lo_nearer ? fa : fc;  // the previous iterate (a bracket end at first)
+    double q_x = NAN, q_f = 0;                      // the last iterate
     bool lost = false;
     for (int it = 0; it < 40 && c - a > 1e-13; ++it) {
-      const double m = (a * fc - c * fa) / (fc - fa);
-      const double mid = (m > a && m < c) ? m : 0.5 * (a + c);
+      double mid;
+      if (it == 0 && guess > a && guess < c)
+        mid = guess;
+      else if (it > 0 && q_f != p_f)
+        mid = q_x - q_f * (q_x - p_x) / (q_f - p_f);
+      else
+        mid = (a * fc - c * fa) / (fc - fa);
+      if (!(mid > a && mid < c)) mid = (a * fc - c * fa) / (fc - fa);
+      if (!(mid > a && mid < c)) mid = 0.5 * (a + c);
+      // The secant step about the error left: the last iterate is the root to 1e-13 rad.
+      if (it > 0 && std::abs(mid - q_x) < 1e-13) break;
       Branch here[4];
       search.branches(std::cos(mid), std::sin(mid), here, label);
       if (!here[label].valid) {
@@ -200,15 +242,12 @@ void GeneralIk::search_1d(const Pose& target, const Pose& T06, GeneralSolutions&
       best = here[label].s;
       best_x = mid;
       if (std::abs(fm) < 1e-15) break;
-      if ((fm < 0) == (fa < 0)) {
+      if (it > 0) p_x = q_x, p_f = q_f;
+      q_x = mid, q_f = fm;
+      if ((fm < 0) == (fa < 0))
         a = mid, fa = fm;
-        if (side == -1) fc *= 0.5;
-        side = -1;
-      } else {
+      else
         c = mid, fc = fm;
-        if (side == 1) fa *= 0.5;
-        side = 1;
-      }
     }
     // A root where the subproblem is clamped is a root of its least-squares extension: a
     // seed only when the point is nearly in reach there (a window narrower than the
@@ -222,7 +261,8 @@ void GeneralIk::search_1d(const Pose& target, const Pose& T06, GeneralSolutions&
       const Branch &lo = b[k][label], &hi = b[k1][label];
       if (lo.valid && hi.valid) {
         if ((lo.e < 0) != (hi.e < 0) || lo.s.clamped != hi.s.clamped)
-          roots_between(roots_between, label, lo_x, lo, hi_x, hi, 0);
+          roots_between(roots_between, label, lo_x, lo, hi_x, hi, 0,
+                        inverse_interpolation(b[(k + N - 1) % N][label], lo, hi, b[(k + 2) % N][label], lo_x, hi_x));
         // A local minimum of |e| without a sign change on either side: two roots may lie
         // close by (or touch, at a singular pose).
         const Branch& before = b[(k + N - 1) % N][label];

@@ -128,14 +128,16 @@ void GeneralIk::solve(const Pose& target, GeneralSolutions& out) const {
   const int found = out.count;
   for (int k = 0; k < found; ++k) {
     if (!out.near_singular[size_t(k)]) continue;
-    // The seeds below look 0.05-0.2 rad along the null direction; where another solution
-    // already lies within 0.3 rad on every joint, the pair that merges here was found by the
-    // search, and the seeds would return to one of the two (issue 25, speed: 40 % of the
-    // polish's steps on the CRX; 5,000 poses each of the CRX and wrist_offset arms give the
-    // same solution sets with and without this).
+    // The seeds below look 0.05-0.2 rad along the null direction. Where another solution
+    // already lies within 0.05 rad on every joint, nearer than the first seed, the pair that
+    // merges here was found by the search, and the seeds would return to one of the two
+    // (issue 25, speed). Not further: on a GoFa-like pose three roots lay in a row, 0.02 and
+    // 0.2 rad apart, and a 0.3 rad reach skipped the search that finds the middle one.
+    // 5,000 poses each of the CRX, wrist_offset and GoFa-like arms give the same solution
+    // sets with and without this.
     bool has_partner = false;
     for (int j = 0; j < found && !has_partner; ++j)
-      has_partner = j != k && within_wrapped(out.t[size_t(j)], out.t[size_t(k)], 0.3);
+      has_partner = j != k && within_wrapped(out.t[size_t(j)], out.t[size_t(k)], 0.05);
     if (has_partner) continue;
     const Vector6d v = out.null_direction[size_t(k)];
     for (double step : {0.05, 0.2})
